@@ -1,0 +1,67 @@
+"""geardyn: vibration of healthy and faulty spur gear pairs, from rack-cut tooth geometry to
+housing acceleration.
+
+The public names below are imported lazily, so that ``import geardyn`` (and the command line)
+stays fast and a stage is loaded only when it is used.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("geardyn")
+except PackageNotFoundError:  # running from a source tree that was not installed
+    __version__ = "0+unknown"
+
+# public name -> module that defines it (a module path alone means the name is that module)
+_EXPORTS = {
+    "GearDesignError": "geardyn._errors",
+    "GearDesignWarning": "geardyn._errors",
+    # geometry
+    "Material": "geardyn.geometry.spec",
+    "STEEL": "geardyn.geometry.spec",
+    "Gear": "geardyn.geometry.spec",
+    "GearPair": "geardyn.geometry.spec",
+    "ToothProfile": "geardyn.geometry.spec",
+    # stiffness
+    "tooth_compliance": "geardyn.stiffness.potential_energy",
+    "ToothCompliance": "geardyn.stiffness.potential_energy",
+    "mesh_stiffness": "geardyn.stiffness.tvms",
+    "MeshStiffness": "geardyn.stiffness.tvms",
+    "iso6336": "geardyn.stiffness.iso6336",
+    # faults
+    "RootCrack": "geardyn.faults",
+    "SurfacePit": "geardyn.faults",
+    "MissingTooth": "geardyn.faults",
+    # dynamics
+    "GearSystem": "geardyn.dynamics.model",
+    "reference_system": "geardyn.dynamics.model",
+    "simulate": "geardyn.dynamics.simulate",
+    "simulate_batch": "geardyn.dynamics.simulate",
+    "Response": "geardyn.dynamics.simulate",
+    # analysis and figures
+    "signals": "geardyn.signals",
+    "datasets": "geardyn.datasets",
+    "plots": "geardyn.plots",
+    "plot_tooth": "geardyn.plots",
+    "plot_mesh_stiffness": "geardyn.plots",
+}
+
+__all__ = ["__version__", *_EXPORTS]
+
+
+def __getattr__(name: str):
+    try:
+        module_name = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'geardyn' has no attribute {name!r}") from None
+    module = import_module(module_name)
+    value = module if module_name.rsplit(".", 1)[-1] == name else getattr(module, name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(__all__)

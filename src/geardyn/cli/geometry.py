@@ -1,0 +1,3 @@
+"""`geardyn geometry` command (to be written)."""
+
+from geardyn.cli._app import app  # noqa: F401
