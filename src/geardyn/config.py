@@ -1,0 +1,509 @@
+"""TOML configuration of one simulation: gears, system, faults, operating point, sampling, noise.
+
+A config file only states what differs from the reference rig (``geardyn.reference_system()``):
+an empty file is the healthy reference. Every key is checked here, once, with a message that
+names its key path (``system.pinion_mass``, ``faults[1].depth``), the allowed values and the value
+found; unknown keys are errors with a suggestion for a likely typo. Physical consistency (a bore
+beyond the root circle, a crack through the tooth...) is checked by the specs themselves when
+:meth:`SimulationConfig.build` constructs them; their messages are prefixed with the source and the
+table they came from.
+
+Schema (all values SI, as everywhere in geardyn)::
+
+    [gears]             center_distance              (optional; default: from the profile shifts)
+    [gears.pinion]      teeth, module, face_width, pressure_angle_deg, profile_shift,
+    [gears.gear]        addendum_coef, dedendum_coef, tip_radius_coef, bore_radius
+    [gears.*.material]  youngs_modulus, poisson_ratio, density
+    [system]            pinion_mass, gear_mass, pinion_inertia, gear_inertia, bearing_stiffness,
+                        bearing_damping, mesh_damping_ratio, friction_coefficient, backlash, ...
+    [operation]         pinion_speed_rpm, pinion_torque
+    [[faults]]          type = "crack" | "pit" | "missing", plus that fault's fields
+    [stiffness]         points_per_mesh, root = "trochoid" | "simplified"
+    [simulation]        duration, fs, settle, snr_db, seed
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NamedTuple
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import suggest
+
+__all__ = [
+    "FAULT_TYPES",
+    "SimulationConfig",
+    "SimulationSettings",
+    "BuiltSimulation",
+    "load_simulation_config",
+    "parse_simulation_config",
+    "parse_simulation_text",
+    "dump_toml",
+]
+
+# --- schema ------------------------------------------------------------------------------------
+# A check is (kind, low, high): kind in "int", "real", "str", "real_or_list", "bool";
+# low/high are bounds (None = open-ended), checked inclusively unless the bound is strict ("<").
+
+_POS = ("real", 0.0, None, "(")      # > 0
+_NONNEG = ("real", 0.0, None, "[")   # >= 0
+_REAL = ("real", None, None, "[")
+
+_GEAR_KEYS: dict[str, tuple] = {
+    "teeth": ("int", 5, 10_000, "["),
+    "module": _POS,
+    "face_width": _POS,
+    "pressure_angle_deg": ("real", 0.0, 45.0, "("),
+    "profile_shift": ("real", -2.0, 2.0, "["),
+    "addendum_coef": _POS,
+    "dedendum_coef": _POS,
+    "tip_radius_coef": _NONNEG,
+    "bore_radius": _POS,
+}
+_MATERIAL_KEYS: dict[str, tuple] = {
+    "youngs_modulus": _POS,
+    "poisson_ratio": ("real", 0.0, 0.5, "[<"),
+    "density": _POS,
+}
+# Keys of GearSystem known from the contract; when GearSystem exists its own fields are accepted too
+# (and range-checked by it at build time), so that the config follows the dynamics stage.
+_SYSTEM_KEYS: dict[str, tuple] = {
+    "pinion_mass": _POS,
+    "gear_mass": _POS,
+    "pinion_inertia": _POS,
+    "gear_inertia": _POS,
+    "bearing_stiffness": ("real_or_list", 0.0, None, "("),
+    "bearing_damping": ("real_or_list", 0.0, None, "["),
+    "mesh_damping_ratio": ("real", 0.0, 1.0, "["),
+    "friction_coefficient": ("real", 0.0, 1.0, "["),
+    "backlash": _NONNEG,
+}
+_OPERATION_KEYS: dict[str, tuple] = {
+    "pinion_speed_rpm": ("real", 0.0, 1e5, "("),
+    "pinion_torque": _REAL,
+}
+_STIFFNESS_KEYS: dict[str, tuple] = {
+    "points_per_mesh": ("int", 8, 100_000, "["),
+    "root": ("str", ("trochoid", "simplified")),
+}
+_SIMULATION_KEYS: dict[str, tuple] = {
+    "duration": ("real", 0.0, 3600.0, "("),
+    "fs": ("real", 0.0, 1e8, "("),
+    "settle": _NONNEG,
+    "snr_db": ("real", -60.0, 200.0, "["),
+    "seed": ("int", 0, None, "["),
+}
+_GEAR_NAMES = ("pinion", "gear")
+_FAULT_COMMON: dict[str, tuple] = {
+    "gear": ("str", _GEAR_NAMES),
+    "tooth": ("int", 0, None, "["),
+}
+FAULT_TYPES: dict[str, tuple[str, dict[str, tuple]]] = {
+    "crack": ("RootCrack", {**_FAULT_COMMON, "depth": _POS, "angle_deg": ("real", 0.0, 90.0, "(<"),
+                            "start": ("real", 0.0, 1.0, "[")}),
+    "pit": ("SurfacePit", {**_FAULT_COMMON, "length": _POS, "width": _POS, "depth": _POS,
+                           "center_radius": _POS}),
+    "missing": ("MissingTooth", dict(_FAULT_COMMON)),
+}
+_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation")
+
+
+def _fmt_bounds(low, high, brackets: str) -> str:
+    left = "(" if brackets.startswith("(") else "["
+    right = ")" if "<" in brackets or high is None else "]"
+    lo = "-inf" if low is None else f"{low:g}"
+    hi = "inf" if high is None else f"{high:g}"
+    return f"{left}{lo}, {hi}{right}"
+
+
+def _check_value(path: str, value: Any, check: tuple, source: str) -> Any:
+    """Return the validated value of one key, or raise naming ``path``, the allowed values and it."""
+    kind = check[0]
+    if kind == "str":
+        allowed = check[1]
+        if value not in allowed:
+            choices = ", ".join(repr(a) for a in allowed)
+            raise GearDesignError(
+                f"{source}: {path} must be one of {choices}; got {value!r}"
+                f"{suggest(str(value), allowed)}"
+            )
+        return value
+    if kind == "real_or_list" and isinstance(value, list):
+        if not value:
+            raise GearDesignError(f"{source}: {path} must be a number or a non-empty list; got []")
+        return tuple(
+            _check_value(f"{path}[{i}]", v, ("real", *check[1:]), source) for i, v in enumerate(value)
+        )
+    low, high, brackets = check[1], check[2], check[3]
+    if kind == "int":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise GearDesignError(
+                f"{source}: {path} must be an integer in {_fmt_bounds(low, high, brackets)}; "
+                f"got {value!r}"
+            )
+    else:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise GearDesignError(
+                f"{source}: {path} must be a finite number in {_fmt_bounds(low, high, brackets)}; "
+                f"got {value!r}"
+            )
+        value = float(value)
+    strict_low = brackets.startswith("(")
+    strict_high = "<" in brackets
+    bad_low = low is not None and (value <= low if strict_low else value < low)
+    bad_high = high is not None and (value >= high if strict_high else value > high)
+    if bad_low or bad_high:
+        raise GearDesignError(
+            f"{source}: {path} must be in {_fmt_bounds(low, high, brackets)}; got {value!r}"
+        )
+    return value
+
+
+def _check_table(path: str, table: Any, schema: Mapping[str, tuple], source: str,
+                 extra: Mapping[str, tuple] | None = None, subtables: tuple[str, ...] = ()) -> dict:
+    """Validate one TOML table against ``schema``; unknown keys raise with a typo suggestion."""
+    if not isinstance(table, Mapping):
+        raise GearDesignError(
+            f"{source}: [{path}] must be a table; got {type(table).__name__} {table!r}"
+        )
+    allowed = {**(extra or {}), **schema}
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        key_path = f"{path}.{key}" if path else key
+        if key in subtables:
+            continue
+        if key not in allowed:
+            names = sorted([*allowed, *subtables])
+            raise GearDesignError(
+                f"{source}: unknown key {key_path!r}; allowed keys in [{path}]: "
+                f"{', '.join(names)}{suggest(key, names)}"
+            )
+        check = allowed[key]
+        out[key] = value if check is None else _check_value(key_path, value, check, source)
+    return out
+
+
+def _class_fields(module: str, name: str, exclude: tuple[str, ...] = ()) -> dict[str, None]:
+    """Init fields of a stage's spec class when it is importable (accepted unchecked here)."""
+    try:
+        from importlib import import_module
+
+        cls = getattr(import_module(module), name)
+        return {f.name: None for f in dataclasses.fields(cls) if f.init and f.name not in exclude}
+    except (ImportError, AttributeError, TypeError):
+        return {}
+
+
+# --- the result ------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SimulationSettings:
+    """How long and how fast to simulate, and the measurement noise.
+
+    Parameters
+    ----------
+    duration : float
+        Length of the output signal after settling [s].
+    fs : float
+        Sampling rate of the output [Hz] (51.2 kHz: the seed's accelerometer).
+    settle : float or None
+        Discarded start-up time [s]; None lets ``simulate`` choose.
+    snr_db : float or None
+        Signal-to-noise ratio of added white Gaussian noise [dB]; None = no noise.
+    seed : int
+        Seed of the noise generator (the same seed gives the same signal).
+    """
+
+    duration: float = 1.0
+    fs: float = 51200.0
+    settle: float | None = None
+    snr_db: float | None = None
+    seed: int = 0
+
+
+class BuiltSimulation(NamedTuple):
+    """What :meth:`SimulationConfig.build` returns: unpack as ``system, faults, settings, stiffness``."""
+
+    system: Any
+    faults: tuple
+    settings: SimulationSettings
+    stiffness_options: dict
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    """One validated simulation config: the overrides of the reference rig that a file states.
+
+    Construct with :func:`parse_simulation_config` or :func:`load_simulation_config`; turn into
+    geardyn objects with :meth:`build`. Mappings hold only the keys that were given.
+    """
+
+    source: str = "<config>"
+    pinion: Mapping[str, Any] = field(default_factory=dict)
+    gear: Mapping[str, Any] = field(default_factory=dict)
+    pinion_material: Mapping[str, Any] = field(default_factory=dict)
+    gear_material: Mapping[str, Any] = field(default_factory=dict)
+    center_distance: float | None = None
+    system: Mapping[str, Any] = field(default_factory=dict)
+    operation: Mapping[str, Any] = field(default_factory=dict)
+    faults: tuple[Mapping[str, Any], ...] = ()
+    stiffness: Mapping[str, Any] = field(default_factory=dict)
+    simulation: SimulationSettings = field(default_factory=SimulationSettings)
+
+    # -- building the objects ---------------------------------------------------------------
+    def build_pair(self, base_pair=None):
+        """The ``GearPair``: the reference pair with this config's gear overrides."""
+        from geardyn import GearPair
+
+        if base_pair is None:
+            base_pair = _reference().pair
+        if not (self.pinion or self.gear or self.pinion_material or self.gear_material
+                or self.center_distance is not None):
+            return base_pair
+        gears = []
+        for name, over, mat in (("pinion", self.pinion, self.pinion_material),
+                                ("gear", self.gear, self.gear_material)):
+            base = getattr(base_pair, name)
+            with _context(self.source, f"gears.{name}"):
+                kwargs = dict(over)
+                if mat:
+                    kwargs["material"] = dataclasses.replace(base.material, **mat)
+                gears.append(dataclasses.replace(base, **kwargs) if kwargs else base)
+        with _context(self.source, "gears"):
+            return GearPair(gears[0], gears[1], center_distance=self.center_distance)
+
+    def build_faults(self) -> tuple:
+        """The fault specs (``RootCrack``, ``SurfacePit``, ``MissingTooth``) in file order."""
+        import geardyn.faults as faults_module
+
+        out = []
+        for i, spec in enumerate(self.faults):
+            kwargs = dict(spec)
+            cls = getattr(faults_module, FAULT_TYPES[kwargs.pop("type")][0])
+            with _context(self.source, f"faults[{i}]"):
+                out.append(cls(**kwargs))
+        return tuple(out)
+
+    def build_system(self, base_system=None):
+        """The ``GearSystem``: the reference system with this config's pair, system and operation."""
+        if base_system is None:
+            base_system = _reference()
+        pair = self.build_pair(base_system.pair)
+        kwargs = {**self.system, **self.operation}
+        if pair is not base_system.pair:
+            kwargs["pair"] = pair
+        if not kwargs:
+            return base_system
+        with _context(self.source, "system"):
+            return dataclasses.replace(base_system, **kwargs)
+
+    def build(self, base_system=None) -> BuiltSimulation:
+        """Construct ``(system, faults, settings, stiffness_options)``; their checks apply here."""
+        system = self.build_system(base_system)
+        faults = self.build_faults()
+        check = _optional("geardyn.faults", "check_faults")
+        if check is not None and faults:
+            with _context(self.source, "faults"):
+                check(system.pair, faults)
+        return BuiltSimulation(system, faults, self.simulation, dict(self.stiffness))
+
+    # -- metadata ----------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """The config as a plain nested dict (the TOML tables that were given, plus simulation)."""
+        out: dict[str, Any] = {}
+        gears: dict[str, Any] = {}
+        for name, over, mat in (("pinion", self.pinion, self.pinion_material),
+                                ("gear", self.gear, self.gear_material)):
+            if over or mat:
+                gears[name] = {**over, **({"material": dict(mat)} if mat else {})}
+        if self.center_distance is not None:
+            gears["center_distance"] = self.center_distance
+        if gears:
+            out["gears"] = gears
+        for name in ("system", "operation", "stiffness"):
+            table = getattr(self, name)
+            if table:
+                out[name] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in table.items()}
+        if self.faults:
+            out["faults"] = [dict(f) for f in self.faults]
+        out["simulation"] = {k: v for k, v in dataclasses.asdict(self.simulation).items()
+                             if v is not None}
+        return out
+
+    def to_toml(self) -> str:
+        """The config as TOML text that :func:`parse_simulation_config` reads back identically."""
+        return dump_toml(self.to_dict())
+
+
+# --- parsing ---------------------------------------------------------------------------------
+
+
+def parse_simulation_config(mapping: Mapping[str, Any], source: str = "<config>") -> SimulationConfig:
+    """Validate a parsed TOML mapping and return a :class:`SimulationConfig`.
+
+    Parameters
+    ----------
+    mapping : Mapping
+        The content of a config file, e.g. from ``tomllib.load``.
+    source : str
+        Name used in error messages (the file name).
+
+    Raises
+    ------
+    GearDesignError
+        On an unknown key (with a suggestion), a wrong type or a value out of range; the
+        message names the key path, the allowed values and the value found.
+    """
+    if not isinstance(mapping, Mapping):
+        raise GearDesignError(f"{source}: a config must be a table; got {type(mapping).__name__}")
+    for key in mapping:
+        if key not in _TOP_KEYS:
+            raise GearDesignError(
+                f"{source}: unknown table [{key}]; allowed: {', '.join(_TOP_KEYS)}"
+                f"{suggest(key, _TOP_KEYS)}"
+            )
+    gears = mapping.get("gears", {})
+    top = _check_table("gears", gears, {"center_distance": _POS}, source,
+                       subtables=_GEAR_NAMES)
+    parts: dict[str, dict] = {}
+    for name in _GEAR_NAMES:
+        table = gears.get(name, {})
+        parts[name] = _check_table(f"gears.{name}", table, _GEAR_KEYS, source,
+                                   subtables=("material",))
+        parts[name + "_material"] = _check_table(
+            f"gears.{name}.material", table.get("material", {}), _MATERIAL_KEYS, source)
+
+    system_extra = _class_fields("geardyn.dynamics.model", "GearSystem",
+                                 exclude=("pair", *_OPERATION_KEYS))
+    system = _check_table("system", mapping.get("system", {}), _SYSTEM_KEYS, source,
+                          extra=system_extra)
+    operation = _check_table("operation", mapping.get("operation", {}), _OPERATION_KEYS, source)
+    stiffness = _check_table("stiffness", mapping.get("stiffness", {}), _STIFFNESS_KEYS, source)
+    sim = _check_table("simulation", mapping.get("simulation", {}), _SIMULATION_KEYS, source)
+    faults = _parse_faults(mapping.get("faults", []), source)
+    return SimulationConfig(
+        source=source,
+        pinion=parts["pinion"], gear=parts["gear"],
+        pinion_material=parts["pinion_material"], gear_material=parts["gear_material"],
+        center_distance=top.get("center_distance"),
+        system=system, operation=operation, faults=faults, stiffness=stiffness,
+        simulation=SimulationSettings(**sim),
+    )
+
+
+def _parse_faults(items: Any, source: str) -> tuple[dict, ...]:
+    if not isinstance(items, list):
+        raise GearDesignError(
+            f"{source}: faults must be an array of tables ([[faults]]); got {type(items).__name__}"
+        )
+    out = []
+    for i, item in enumerate(items):
+        path = f"faults[{i}]"
+        if not isinstance(item, Mapping):
+            raise GearDesignError(f"{source}: {path} must be a table; got {item!r}")
+        kind = item.get("type")
+        if kind is None:
+            raise GearDesignError(
+                f"{source}: {path}.type is required: one of {', '.join(map(repr, FAULT_TYPES))}"
+            )
+        _check_value(f"{path}.type", kind, ("str", tuple(FAULT_TYPES)), source)
+        class_name, schema = FAULT_TYPES[kind]
+        extra = _class_fields("geardyn.faults", class_name)
+        fields = _check_table(path, {k: v for k, v in item.items() if k != "type"}, schema,
+                              source, extra=extra)
+        out.append({"type": kind, **fields})
+    return tuple(out)
+
+
+def load_simulation_config(path: str | Path) -> SimulationConfig:
+    """Read and validate a TOML config file (see the module docstring for the schema)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise GearDesignError(f"config file {str(path)!r} cannot be read: {exc.strerror}") from None
+    return parse_simulation_text(text, source=path.name)
+
+
+def parse_simulation_text(text: str, source: str = "<config>") -> SimulationConfig:
+    """Parse TOML text and validate it (TOML syntax errors become ``GearDesignError``)."""
+    try:
+        mapping = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise GearDesignError(f"{source}: not valid TOML: {exc}") from None
+    return parse_simulation_config(mapping, source=source)
+
+
+# --- helpers ---------------------------------------------------------------------------------
+
+
+class _context:
+    """Prefix GearDesignErrors raised by a spec constructor with the source and table."""
+
+    def __init__(self, source: str, table: str):
+        self.prefix = f"{source}: [{table}] "
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is not None and issubclass(exc_type, GearDesignError):
+            raise GearDesignError(self.prefix + str(exc)) from None
+        if exc_type is TypeError:  # e.g. a field the installed spec class does not take
+            raise GearDesignError(self.prefix + str(exc)) from None
+        return False
+
+
+def _optional(module: str, name: str):
+    try:
+        from importlib import import_module
+
+        return getattr(import_module(module), name)
+    except (ImportError, AttributeError):
+        return None
+
+
+def _reference():
+    from geardyn import reference_system
+
+    return reference_system()
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ("nan" if value != value else
+                                                        ("inf" if value > 0 else "-inf"))
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return str(value)
+
+
+def dump_toml(data: Mapping[str, Any], _prefix: str = "") -> str:
+    """Write a nested mapping of scalars, lists, tables and arrays of tables as TOML text."""
+    lines: list[str] = []
+    scalars = {k: v for k, v in data.items()
+               if not isinstance(v, Mapping) and not (isinstance(v, list) and v
+                                                      and all(isinstance(x, Mapping) for x in v))}
+    for key, value in scalars.items():
+        lines.append(f"{key} = {_toml_value(value)}")
+    for key, value in data.items():
+        if key in scalars:
+            continue
+        name = f"{_prefix}{key}"
+        if isinstance(value, Mapping):
+            body = dump_toml(value, name + ".")
+            lines.append(f"\n[{name}]\n{body}".rstrip())
+        else:
+            for item in value:
+                lines.append(f"\n[[{name}]]\n{dump_toml(item, name + '.')}".rstrip())
+    return "\n".join(lines).strip() + "\n"
