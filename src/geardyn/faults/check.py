@@ -1,0 +1,205 @@
+"""Faults against a gear pair: validation, grouping per tooth, and the periods they repeat with.
+
+Periodicity
+-----------
+The k-th tooth pair to enter the mesh is pinion tooth k mod z_p with gear tooth k mod z_g
+(``docs/architecture.md``). A pinion-tooth fault therefore returns every z_p meshes (once per
+pinion revolution); a gear-tooth fault every z_g meshes (once per gear revolution, z_g / z_p
+pinion revolutions). The same two teeth meet again after lcm(z_p, z_g) meshes: the hunting
+period, lcm(z_p, z_g) / z_p = z_g / gcd(z_p, z_g) pinion revolutions (84 for the reference pair,
+23 x 84 coprime). A TVMS record of R pinion revolutions is periodic with a gear-tooth fault only
+when R is a multiple of that number; it contains the gear tooth j's first pass once
+R >= (j + contact ratio) / z_p.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from collections.abc import Sequence
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn.faults.crack import crack_slices, tooth_top_y
+from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
+from geardyn.faults.sections import tooth_sections
+from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
+
+__all__ = [
+    "check_faults",
+    "fault_period_revolutions",
+    "faults_by_tooth",
+    "hunting_period_revolutions",
+]
+
+_FAULT_TYPES = (RootCrack, SurfacePit, MissingTooth)
+_CHECK_POINTS = 96  # sections sampled per faulted tooth by the final cut-through check
+
+
+def hunting_period_revolutions(pair) -> int:
+    """Pinion revolutions after which the same pinion and gear teeth meet again.
+
+    lcm(z_p, z_g) meshes = z_g / gcd(z_p, z_g) pinion revolutions (84 for 23 x 84).
+    """
+    z_p, z_g = pair.pinion.teeth, pair.gear.teeth
+    return z_g // math.gcd(z_p, z_g)
+
+
+def fault_period_revolutions(pair, faults) -> int:
+    """Smallest whole number of pinion revolutions over which the faulted TVMS is periodic.
+
+    1 when every fault is on the pinion (or there is none); the hunting period
+    (:func:`hunting_period_revolutions`) as soon as one fault is on the gear.
+    """
+    on_gear = any(f.gear == "gear" for f in faults)
+    return hunting_period_revolutions(pair) if on_gear else 1
+
+
+def faults_by_tooth(faults) -> dict[tuple[str, int], tuple]:
+    """Group fault specs per tooth: ``{("pinion", 0): (RootCrack(...), SurfacePit(...)), ...}``."""
+    groups: dict[tuple[str, int], list] = defaultdict(list)
+    for f in faults:
+        groups[(f.gear, f.tooth)].append(f)
+    return {key: tuple(value) for key, value in groups.items()}
+
+
+def _label(i: int, fault) -> str:
+    return f"faults[{i}] ({type(fault).__name__} on {fault.gear} tooth {fault.tooth})"
+
+
+def _check_crack(label: str, gear, crack: RootCrack) -> None:
+    width = float(gear.face_width)
+    if crack.face_length is not None and crack.face_length > width:
+        raise GearDesignError(
+            f"{label}: face_length must be in (0, {width:g}] (the face width); got {crack.face_length!r}"
+        )
+    cs = crack_slices(gear, crack)
+    h_tip = float(gear.half_thickness(tooth_top_y(gear)))
+    alpha = math.radians(crack.angle_deg)
+    worst = float(np.max(cs.depth))
+    # the seed's section keeps h_x + h_q; with h_q < 0 it is thinnest at the tooth tip
+    if float(np.min(cs.tip_x)) + h_tip <= 0.0:
+        limit = (cs.start[0] + h_tip) / math.sin(alpha)
+        raise GearDesignError(
+            f"{label} cuts the tooth through: depth must be < {limit:.4g} m at angle_deg="
+            f"{crack.angle_deg:g}, start={crack.start:g} (crack tip beyond the centre line by "
+            f"more than the tooth tip's half-thickness {h_tip:.4g} m); got {worst!r}"
+        )
+    tip_radius = np.hypot(cs.tip_x, cs.tip_y)
+    if float(np.min(tip_radius)) <= float(gear.rim_radius):
+        raise GearDesignError(
+            f"{label}: the crack tip must stay outside the rim radius {float(gear.rim_radius):.4g} m; "
+            f"got a tip at radius {float(np.min(tip_radius)):.4g} m (depth {worst!r})"
+        )
+
+
+def _check_pit(label: str, gear, active: tuple[float, float], pit: SurfacePit) -> None:
+    width = float(gear.face_width)
+    if pit.width >= width:
+        raise GearDesignError(
+            f"{label}: width must be in (0, {width:g}) (below the face width, so that some "
+            f"contact width remains); got {pit.width!r}"
+        )
+    z_low, z_high = pit_face_range(gear, pit)
+    if z_low < 0.0 or z_high > width:
+        raise GearDesignError(
+            f"{label}: face_center must be in [{pit.width / 2:g}, {width - pit.width / 2:g}] "
+            f"(the pit must lie within the face width); got {pit.face_center!r}"
+        )
+    r_low, r_high = pit_radii(gear, pit)
+    a_low, a_high = active
+    if not (r_low >= a_low and r_high <= a_high):  # NaN (below the base circle) fails too
+        raise GearDesignError(
+            f"{label} must lie on the active flank, radii [{a_low:.6g}, {a_high:.6g}] m; it "
+            f"covers [{r_low:.6g}, {r_high:.6g}] m (center_radius={pit.center_radius!r}, "
+            f"length={pit.length!r})"
+        )
+    h_edge = float(gear.half_thickness(pit_y_range(gear, pit)[1]))
+    if pit.depth >= h_edge:
+        raise GearDesignError(
+            f"{label}: depth must be < {h_edge:.4g} m (the half-thickness at the pit's upper "
+            f"edge: a surface pit stays on its side of the centre line); got {pit.depth!r}"
+        )
+
+
+def _check_pits_together(key, gear, pits) -> None:
+    for a_i, a in enumerate(pits):
+        for b in pits[a_i + 1:]:
+            ra, rb = pit_radii(gear, a), pit_radii(gear, b)
+            za, zb = pit_face_range(gear, a), pit_face_range(gear, b)
+            if ra[0] < rb[1] and rb[0] < ra[1] and za[0] < zb[1] and zb[0] < za[1]:
+                raise GearDesignError(
+                    f"pits on {key[0]} tooth {key[1]} overlap both along the profile and across "
+                    f"the face; merge them into one pit (or move face_center)"
+                )
+    for pit in pits:  # the pits that share a contact radius must leave some contact width
+        low, high = pit_radii(gear, pit)
+        shared = sum(p.width for p in pits if pit_radii(gear, p)[0] <= high and pit_radii(gear, p)[1] >= low)
+        if shared >= float(gear.face_width):
+            raise GearDesignError(
+                f"pits on {key[0]} tooth {key[1]} cover the whole face width {float(gear.face_width):g} m "
+                f"at one radius (total width {shared:g} m); no contact width would remain"
+            )
+
+
+def check_faults(pair, faults: Sequence) -> None:
+    """Raise :class:`GearDesignError` on any fault that does not fit this gear pair.
+
+    Parameters
+    ----------
+    pair : geardyn.GearPair
+        The gear pair the faults are on.
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        All the faults of a scenario, on any teeth of either gear.
+
+    Raises
+    ------
+    GearDesignError
+        On a non-fault entry, a tooth index beyond the gear's tooth count, a fault listed twice
+        or a missing tooth that also carries another fault, two cracks on one tooth, a crack that
+        cuts the tooth through (or reaches the rim), a pit off the active flank, outside the face
+        width or deeper than the half-thickness, or overlapping pits.
+    """
+    if isinstance(faults, (str, bytes)) or not isinstance(faults, Sequence):
+        raise GearDesignError(
+            f"faults must be a list or tuple of fault specs (use geardyn.faults.parse_fault for "
+            f"text); got {faults!r}"
+        )
+    gears = {"pinion": pair.pinion, "gear": pair.gear}
+    active = {"pinion": pair.pinion_active_radii, "gear": pair.gear_active_radii}
+    for i, fault in enumerate(faults):
+        if not isinstance(fault, _FAULT_TYPES):
+            hint = " (use geardyn.faults.parse_fault for text)" if isinstance(fault, str) else ""
+            raise GearDesignError(
+                f"faults[{i}] must be a RootCrack, SurfacePit or MissingTooth; got {fault!r}{hint}"
+            )
+        teeth = gears[fault.gear].teeth
+        if fault.tooth >= teeth:
+            raise GearDesignError(
+                f"faults[{i}].tooth must be an integer in [0, {teeth - 1}] (the {fault.gear} has "
+                f"{teeth} teeth); got {fault.tooth!r}"
+            )
+    for key, group in faults_by_tooth(faults).items():
+        gear = gears[key[0]]
+        where = f"{key[0]} tooth {key[1]}"
+        if len(set(group)) < len(group):
+            raise GearDesignError(f"the same fault is listed twice on {where}: {group!r}")
+        if any(isinstance(f, MissingTooth) for f in group):
+            if len(group) > 1:
+                raise GearDesignError(
+                    f"{where} is missing (MissingTooth); it cannot carry other faults too: {group!r}"
+                )
+            continue
+        if sum(isinstance(f, RootCrack) for f in group) > 1:
+            raise GearDesignError(f"a tooth carries at most one RootCrack; got several on {where}")
+        for fault in group:
+            label = _label(list(faults).index(fault), fault)
+            if isinstance(fault, RootCrack):
+                _check_crack(label, gear, fault)
+            else:
+                _check_pit(label, gear, active[key[0]], fault)
+        _check_pits_together(key, gear, [f for f in group if isinstance(f, SurfacePit)])
+        # last, the combined sections over the whole beam (a pit inside a deep crack's region...)
+        y = np.linspace(float(gear.root_section_y), tooth_top_y(gear), _CHECK_POINTS)
+        tooth_sections(gear, group, y)

@@ -1,0 +1,254 @@
+"""Fault specs: root crack, surface pit, missing tooth; and their one-line text form for the CLI.
+
+Each spec is a frozen dataclass validated at construction for everything that needs no gear
+(names, signs, ranges). What depends on the gear pair (tooth index below the tooth count, a
+crack that cuts the tooth through, a pit off the active flank...) is checked by
+:func:`geardyn.faults.check_faults`, which :func:`geardyn.mesh_stiffness` runs on every call.
+
+Text form (``geardyn tvms --fault ...``)::
+
+    crack:pinion:0:depth=1e-3,angle_deg=45
+    pit:gear:5:length=2e-3,center_radius=0.08
+    missing:pinion:3
+
+that is ``kind:gear:tooth[:key=value,...]`` with ``kind`` one of ``crack``, ``pit``,
+``missing``; values are floats, ``none`` for an optional field left at its default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import (
+    require_choice,
+    require_in_range,
+    require_int,
+    require_positive,
+    suggest,
+)
+
+__all__ = [
+    "GEAR_NAMES",
+    "MissingTooth",
+    "RootCrack",
+    "SurfacePit",
+    "format_fault",
+    "parse_fault",
+]
+
+GEAR_NAMES = ("pinion", "gear")
+
+
+def _check_tooth(gear: object, tooth: object) -> tuple[str, int]:
+    return require_choice("gear", gear, GEAR_NAMES), require_int("tooth", tooth, 0, None)
+
+
+@dataclass(frozen=True)
+class RootCrack:
+    """A straight root crack on one tooth (seed model, REFERENCES section 4).
+
+    Parameters
+    ----------
+    gear : {"pinion", "gear"}
+        Which gear of the pair carries the crack.
+    tooth : int
+        Index of the cracked tooth, in mesh order (tooth 0 enters contact at pinion angle 0).
+    depth : float
+        Crack length q [m] from its origin to its tip, at the face z = 0.
+    angle_deg : float
+        Angle alpha_c between the crack and the tooth centre line [deg], in [0, 90]. The crack
+        points towards the centre line and towards the gear centre.
+    start : float
+        Origin of the crack as a fraction of the root fillet's arc length [-]: 0 = root circle,
+        1 = form point (fillet/involute junction); 0.5 = middle of the fillet, as in the seed.
+    depth_end : float or None
+        Crack length [m] at the far end of the cracked face length (linear in between); None
+        = uniform depth ``depth``. 0 gives a crack that runs out across the face.
+    face_length : float or None
+        Length of the crack along the face width [m], from the face z = 0; None = the whole
+        face width. The rest of the face is intact.
+    slices : int
+        Number of face-width slices over the cracked length when the depth is not uniform
+        (the sliced tooth is that many beams in parallel); ignored for a uniform full-face crack.
+    """
+
+    gear: str = "pinion"
+    tooth: int = 0
+    depth: float = 1e-3
+    angle_deg: float = 45.0
+    start: float = 0.5
+    depth_end: float | None = None
+    face_length: float | None = None
+    slices: int = 20
+
+    def __post_init__(self) -> None:
+        gear, tooth = _check_tooth(self.gear, self.tooth)
+        object.__setattr__(self, "gear", gear)
+        object.__setattr__(self, "tooth", tooth)
+        object.__setattr__(self, "depth", require_positive("depth", self.depth))
+        object.__setattr__(self, "angle_deg", require_in_range("angle_deg", self.angle_deg, 0, 90))
+        object.__setattr__(self, "start", require_in_range("start", self.start, 0, 1))
+        if self.depth_end is not None:
+            value = require_positive("depth_end", self.depth_end, allow_zero=True)
+            object.__setattr__(self, "depth_end", value)
+        if self.face_length is not None:
+            object.__setattr__(self, "face_length", require_positive("face_length", self.face_length))
+        object.__setattr__(self, "slices", require_int("slices", self.slices, 1, 1000))
+
+    @property
+    def is_uniform(self) -> bool:
+        """True when the crack has one depth over the whole face (a single slice is exact)."""
+        same = self.depth_end is None or self.depth_end == self.depth
+        return same and self.face_length is None
+
+
+@dataclass(frozen=True)
+class SurfacePit:
+    """A rectangular surface pit on the loaded flank of one tooth (seed model).
+
+    Parameters
+    ----------
+    gear : {"pinion", "gear"}
+        Which gear of the pair carries the pit.
+    tooth : int
+        Index of the pitted tooth, in mesh order.
+    length : float
+        Extent a_s of the pit along the involute profile (arc length) [m].
+    width : float
+        Extent W_s of the pit across the face width [m].
+    depth : float
+        Depth h_s of the pit into the tooth, measured along the tooth's thickness [m].
+    center_radius : float or None
+        Radius of the pit's centre on the flank [m]; None = the pitch radius (the seed's pit
+        "at the pitch point").
+    face_center : float or None
+        Position of the pit's centre across the face width, from the face z = 0 [m]; None =
+        the middle of the face. It matters only on a tooth that is also sliced by a crack of
+        varying depth.
+    """
+
+    gear: str = "pinion"
+    tooth: int = 0
+    length: float = 1e-3
+    width: float = 10e-3
+    depth: float = 0.5e-3
+    center_radius: float | None = None
+    face_center: float | None = None
+
+    def __post_init__(self) -> None:
+        gear, tooth = _check_tooth(self.gear, self.tooth)
+        object.__setattr__(self, "gear", gear)
+        object.__setattr__(self, "tooth", tooth)
+        for name in ("length", "width", "depth"):
+            object.__setattr__(self, name, require_positive(name, getattr(self, name)))
+        if self.center_radius is not None:
+            value = require_positive("center_radius", self.center_radius)
+            object.__setattr__(self, "center_radius", value)
+        if self.face_center is not None:
+            value = require_positive("face_center", self.face_center, allow_zero=True)
+            object.__setattr__(self, "face_center", value)
+
+
+@dataclass(frozen=True)
+class MissingTooth:
+    """A tooth broken off at the root: every pair it would form carries nothing.
+
+    Parameters
+    ----------
+    gear : {"pinion", "gear"}
+        Which gear of the pair lacks the tooth.
+    tooth : int
+        Index of the missing tooth, in mesh order.
+    """
+
+    gear: str = "pinion"
+    tooth: int = 0
+
+    def __post_init__(self) -> None:
+        gear, tooth = _check_tooth(self.gear, self.tooth)
+        object.__setattr__(self, "gear", gear)
+        object.__setattr__(self, "tooth", tooth)
+
+
+FAULT_KINDS: dict[str, type] = {"crack": RootCrack, "pit": SurfacePit, "missing": MissingTooth}
+Fault = RootCrack | SurfacePit | MissingTooth
+_INT_FIELDS = ("slices",)
+
+
+def parse_fault(text: str) -> Fault:
+    """Build a fault spec from its text form ``kind:gear:tooth[:key=value,...]``.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"crack:pinion:0:depth=1e-3,angle_deg=45"``, ``"pit:gear:5:length=2e-3"``,
+        ``"missing:pinion:3"``. Lengths in metres, angles in degrees (as the key names say).
+
+    Returns
+    -------
+    RootCrack, SurfacePit or MissingTooth
+
+    Raises
+    ------
+    GearDesignError
+        Naming the bad part (kind, gear, tooth, key or value), with a typo hint where one fits.
+    """
+    if not isinstance(text, str):
+        raise GearDesignError(f"fault must be a string 'kind:gear:tooth[:key=value,...]'; got {text!r}")
+    parts = text.strip().split(":")
+    if len(parts) not in (3, 4):
+        raise GearDesignError(
+            f"fault must look like 'kind:gear:tooth[:key=value,...]' "
+            f"(e.g. 'crack:pinion:0:depth=1e-3'); got {text!r}"
+        )
+    kind = require_choice("fault kind", parts[0].strip(), tuple(FAULT_KINDS))
+    cls = FAULT_KINDS[kind]
+    try:
+        tooth = int(parts[2])
+    except ValueError:
+        raise GearDesignError(f"tooth must be an integer in [0, inf); got {parts[2]!r} in {text!r}") from None
+    kwargs: dict[str, object] = {"gear": parts[1].strip(), "tooth": tooth}
+    allowed = [f.name for f in dataclasses.fields(cls) if f.name not in ("gear", "tooth")]
+    if len(parts) == 4 and parts[3].strip():
+        for item in parts[3].split(","):
+            key, sep, raw = (s.strip() for s in item.partition("="))
+            if not sep:
+                raise GearDesignError(f"fault option must be key=value; got {item!r} in {text!r}")
+            if key not in allowed:
+                hint = suggest(key, allowed)
+                names = ", ".join(allowed) if allowed else "none"
+                raise GearDesignError(
+                    f"unknown {kind} option {key!r}{hint}; allowed: {names} (in {text!r})"
+                )
+            kwargs[key] = _parse_value(key, raw, text)
+    return cls(**kwargs)
+
+
+def _parse_value(key: str, raw: str, text: str) -> object:
+    if raw.lower() == "none":
+        return None
+    try:
+        return int(raw) if key in _INT_FIELDS else float(raw)
+    except ValueError:
+        kind = "an integer" if key in _INT_FIELDS else "a number"
+        raise GearDesignError(f"{key} must be {kind}; got {raw!r} in {text!r}") from None
+
+
+def format_fault(fault: Fault) -> str:
+    """The text form of a fault spec, listing the fields that differ from their defaults.
+
+    ``parse_fault(format_fault(f)) == f`` for every valid spec (floats use ``repr``, exact).
+    """
+    kinds = {cls: kind for kind, cls in FAULT_KINDS.items()}
+    if type(fault) not in kinds:
+        raise GearDesignError(f"fault must be a RootCrack, SurfacePit or MissingTooth; got {fault!r}")
+    options = []
+    for f in dataclasses.fields(fault):
+        value = getattr(fault, f.name)
+        if f.name in ("gear", "tooth") or value == f.default:
+            continue
+        options.append(f"{f.name}={'none' if value is None else repr(value)}")
+    head = f"{kinds[type(fault)]}:{fault.gear}:{fault.tooth}"
+    return head + (":" + ",".join(options) if options else "")
