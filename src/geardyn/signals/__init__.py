@@ -1,0 +1,59 @@
+"""Signal analysis as gear diagnostics does it: spectra, sidebands, TSA, condition indicators.
+
+Plain numpy arrays in, frozen results out: no dependency on the other stages of geardyn, so
+measured records go through exactly the same analysis as simulated ones.
+
+- :func:`spectrum`, :func:`order_spectrum`, :func:`envelope_spectrum` -> :class:`Spectrum`
+- :func:`sidebands` -> :class:`SidebandTable` (mesh harmonics, sidebands, SER)
+- :func:`tsa` -> :class:`TSA` (average, regular, residual, difference); :func:`pulse_times`
+- :func:`indicators` -> :class:`Indicators` (RMS ... SER), and the single indicators
+- :func:`add_noise`
+"""
+
+from geardyn.signals.indicators import (
+    Indicators,
+    crest_factor,
+    energy_ratio,
+    fm0,
+    fm4,
+    indicators,
+    kurtosis,
+    m6a,
+    m8a,
+    na4,
+    normalized_moment,
+    rms,
+    tsa_sideband_energy_ratio,
+)
+from geardyn.signals.noise import add_noise
+from geardyn.signals.sidebands import SidebandTable, sidebands
+from geardyn.signals.spectrum import WINDOWS, Spectrum, envelope_spectrum, order_spectrum, spectrum
+from geardyn.signals.tsa import TSA, decompose, pulse_times, tsa
+
+__all__ = [
+    "TSA",
+    "WINDOWS",
+    "Indicators",
+    "SidebandTable",
+    "Spectrum",
+    "add_noise",
+    "crest_factor",
+    "decompose",
+    "energy_ratio",
+    "envelope_spectrum",
+    "fm0",
+    "fm4",
+    "indicators",
+    "kurtosis",
+    "m6a",
+    "m8a",
+    "na4",
+    "normalized_moment",
+    "order_spectrum",
+    "pulse_times",
+    "rms",
+    "sidebands",
+    "spectrum",
+    "tsa",
+    "tsa_sideband_energy_ratio",
+]

@@ -1,0 +1,335 @@
+r"""Gear condition indicators: RMS, peak, crest factor, kurtosis, FM0, FM4, NA4, M6A, M8A,
+energy ratio and sideband energy ratio.
+
+All are computed on a time-synchronous average (:func:`geardyn.signals.tsa`) and the signals
+derived from it, with the definitions of REFERENCES section 9:
+
+- x: the TSA over one revolution (N points); y: its regular signal (mesh harmonics);
+- r: residual, x minus mean and mesh harmonics; d: difference, r minus the first-order sidebands.
+
+The statistics are ratios of moments, so every indicator except RMS and peak is invariant to the
+signal's scale (and to its unit).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_int
+from geardyn.signals._checks import as_signal, require_positive_ints
+from geardyn.signals.tsa import TSA, _order_amplitudes, tsa
+
+__all__ = [
+    "Indicators",
+    "crest_factor",
+    "energy_ratio",
+    "fm0",
+    "fm4",
+    "indicators",
+    "kurtosis",
+    "m6a",
+    "m8a",
+    "na4",
+    "normalized_moment",
+    "rms",
+    "tsa_sideband_energy_ratio",
+]
+
+
+def rms(x) -> float:
+    """Root mean square ``sqrt(mean(x^2))`` (signal unit; the mean is *not* removed)."""
+    x = as_signal("x", x, min_length=1)
+    return float(np.sqrt(np.mean(x * x)))
+
+
+def crest_factor(x) -> float:
+    """Crest factor ``max|x| / RMS(x)`` [-]; sqrt(2) for a sinusoid."""
+    x = as_signal("x", x, min_length=1)
+    value = rms(x)
+    if value == 0.0:
+        raise GearDesignError("x must not be identically zero: crest factor undefined; got all 0")
+    return float(np.max(np.abs(x)) / value)
+
+
+def normalized_moment(x, power: int, name: str = "x") -> float:
+    r"""Normalised central moment :math:`N^{p/2-1} \sum (x-\bar x)^p / [\sum (x-\bar x)^2]^{p/2}`.
+
+    Equal to :math:`m_p / m_2^{p/2}` with the central moments :math:`m_k`; p = 4 is the
+    (non-excess) kurtosis. Gaussian values: 3 (p=4), 15 (p=6), 105 (p=8).
+    """
+    x = as_signal(name, x)
+    power = require_int("power", power, low=2)
+    centred = x - x.mean()
+    m2 = np.mean(centred * centred)
+    if m2 <= (np.finfo(float).eps * np.max(np.abs(x))) ** 2:
+        raise GearDesignError(
+            f"{name} must vary: its variance is 0 (to rounding), so its normalised moments "
+            f"are undefined; got a constant {x[0]!r}"
+        )
+    return float(np.mean(centred**power) / m2 ** (power / 2))
+
+
+def kurtosis(x) -> float:
+    """Kurtosis ``m4 / m2^2`` [-] (3 for Gaussian noise, 1.5 for a sinusoid; not excess)."""
+    return normalized_moment(x, 4)
+
+
+def fm0(average, teeth: int, n_mesh_harmonics: int | None = None) -> float:
+    r"""FM0: peak-to-peak of the TSA over the sum of its mesh-harmonic amplitudes [-].
+
+    .. math:: FM0 = \frac{\max x - \min x}{\sum_{h} A_{hz}}
+
+    with :math:`A_{hz}` the peak amplitudes of orders h z (all below N/2 unless
+    ``n_mesh_harmonics`` is given). A pure mesh tone gives 2; a heavy wear (loss of the
+    mesh tone) or an impact raises it. Stewart (1977), as reviewed by Lebold et al. (2000).
+    """
+    x = as_signal("average", average, min_length=4)
+    teeth = require_int("teeth", teeth, low=1)
+    amplitude = _order_amplitudes(x)
+    top = (amplitude.size - 1) // teeth
+    if top < 1:
+        raise GearDesignError(
+            f"average must hold the mesh order: points_per_rev > 2 x teeth = {2 * teeth}; "
+            f"got {x.size}"
+        )
+    h = top if n_mesh_harmonics is None else require_int("n_mesh_harmonics",
+                                                         n_mesh_harmonics, low=1, high=top)
+    total = amplitude[teeth * np.arange(1, h + 1)].sum()
+    if total == 0.0:
+        raise GearDesignError("average must contain the mesh frequency: FM0 undefined; got 0")
+    return float((x.max() - x.min()) / total)
+
+
+def fm4(difference) -> float:
+    r"""FM4: kurtosis of the difference signal d [-] (~3 when healthy).
+
+    .. math:: FM4 = \frac{N \sum (d_i - \bar d)^4}{[\sum (d_i - \bar d)^2]^2}
+
+    Stewart (1977); Lebold et al. (2000).
+    """
+    return normalized_moment(difference, 4, "difference")
+
+
+def na4(residual, run_variances: Iterable[float] | None = None) -> float:
+    r"""NA4: kurtosis of the residual r, normalised by the run's mean residual variance [-].
+
+    .. math:: NA4 = \frac{N \sum (r_i - \bar r)^4}
+                         {\left[\frac{1}{M}\sum_{j=1}^{M} \sum_i (r_{ij} - \bar r_j)^2\right]^2}
+
+    Parameters
+    ----------
+    residual : array_like, shape (N,)
+        Residual signal of the current record.
+    run_variances : iterable of float, optional
+        Variances ``mean((r_j - mean r_j)^2)`` of the residuals of the M records of the run so
+        far, *including the current one* (Zakrajsek et al. 1993, trend form). Default: the
+        current record alone, where NA4 reduces to the kurtosis of r.
+
+    Notes
+    -----
+    Zakrajsek, Townsend & Decker (1993). The denominator here is the plain run average (NA4),
+    not the NA4* variant that normalises by the variance of a healthy gear.
+    """
+    r = as_signal("residual", residual)
+    kurt = normalized_moment(r, 4, "residual")
+    if run_variances is None:
+        return kurt
+    variances = as_signal("run_variances", np.asarray(list(run_variances), dtype=float),
+                          min_length=1)
+    if np.any(variances <= 0):
+        raise GearDesignError(
+            f"run_variances must all be > 0; got min {variances.min()!r}"
+        )
+    centred = r - r.mean()
+    m2 = np.mean(centred * centred)
+    return float(kurt * (m2 / variances.mean()) ** 2)
+
+
+def m6a(difference) -> float:
+    r"""M6A: sixth normalised moment of the difference signal [-] (15 for Gaussian d).
+
+    .. math:: M6A = \frac{N^2 \sum (d_i - \bar d)^6}{[\sum (d_i - \bar d)^2]^3}
+
+    Martin (1989); Lebold et al. (2000).
+    """
+    return normalized_moment(difference, 6, "difference")
+
+
+def m8a(difference) -> float:
+    r"""M8A: eighth normalised moment of the difference signal [-] (105 for Gaussian d).
+
+    .. math:: M8A = \frac{N^3 \sum (d_i - \bar d)^8}{[\sum (d_i - \bar d)^2]^4}
+
+    Martin (1989); Lebold et al. (2000).
+    """
+    return normalized_moment(difference, 8, "difference")
+
+
+def energy_ratio(difference, regular) -> float:
+    """Energy ratio ``RMS(d) / RMS(y)`` [-] (Swansson 1980, as reviewed by Lebold et al. 2000)."""
+    d = as_signal("difference", difference)
+    y = as_signal("regular", regular)
+    denominator = rms(y)
+    if denominator == 0.0:
+        raise GearDesignError("regular must not be zero: energy ratio undefined; got all 0")
+    return rms(d) / denominator
+
+
+def tsa_sideband_energy_ratio(average, teeth: int, harmonics: Iterable[int] = (1, 2, 3),
+                              orders: int = 6) -> np.ndarray:
+    r"""Sideband energy ratio of each mesh harmonic, read on the TSA's exact order bins [-].
+
+    .. math:: SER_h = \sum_{s=1}^{S} (A_{hz-s} + A_{hz+s}) / A_{hz}
+
+    The same ratio as :func:`geardyn.signals.sidebands` (Hanna et al. 2011), but on the TSA:
+    every shaft order is an exact bin (no window, no leakage) and the non-synchronous noise
+    is averaged out.
+    """
+    x = as_signal("average", average, min_length=4)
+    teeth = require_int("teeth", teeth, low=1)
+    harmonics = require_positive_ints("harmonics", harmonics)
+    orders = require_int("orders", orders, low=1)
+    amplitude = _order_amplitudes(x)
+    top = amplitude.size - 1
+    if harmonics[-1] * teeth + orders > top:
+        raise GearDesignError(
+            f"harmonics and orders reach order {harmonics[-1] * teeth + orders}, above the "
+            f"TSA's Nyquist order N/2 = {top}; got harmonics max {harmonics[-1]}"
+        )
+    if harmonics[0] * teeth - orders < 1:
+        raise GearDesignError(
+            f"orders must be < harmonic x teeth = {harmonics[0] * teeth}; got {orders}"
+        )
+    centre = teeth * np.asarray(harmonics)
+    carrier = amplitude[centre]
+    if np.any(carrier == 0.0):
+        raise GearDesignError("average must contain every requested mesh harmonic; got 0")
+    offsets = np.arange(1, orders + 1)
+    sides = amplitude[centre[:, None] - offsets].sum(axis=1) + amplitude[
+        centre[:, None] + offsets].sum(axis=1)
+    return sides / carrier
+
+
+@dataclass(frozen=True)
+class Indicators:
+    """Condition indicators of one record (see :func:`indicators`); all dimensionless except
+    ``rms`` and ``peak`` (signal unit). ``ser`` is aligned with ``ser_harmonics``."""
+
+    rms: float
+    peak: float
+    crest_factor: float
+    kurtosis: float
+    fm0: float
+    fm4: float
+    na4: float
+    m6a: float
+    m8a: float
+    energy_ratio: float
+    ser: tuple[float, ...]
+    ser_harmonics: tuple[int, ...]
+
+    def as_dict(self) -> dict[str, float]:
+        """Flat ``{name: value}``: the scalars, then ``ser_h1``, ``ser_h2``, ... per harmonic."""
+        values = asdict(self)
+        ser, harmonics = values.pop("ser"), values.pop("ser_harmonics")
+        values.update({f"ser_h{h}": float(v) for h, v in zip(harmonics, ser, strict=True)})
+        return values
+
+    def to_pandas(self):
+        """The :meth:`as_dict` values as a pandas Series."""
+        import pandas as pd
+
+        return pd.Series(self.as_dict(), name="indicators")
+
+
+def indicators(signal_or_tsa, fs=None, shaft_frequency_hz=None, *, teeth=None, tacho=None,
+               revolutions=None, points_per_rev=None, ser_harmonics: Iterable[int] = (1, 2, 3),
+               ser_orders: int = 6, run_variances: Iterable[float] | None = None) -> Indicators:
+    r"""All condition indicators of one record, from a :class:`TSA` or from a raw signal.
+
+    Parameters
+    ----------
+    signal_or_tsa : TSA or array_like
+        A time-synchronous average, or a raw signal (then ``fs``, ``teeth`` and one of
+        ``shaft_frequency_hz`` / ``tacho`` are required, and :func:`tsa` is called with them).
+    fs : float, optional
+        Sampling rate [Hz] of the raw signal.
+    shaft_frequency_hz : float, optional
+        Constant shaft frequency [Hz].
+    teeth : int, optional
+        Tooth count of the gear on that shaft.
+    tacho, revolutions, points_per_rev
+        Passed to :func:`tsa`.
+    ser_harmonics : iterable of int
+        Mesh harmonics whose SER is reported.
+    ser_orders : int
+        Sideband orders 1 .. S summed in SER (default 6).
+    run_variances : iterable of float, optional
+        Residual variances over the run, for :func:`na4`.
+
+    Returns
+    -------
+    Indicators
+
+    Notes
+    -----
+    On the TSA x: RMS, peak ``max|x|``, crest factor, kurtosis (m4/m2^2), FM0 (Stewart 1977);
+    on the difference d: FM4 (Stewart 1977), M6A and M8A (Martin 1989); on the residual r:
+    NA4 (Zakrajsek, Townsend & Decker 1993; NA4, not NA4*); energy ratio RMS(d)/RMS(y)
+    (Swansson 1980); SER on the TSA's order bins (Hanna et al. 2011). Definitions as in
+    REFERENCES section 9 and the review of Lebold et al. (2000).
+
+    References
+    ----------
+    .. [1] R. M. Stewart, "Some useful data analysis techniques for gearbox diagnostics,"
+       Report MHM/R/10/77, Machine Health Monitoring Group, Institute of Sound and Vibration
+       Research, University of Southampton, 1977.
+    .. [2] J. J. Zakrajsek, D. P. Townsend and H. J. Decker, "An analysis of gear fault
+       detection methods as applied to pitting fatigue failure data," NASA TM-105950, 1993.
+    .. [3] H. R. Martin, "Statistical moment analysis as a means of surface damage detection,"
+       Proc. 7th International Modal Analysis Conference, pp. 1016-1021, 1989.
+    .. [4] M. Lebold, K. McClintic, R. Campbell, C. Byington and K. Maynard, "Review of
+       vibration analysis methods for gearbox diagnostics and prognostics," Proc. 54th MFPT
+       Meeting, pp. 623-634, 2000.
+    .. [5] N. S. Swansson, "Application of vibration signal analysis techniques to signal
+       monitoring," Conference on Friction and Wear in Engineering, Institution of Engineers,
+       Australia, pp. 262-267, 1980.
+    """
+    if isinstance(signal_or_tsa, TSA):
+        given = {"fs": fs, "shaft_frequency_hz": shaft_frequency_hz, "teeth": teeth,
+                 "tacho": tacho, "revolutions": revolutions, "points_per_rev": points_per_rev}
+        extra = [k for k, v in given.items() if v is not None]
+        if extra:
+            raise GearDesignError(
+                f"with a TSA, the averaging parameters are already fixed; got {extra}"
+            )
+        result = signal_or_tsa
+    else:
+        if fs is None or teeth is None:
+            raise GearDesignError(
+                f"a raw signal needs fs and teeth; got fs={fs!r}, teeth={teeth!r}"
+            )
+        result = tsa(signal_or_tsa, fs, shaft_frequency_hz, tacho, revolutions, points_per_rev,
+                     teeth=teeth)
+    harmonics = require_positive_ints("ser_harmonics", ser_harmonics)
+    x, d = result.average, result.difference
+    return Indicators(
+        rms=rms(x),
+        peak=float(np.max(np.abs(x))),
+        crest_factor=crest_factor(x),
+        kurtosis=kurtosis(x),
+        fm0=fm0(x, result.teeth, len(result.mesh_orders)),
+        fm4=fm4(d),
+        na4=na4(result.residual, run_variances),
+        m6a=m6a(d),
+        m8a=m8a(d),
+        energy_ratio=energy_ratio(d, result.regular),
+        ser=tuple(float(v) for v in tsa_sideband_energy_ratio(
+            x, result.teeth, harmonics, require_int("ser_orders", ser_orders, low=1))),
+        ser_harmonics=harmonics,
+    )
+

@@ -1,0 +1,368 @@
+"""Time-synchronous averaging (TSA) and its regular, residual and difference signals."""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+from scipy.signal import lfilter
+
+from geardyn._errors import GearDesignError, GearDesignWarning
+from geardyn._validate import require_int, require_positive
+from geardyn.signals._checks import as_signal, freeze, require_below_nyquist, require_fs
+from geardyn.signals.spectrum import Spectrum
+
+__all__ = ["TSA", "pulse_times", "tsa"]
+
+
+@dataclass(frozen=True, eq=False)
+class TSA:
+    """Time-synchronous average over whole shaft revolutions, and its decomposition.
+
+    Attributes
+    ----------
+    angle : ndarray, shape (points_per_rev,)
+        Shaft angle [rad], uniform on [0, 2 pi) (endpoint excluded: the record is periodic).
+        Angle 0 is the first tacho pulse, or t = 0 for a constant speed.
+    average : ndarray, shape (points_per_rev,)
+        The TSA x (signal unit).
+    regular : ndarray, shape (points_per_rev,)
+        y: the mesh harmonics of x (orders h z, h = 1 .. n_mesh_harmonics).
+    residual : ndarray, shape (points_per_rev,)
+        r: x minus its mean and the mesh harmonics (and shaft orders 1 .. remove_shaft_orders).
+    difference : ndarray, shape (points_per_rev,)
+        d: r minus the first-order sidebands (orders h z +- 1) of the mesh harmonics.
+    teeth : int
+        Tooth count z of the gear on this shaft.
+    points_per_rev : int
+        Points per revolution N.
+    revolutions : int
+        Revolutions averaged R.
+    shaft_frequency_hz : float
+        Mean shaft frequency over the averaged revolutions [Hz].
+    mesh_orders : tuple of int
+        Mesh orders h z removed from x to form r.
+    remove_shaft_orders : int
+        Low shaft orders 1 .. n also removed from r and d (0: none, REFERENCES section 9).
+    """
+
+    angle: np.ndarray
+    average: np.ndarray
+    regular: np.ndarray
+    residual: np.ndarray
+    difference: np.ndarray
+    teeth: int
+    points_per_rev: int
+    revolutions: int
+    shaft_frequency_hz: float
+    mesh_orders: tuple[int, ...]
+    remove_shaft_orders: int = 0
+
+    @property
+    def mesh_frequency_hz(self) -> float:
+        """Mean mesh frequency z f_shaft [Hz]."""
+        return self.teeth * self.shaft_frequency_hz
+
+    def order_amplitudes(self) -> np.ndarray:
+        """Peak amplitude of each integer shaft order 0 .. N/2 of the average (signal unit).
+
+        One revolution holds every shaft order on an exact DFT bin (rectangular window, no
+        leakage): ``A_k = 2 |X_k| / N`` (``|X_0| / N`` at order 0 and at N/2).
+        """
+        return _order_amplitudes(self.average)
+
+    def order_spectrum(self) -> Spectrum:
+        """The average's order spectrum as a :class:`Spectrum` (``.order`` = 0, 1, 2, ...)."""
+        amplitude = self.order_amplitudes()
+        order = np.arange(amplitude.size, dtype=float)
+        frequency = order * self.shaft_frequency_hz
+        freeze(amplitude, frequency)
+        fs_angular = self.points_per_rev * self.shaft_frequency_hz
+        return Spectrum(frequency, amplitude, fs_angular, "rectangular", self.points_per_rev,
+                        self.points_per_rev, shaft_frequency_hz=self.shaft_frequency_hz)
+
+    def to_pandas(self):
+        """DataFrame indexed by ``angle_deg`` with the four signals as columns."""
+        import pandas as pd
+
+        return pd.DataFrame(
+            {"average": self.average, "regular": self.regular, "residual": self.residual,
+             "difference": self.difference},
+            index=pd.Index(np.degrees(self.angle), name="angle_deg"),
+        )
+
+
+def _order_amplitudes(x: np.ndarray) -> np.ndarray:
+    amplitude = np.abs(np.fft.rfft(x)) * (2.0 / x.size)
+    amplitude[0] *= 0.5
+    if x.size % 2 == 0:
+        amplitude[-1] *= 0.5
+    return amplitude
+
+
+def pulse_times(tacho, fs, threshold: float | None = None) -> np.ndarray:
+    """Times of the rising edges of a once-per-revolution pulse signal [s].
+
+    Parameters
+    ----------
+    tacho : array_like, shape (n,)
+        Pulse signal sampled with the vibration (any unit; e.g. a key-phasor voltage).
+    fs : float
+        Sampling rate [Hz].
+    threshold : float, optional
+        Crossing level; default midway between the signal's minimum and maximum.
+
+    Returns
+    -------
+    ndarray
+        Upward crossing times, linearly interpolated between samples [s], first sample at
+        t = 0.
+    """
+    x = as_signal("tacho", tacho)
+    fs = require_fs(fs)
+    level = 0.5 * (x.min() + x.max()) if threshold is None else float(threshold)
+    below, above = x[:-1] < level, x[1:] >= level
+    i = np.flatnonzero(below & above)
+    if i.size < 2:
+        raise GearDesignError(
+            f"tacho must cross the threshold {level:g} upwards at least twice (one whole "
+            f"revolution); got {i.size} crossing(s)"
+        )
+    fraction = (level - x[i]) / (x[i + 1] - x[i])
+    return (i + fraction) / fs
+
+
+# Cubic B-spline interpolation on the uniform sample grid (Unser 1999): a recursive prefilter
+# (two first-order IIR passes, pole sqrt(3) - 2) and a 4-tap evaluation. Same accuracy as a
+# cubic spline (interpolating, C2) at a quarter of scipy.interpolate.CubicSpline's cost.
+_POLE = np.sqrt(3.0) - 2.0
+_PAD = 12  # samples of extrapolated padding: the prefilter's edge transient decays as 0.27^k
+
+
+def _spline_coefficients(x: np.ndarray) -> np.ndarray:
+    """B-spline coefficients of x padded with _PAD samples of cubic extrapolation each side.
+
+    The cubic through the 4 end samples continues the signal smoothly, so that the mirror
+    boundary of the prefilter (which would break the slope) costs nothing inside the record.
+    """
+    k = np.arange(1, _PAD + 1)
+    head = np.polynomial.polynomial.polyfit(np.arange(4.0), x[:4], 3)
+    tail = np.polynomial.polynomial.polyfit(np.arange(4.0), x[-4:], 3)
+    padded = np.concatenate([
+        np.polynomial.polynomial.polyval(-k[::-1], head), x,
+        np.polynomial.polynomial.polyval(3.0 + k, tail),
+    ])
+    n0 = min(padded.size, 40)  # mirror-boundary start value, truncated where 0.27^k < 1e-22
+    c0 = np.dot(_POLE ** np.arange(n0), padded[:n0])
+    causal, _ = lfilter([1.0], [1.0, -_POLE], padded[1:], zi=[_POLE * c0])
+    causal = np.concatenate([[c0], causal])
+    last = (_POLE / (_POLE * _POLE - 1.0)) * (causal[-1] + _POLE * causal[-2])
+    anticausal, _ = lfilter([-_POLE], [1.0, -_POLE], causal[-2::-1], zi=[_POLE * last])
+    return 6.0 * np.concatenate([anticausal[::-1], [last]])
+
+
+def _spline_evaluate(coefficients: np.ndarray, position: np.ndarray) -> np.ndarray:
+    """Spline value at fractional sample positions (0 = first sample, in [0, n - 1])."""
+    u = position + _PAD
+    i = np.floor(u).astype(np.intp)
+    s = u - i
+    s2 = s * s
+    s3 = s2 * s
+    r = 1.0 - s
+    c = coefficients
+    return (r * r * r * c[i - 1] + (3.0 * s3 - 6.0 * s2 + 4.0) * c[i]
+            + (-3.0 * s3 + 3.0 * s2 + 3.0 * s + 1.0) * c[i + 1] + s3 * c[i + 2]) / 6.0
+
+
+def _default_points(samples_per_rev: float, teeth: int) -> int:
+    # A multiple of the tooth count: every tooth spans the same whole number of points, and
+    # N >= samples per revolution, so resampling never decimates (no anti-alias filter needed).
+    return int(teeth * np.ceil(samples_per_rev / teeth - 1e-9))
+
+
+def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, points_per_rev=None,
+        *, teeth, remove_shaft_orders: int = 0, n_mesh_harmonics: int | None = None) -> TSA:
+    r"""Time-synchronous average over whole revolutions, resampled in shaft angle.
+
+    Parameters
+    ----------
+    signal : array_like, shape (n,)
+        Vibration samples, first at t = 0 (any unit).
+    fs : float
+        Sampling rate [Hz].
+    shaft_frequency_hz : float, optional
+        Constant shaft frequency [Hz]; give this or ``tacho``.
+    tacho : array_like, optional
+        Once-per-revolution reference: either a pulse *signal* of the same length as
+        ``signal`` (its rising edges are found by :func:`pulse_times`), or pulse *times* [s]
+        (strictly increasing, inside the record, any other length).
+    revolutions : int, optional
+        Revolutions to average, from the start; default all whole ones in the record.
+    points_per_rev : int, optional
+        Points per revolution N; default the smallest multiple of ``teeth`` not below the
+        samples per revolution (reference rig: 23 x 75 = 1725 for 1706.7 samples), so that
+        resampling never decimates and each tooth spans N / z points.
+    teeth : int
+        Tooth count z of the gear on this shaft: the mesh orders are h z.
+    remove_shaft_orders : int
+        Also remove shaft orders 1 .. n from the residual and difference (Zakrajsek's variant
+        removes the shaft frequency and its low harmonics); default 0, REFERENCES section 9.
+    n_mesh_harmonics : int, optional
+        Mesh harmonics in the regular signal; default all below the average's Nyquist order N/2.
+
+    Returns
+    -------
+    TSA
+
+    Notes
+    -----
+    The signal is interpolated (cubic B-spline [3]_; relative error measured 1.1e-5 at
+    2070 Hz and 1.3e-7 at 690 Hz for fs = 51.2 kHz, falling as f^4) at the times of the angles :math:`\theta_{rj} = 2\pi (r + j/N)`: for a
+    constant speed :math:`t = (r + j/N)/f_r`; with a tacho, :math:`t(\theta)` is a monotone
+    cubic (PCHIP) through the pulse times, so a speed drift within a revolution is followed.
+    Then
+
+    .. math:: x_j = \frac{1}{R} \sum_{r=0}^{R-1} s(t(\theta_{rj}))
+
+    Any order-k component is kept exactly (the orders land on the integer bins of the
+    average's DFT, whatever N), non-synchronous content falls as :math:`1/\sqrt{R}` (noise)
+    or faster (other shafts' lines). Regular, residual and difference signals are formed by
+    zeroing DFT bins of x: y keeps orders :math:`hz`; r drops order 0 and orders :math:`hz`;
+    d also drops orders :math:`hz \pm 1` (REFERENCES section 9).
+
+    References
+    ----------
+    .. [1] P. D. McFadden, "A revised model for the extraction of periodic waveforms by time
+       domain averaging," Mech. Syst. Signal Process., vol. 1, no. 1, pp. 83-95, 1987.
+    .. [2] M. Lebold, K. McClintic, R. Campbell, C. Byington and K. Maynard, "Review of
+       vibration analysis methods for gearbox diagnostics and prognostics," Proc. 54th
+       Meeting of the Society for Machinery Failure Prevention Technology, pp. 623-634, 2000.
+    .. [3] M. Unser, "Splines: a perfect fit for signal and image processing," IEEE Signal
+       Process. Mag., vol. 16, no. 6, pp. 22-38, 1999.
+    """
+    x = as_signal("signal", signal)
+    fs = require_fs(fs)
+    teeth = require_int("teeth", teeth, low=1)
+    remove_shaft_orders = require_int("remove_shaft_orders", remove_shaft_orders, low=0)
+    duration = (x.size - 1) / fs
+    if (shaft_frequency_hz is None) == (tacho is None):
+        raise GearDesignError(
+            "give exactly one of shaft_frequency_hz and tacho; got "
+            f"shaft_frequency_hz={shaft_frequency_hz!r} and tacho="
+            f"{'None' if tacho is None else 'an array'}"
+        )
+
+    if tacho is None:
+        f_shaft = require_positive("shaft_frequency_hz", shaft_frequency_hz)
+        require_below_nyquist("teeth x shaft_frequency_hz", teeth * f_shaft, fs,
+                              "the mesh frequency")
+        available = duration * f_shaft
+        if available < 1.0 - 1e-9:
+            raise GearDesignError(
+                f"signal must cover at least one revolution at shaft_frequency_hz={f_shaft:g}"
+                f" ({fs / f_shaft:.1f} samples); got {x.size} samples ({available:.3g} rev)"
+            )
+        longest_rev = 1.0 / f_shaft
+        pulses = None
+    else:
+        tacho = np.asarray(tacho, dtype=float)
+        pulses = (pulse_times(tacho, fs) if tacho.shape == x.shape
+                  else as_signal("tacho", tacho))
+        if np.any(np.diff(pulses) <= 0) or pulses[0] < 0 or pulses[-1] > duration:
+            raise GearDesignError(
+                f"tacho pulse times must be strictly increasing and inside the record "
+                f"[0, {duration:g}] s; got {pulses[0]:g} .. {pulses[-1]:g} s"
+            )
+        available = pulses.size - 1
+        longest_rev = float(np.diff(pulses).max())
+        f_fastest = 1.0 / float(np.diff(pulses).min())
+        require_below_nyquist("teeth x the fastest tacho speed", teeth * f_fastest, fs,
+                              "the mesh frequency")
+
+    available = int(np.floor(available + 1e-9))
+    if revolutions is None:
+        revolutions = available
+    revolutions = require_int("revolutions", revolutions, low=1, high=available)
+    samples_per_rev = longest_rev * fs
+    if points_per_rev is None:
+        points_per_rev = _default_points(samples_per_rev, teeth)
+    n_points = require_int("points_per_rev", points_per_rev, low=2 * teeth + 2)
+    if n_points < samples_per_rev - 1e-6:
+        warnings.warn(
+            f"points_per_rev={n_points} is below the {samples_per_rev:.1f} samples per "
+            f"revolution: content above order {n_points // 2} aliases into the average; "
+            "low-pass the signal first or use the default",
+            GearDesignWarning, stacklevel=2,
+        )
+
+    turns = (np.arange(revolutions)[:, None] + np.arange(n_points)[None, :] / n_points).ravel()
+    if pulses is None:
+        times = turns / f_shaft
+        f_mean = f_shaft
+    else:
+        times = PchipInterpolator(np.arange(pulses.size), pulses)(turns)
+        f_mean = revolutions / (pulses[revolutions] - pulses[0])
+    # Only the span that is used gets a spline (a 1 s record but 3 revolutions asked for).
+    first = max(0, int(np.floor(times[0] * fs)) - 4)
+    last = min(x.size, int(np.ceil(times[-1] * fs)) + 5)
+    position = np.clip(times * fs - first, 0.0, last - first - 1.0)  # rounding at the ends
+    values = _spline_evaluate(_spline_coefficients(x[first:last]), position)
+    average = values.reshape(revolutions, n_points).mean(axis=0)
+    return decompose(average, teeth, revolutions=revolutions, shaft_frequency_hz=f_mean,
+                     remove_shaft_orders=remove_shaft_orders, n_mesh_harmonics=n_mesh_harmonics)
+
+
+def decompose(average, teeth, *, revolutions: int = 1, shaft_frequency_hz: float = 1.0,
+              remove_shaft_orders: int = 0, n_mesh_harmonics: int | None = None) -> TSA:
+    """Build a :class:`TSA` from an average already on one revolution (e.g. a simulation).
+
+    Parameters
+    ----------
+    average : array_like, shape (N,)
+        One revolution sampled uniformly in angle, angle 0 first, 2 pi excluded.
+    teeth, remove_shaft_orders, n_mesh_harmonics
+        As in :func:`tsa`.
+    revolutions : int
+        Revolutions that were averaged (recorded only).
+    shaft_frequency_hz : float
+        Shaft frequency [Hz] (recorded, for the order spectrum's frequency axis).
+    """
+    x = as_signal("average", average, min_length=4)
+    teeth = require_int("teeth", teeth, low=1)
+    n = x.size
+    top_order = n // 2
+    if teeth + 1 > top_order:
+        raise GearDesignError(
+            f"points_per_rev must be > 2 (teeth + 1) = {2 * (teeth + 1)} to hold the mesh "
+            f"order and its first sidebands; got {n}"
+        )
+    max_harmonics = top_order // teeth
+    if n_mesh_harmonics is None:
+        n_mesh_harmonics = max_harmonics
+    n_mesh_harmonics = require_int("n_mesh_harmonics", n_mesh_harmonics, low=1,
+                                   high=max_harmonics)
+    remove_shaft_orders = require_int("remove_shaft_orders", remove_shaft_orders, low=0,
+                                      high=top_order)
+    mesh = teeth * np.arange(1, n_mesh_harmonics + 1)
+    spectrum = np.fft.rfft(x)
+    is_mesh = np.zeros(top_order + 1, dtype=bool)
+    is_mesh[mesh] = True
+    removed = is_mesh.copy()
+    removed[0] = True
+    removed[1:remove_shaft_orders + 1] = True
+    residual_removed = removed.copy()
+    sidebands = np.concatenate([mesh - 1, mesh + 1])
+    removed[sidebands[sidebands <= top_order]] = True
+
+    regular = np.fft.irfft(np.where(is_mesh, spectrum, 0.0), n)
+    residual = np.fft.irfft(np.where(residual_removed, 0.0, spectrum), n)
+    difference = np.fft.irfft(np.where(removed, 0.0, spectrum), n)
+    angle = 2.0 * np.pi * np.arange(n) / n
+    x = x.copy()
+    freeze(angle, x, regular, residual, difference)
+    return TSA(angle, x, regular, residual, difference, teeth, n,
+               require_int("revolutions", revolutions, low=1),
+               require_positive("shaft_frequency_hz", shaft_frequency_hz),
+               tuple(int(m) for m in mesh), remove_shaft_orders)
