@@ -104,7 +104,7 @@ _FAULT_COMMON: dict[str, tuple] = {
     "tooth": ("int", 0, None, "["),
 }
 FAULT_TYPES: dict[str, tuple[str, dict[str, tuple]]] = {
-    "crack": ("RootCrack", {**_FAULT_COMMON, "depth": _POS, "angle_deg": ("real", 0.0, 90.0, "(<"),
+    "crack": ("RootCrack", {**_FAULT_COMMON, "depth": _POS, "angle_deg": ("real", 0.0, 90.0, "["),
                             "start": ("real", 0.0, 1.0, "[")}),
     "pit": ("SurfacePit", {**_FAULT_COMMON, "length": _POS, "width": _POS, "depth": _POS,
                            "center_radius": _POS}),

@@ -1,3 +1,81 @@
-"""`geardyn demo` command (to be written)."""
+"""`geardyn demo`: the seed study on the reference rig, written to a folder with report.html."""
 
-from geardyn.cli._app import app  # noqa: F401
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import typer
+
+from geardyn.cli._app import QUIET_OPTION, app, make_console
+
+
+def progress_bar(console, total: int, description: str):
+    """A rich progress bar and a ``progress(message, done)`` callback that drives it."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn("{task.description:<34}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                   TimeElapsedColumn(), console=console, transient=False, disable=console.quiet)
+    task = bar.add_task(description, total=total)
+
+    def progress(message: str, done: bool) -> None:
+        if done:
+            bar.advance(task)
+        else:
+            bar.update(task, description=message)
+
+    return bar, task, progress
+
+
+def print_claims(console, claims) -> None:
+    """The claims table on the terminal, verdicts in colour."""
+    from rich.table import Table
+
+    table = Table(title="The seed's claims, checked", show_lines=True, expand=True)
+    table.add_column("case", no_wrap=True)
+    table.add_column("claim", ratio=2)
+    table.add_column("measured", ratio=3)
+    table.add_column("verdict", no_wrap=True)
+    for claim in claims:
+        colour = "green" if claim.holds else "red"
+        table.add_row(claim.case, claim.statement, claim.measured, f"[{colour}]{claim.verdict}[/]")
+    console.print(table)
+
+
+@app.command()
+def demo(
+    out: Path = typer.Option(Path("demo-output"), "--out", "-o", help="Folder to write into (created)."),
+    duration: float = typer.Option(1.0, "--duration", "-d", min=0.1, max=60.0,
+                                   help="Signal length per case after settling [s]."),
+    snr_db: float | None = typer.Option(None, "--snr-db", help="Add white noise at this SNR [dB] (default: none)."),
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Reproduce the seed study: healthy pair, root crack, pit and missing tooth on the pinion.
+
+    For the reference rig (23/84 teeth, m = 2 mm, 1800 rpm) it computes the mesh stiffness,
+    simulates 6-DOF dynamics, analyses the housing acceleration (spectra, f_p sidebands, TSA,
+    indicators), checks the paper's claims, and writes to OUT: tvms.png, waveforms.png,
+    spectra.png, zoom_2fm.png, tsa_residual.png, indicators.png, indicators.csv/.md,
+    claims.md, signals/<case>.nc and one self-contained report.html.
+
+    Examples:
+
+        geardyn demo --out demo-output
+
+        geardyn demo --duration 0.3 --quiet --out /tmp/quick
+    """
+    from geardyn.report import write_study_outputs
+    from geardyn.study import SEED_CASES, run_study
+
+    console = make_console(quiet)
+    t0 = time.perf_counter()
+    bar, task, progress = progress_bar(console, 3 * len(SEED_CASES) + 1, "starting")
+    with bar:
+        study = run_study(duration, snr_db=snr_db, progress=progress)
+        bar.update(task, description="writing report")
+        written = write_study_outputs(study, out)
+        bar.advance(task)
+    print_claims(console, study.claims)
+    held = sum(c.holds for c in study.claims)
+    console.print(f"{held} of {len(study.claims)} claims hold. Wrote {len(written)} files to "
+                  f"{out}/ (open {out / 'report.html'}) in {time.perf_counter() - t0:.1f} s.")

@@ -1,0 +1,484 @@
+"""The seed study: healthy pair and the seed's three pinion faults, from TVMS to checked claims.
+
+``run_study()`` computes, for each case of :data:`SEED_CASES` on the reference rig, the mesh
+stiffness over one pinion revolution, the 6-DOF response, the sensor signal and its analysis
+(:func:`analyze_signal`); ``check_claims()`` then states, with the measured numbers, whether each
+qualitative claim of the seed paper (REFERENCES section 7) holds in the simulation. The
+thresholds that turn the seed's words ("dominate", "much weaker", "comparable") into a verdict are
+given in :data:`CLAIM_THRESHOLDS`, fixed before looking at any result, and printed with it; a
+claim that does not hold is reported as such.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn.config import SimulationConfig, parse_simulation_config
+
+__all__ = [
+    "CLAIM_THRESHOLDS",
+    "CaseResult",
+    "Claim",
+    "SEED_CASES",
+    "SignalAnalysis",
+    "Study",
+    "analyze_signal",
+    "check_claims",
+    "run_case",
+    "run_study",
+    "seed_config",
+]
+
+# The seed's cases as config mappings (the same content as examples/<name>.toml).
+SEED_CASES: dict[str, dict[str, Any]] = {
+    "healthy": {},
+    "crack": {"faults": [{"type": "crack", "gear": "pinion", "tooth": 0, "depth": 1e-3,
+                          "angle_deg": 45.0, "start": 0.5}]},
+    "pit": {"faults": [{"type": "pit", "gear": "pinion", "tooth": 0, "length": 1e-3,
+                        "width": 10e-3, "depth": 0.5e-3}]},
+    "missing": {"faults": [{"type": "missing", "gear": "pinion", "tooth": 0}]},
+}
+CASE_LABELS = {
+    "healthy": "healthy",
+    "crack": "root crack 1 mm / 45 deg (mid-fillet)",
+    "pit": "pit 1 x 10 x 0.5 mm at pitch point",
+    "missing": "missing tooth",
+}
+HARMONICS = (1, 2, 3, 4, 5)
+ORDERS = tuple(range(1, 7))
+
+# How the seed's qualitative words are read (chosen before running; printed with the verdicts).
+CLAIM_THRESHOLDS = {
+    "healthy_mesh_power_fraction": 0.9,  # "dominate": >= 90 % of the spectral power at k f_m
+    "pit_vs_crack_sideband_db": -6.0,    # "much weaker": pit sideband energy <= crack - 6 dB
+    "missing_tvms_fraction": 0.05,       # "near zero": min TVMS <= 5 % of the healthy mean
+    "missing_shock_ratio": 3.0,          # "large shocks": peak |a| >= 3 x the healthy peak
+    "periodic_fraction": 0.8,            # once per revolution in >= 80 % of the revolutions
+    "comb_relative": 0.1,                # a comb line counts when >= 10 % of the largest k f_m
+    "comb_min_lines": 20,                # "wide comb": >= 20 such f_p lines besides k f_m
+    "comparable_ratio": 0.5,             # "comparable": largest sideband >= 0.5 x its harmonic
+}
+
+
+def seed_config(name: str, *, duration: float = 1.0, fs: float = 51200.0,
+                snr_db: float | None = None, seed: int = 0) -> SimulationConfig:
+    """The config of one seed case (``"healthy"``, ``"crack"``, ``"pit"``, ``"missing"``)."""
+    if name not in SEED_CASES:
+        from geardyn._validate import require_choice
+
+        require_choice("case", name, tuple(SEED_CASES))
+    sim = {"duration": duration, "fs": fs, "seed": seed}
+    if snr_db is not None:
+        sim["snr_db"] = snr_db
+    return parse_simulation_config({**SEED_CASES[name], "simulation": sim}, source=f"<{name}>")
+
+
+# --- analysis ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class SignalAnalysis:
+    """What the demo and ``geardyn analyze`` compute from one signal.
+
+    Attributes
+    ----------
+    fs, shaft_hz, mesh_hz : float
+        Sampling rate, shaft (sideband spacing) and mesh frequency [Hz].
+    spectrum : geardyn.signals.Spectrum
+        Hann spectrum of the whole record (for plots).
+    sidebands : geardyn.signals.SidebandTable
+        Mesh harmonics :data:`HARMONICS` and their +-1..6 shaft-order sidebands (flat-top).
+    harmonic_amplitude : ndarray, shape (n_harmonics,)
+        Amplitude of each mesh harmonic.
+    sideband_energy : ndarray, shape (n_harmonics,)
+        Sum of the squared sideband amplitudes around each harmonic [unit^2].
+    mesh_power_fraction : float
+        Share of the spectral power (DC excluded) within +-2 bins of the mesh harmonics.
+    comb_lines : int
+        Number of shaft-order lines (not mesh harmonics) up to the last analysed harmonic that
+        reach ``CLAIM_THRESHOLDS["comb_relative"]`` of the largest mesh harmonic.
+    tsa : object
+        The time-synchronous average (``geardyn.signals.tsa``) over shaft revolutions.
+    indicators : dict
+        Condition indicators (``geardyn.signals.indicators``) by name.
+    residual_peak_angle : float
+        Shaft angle of the largest |TSA residual| [rad], 0 = start of a revolution.
+    periodic_fraction : float
+        Share of revolutions whose largest |signal| lies within one mesh period of the most
+        common angle (1 for impacts once per revolution).
+    rms, peak : float
+        Of the whole signal.
+    """
+
+    fs: float
+    shaft_hz: float
+    mesh_hz: float
+    spectrum: Any
+    sidebands: Any
+    harmonic_amplitude: np.ndarray
+    sideband_energy: np.ndarray
+    mesh_power_fraction: float
+    comb_lines: int
+    tsa: Any
+    indicators: Mapping[str, float]
+    residual_peak_angle: float
+    periodic_fraction: float
+    rms: float
+    peak: float
+
+    @property
+    def total_sideband_energy(self) -> float:
+        """Sideband energy summed over the analysed harmonics [unit^2]."""
+        return float(np.sum(self.sideband_energy))
+
+    @property
+    def residual_kurtosis(self) -> float:
+        """Kurtosis of the TSA residual (NA4 of one record)."""
+        return float(self.indicators["na4"])
+
+    def summary(self) -> dict[str, float]:
+        """The numbers of one row of the indicators table."""
+        row = {"rms": self.rms, "peak": self.peak, **{k: float(v) for k, v in self.indicators.items()}}
+        row["sideband_energy"] = self.total_sideband_energy
+        for h, e in zip(HARMONICS, self.sideband_energy, strict=True):
+            row[f"sideband_energy_h{h}"] = float(e)
+        row["mesh_power_fraction"] = self.mesh_power_fraction
+        row["comb_lines"] = self.comb_lines
+        return row
+
+
+def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
+                   time_start: float = 0.0) -> SignalAnalysis:
+    """Spectrum, sidebands, TSA, indicators and impact periodicity of one signal.
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        The signal (e.g. housing acceleration [m/s^2]).
+    fs : float
+        Sampling rate [Hz].
+    shaft_hz : float
+        Rotation frequency of the shaft of interest [Hz] (pinion: 30 Hz on the reference rig).
+    teeth : int
+        Teeth of the gear on that shaft (mesh frequency = teeth x shaft_hz).
+    time_start : float
+        Time of the first sample [s]; the shaft is taken at angle 0 at t = 0 (constant speed),
+        so the record is trimmed to start on a whole revolution.
+    """
+    from geardyn import signals
+    from geardyn._validate import require_int, require_positive
+
+    fs = require_positive("fs", fs)
+    shaft_hz = require_positive("shaft_hz", shaft_hz)
+    teeth = require_int("teeth", teeth, 1, None)
+    values = np.asarray(values, dtype=float)
+    mesh_hz = teeth * shaft_hz
+    # Start on a revolution boundary, so that TSA angles are pinion angles.
+    start_rev = np.ceil(time_start * shaft_hz - 1e-9) / shaft_hz
+    skip = int(round((start_rev - time_start) * fs))
+    x = values[skip:]
+    n_rev = int(np.floor(x.size * shaft_hz / fs + 1e-9))
+    if n_rev < 2:
+        raise GearDesignError(
+            f"signal must cover at least 2 shaft revolutions ({2 / shaft_hz:.4g} s) after the "
+            f"first revolution boundary; got {x.size / fs:.4g} s"
+        )
+
+    spec = signals.spectrum(x, fs, "hann")
+    table = signals.sidebands(x, fs, mesh_hz, shaft_hz, harmonics=HARMONICS, orders=ORDERS)
+    per = table.amplitude.reshape(len(HARMONICS), 2 * len(ORDERS) + 1)
+    harmonic_amp = per[:, len(ORDERS)].copy()
+    side = np.delete(per, len(ORDERS), axis=1)
+    sideband_energy = np.sum(side**2, axis=1)
+
+    # Power share of the mesh harmonics up to Nyquist (+-2 bins holds a Hann line).
+    power = spec.amplitude[1:] ** 2
+    freqs = spec.frequency_hz[1:]
+    k = np.rint(freqs / mesh_hz)
+    near = (k >= 1) & (np.abs(freqs - k * mesh_hz) <= 2.0 * spec.resolution_hz + 1e-9)
+    mesh_fraction = float(power[near].sum() / power.sum()) if power.sum() > 0 else 0.0
+
+    # Shaft-order comb up to the last analysed harmonic, mesh harmonics excluded.
+    n_lines = int((HARMONICS[-1] * mesh_hz + ORDERS[-1] * shaft_hz) // shaft_hz)
+    orders_all = np.arange(1, n_lines + 1)
+    orders_all = orders_all[orders_all % teeth != 0]
+    _, line_amp = table.spectrum.peak(orders_all * shaft_hz, table.tolerance_hz)
+    comb = int(np.sum(line_amp >= CLAIM_THRESHOLDS["comb_relative"] * harmonic_amp.max()))
+
+    sync = signals.tsa(x, fs, shaft_hz, teeth=teeth)  # all whole revolutions
+    residual = np.asarray(sync.residual)
+    angle = 2 * np.pi * np.argmax(np.abs(residual)) / residual.size
+    inds = signals.indicators(sync, ser_harmonics=HARMONICS).as_dict()
+
+    # Once-per-revolution events: angle of the largest |x| in each revolution.
+    per_rev = int(round(fs / shaft_hz))
+    usable = x[: (x.size // per_rev) * per_rev].reshape(-1, per_rev)
+    peak_idx = np.argmax(np.abs(usable), axis=1)
+    mesh_samples = per_rev / teeth
+    centre = np.median(peak_idx)
+    dist = np.abs((peak_idx - centre + per_rev / 2) % per_rev - per_rev / 2)
+    periodic = float(np.mean(dist <= mesh_samples))
+
+    return SignalAnalysis(
+        fs=fs, shaft_hz=shaft_hz, mesh_hz=mesh_hz, spectrum=spec, sidebands=table,
+        harmonic_amplitude=harmonic_amp, sideband_energy=sideband_energy,
+        mesh_power_fraction=mesh_fraction, comb_lines=comb, tsa=sync, indicators=inds,
+        residual_peak_angle=float(angle), periodic_fraction=periodic,
+        rms=float(np.sqrt(np.mean(x**2))), peak=float(np.max(np.abs(x))),
+    )
+
+
+# --- cases ------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class CaseResult:
+    """One simulated and analysed case."""
+
+    name: str
+    label: str
+    config: SimulationConfig
+    system: Any
+    faults: tuple
+    stiffness: Any
+    signal: np.ndarray
+    fs: float
+    time_start: float
+    companions: Mapping[str, tuple[np.ndarray, str]]
+    contact_loss_fraction: float
+    analysis: SignalAnalysis
+    timings: Mapping[str, float] = field(default_factory=dict)
+
+    @property
+    def shaft_hz(self) -> float:
+        return self.system.pinion_speed_rpm / 60.0
+
+
+def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
+             progress: Callable[[str, bool], None] | None = None, base_system=None) -> CaseResult:
+    """Build, compute the TVMS, simulate, add noise if asked and analyse one config.
+
+    ``progress(message, done)`` is called before (``done=False``) and after (``done=True``) each
+    of the three steps (stiffness, dynamics, analysis), for a progress bar.
+    """
+    from geardyn import mesh_stiffness, simulate
+
+    report = progress or (lambda _msg, _done: None)
+
+    def say(msg):
+        if timings:
+            report(msg, True)
+        report(msg, False)
+
+    timings: dict[str, float] = {}
+    system, faults, settings, stiffness_options = config.build(base_system)
+
+    say(f"{name}: mesh stiffness")
+    t0 = _time.perf_counter()
+    stiffness = mesh_stiffness(system.pair, revolutions=1, faults=faults, **stiffness_options)
+    timings["tvms"] = _time.perf_counter() - t0
+
+    say(f"{name}: dynamics")
+    t0 = _time.perf_counter()
+    response = simulate(system, settings.duration, faults=faults, fs=settings.fs,
+                        settle=settings.settle, stiffness=stiffness)
+    signal = np.asarray(response.signal(), dtype=float)
+    if settings.snr_db is not None:
+        from geardyn.signals import add_noise
+
+        signal = np.asarray(add_noise(signal, settings.snr_db, np.random.default_rng(settings.seed)))
+    timings["dynamics"] = _time.perf_counter() - t0
+
+    say(f"{name}: analysis")
+    t0 = _time.perf_counter()
+    time_start = float(response.time[0])
+    pair = system.pair
+    analysis = analyze_signal(signal, settings.fs, system.pinion_speed_rpm / 60.0,
+                              pair.pinion.teeth, time_start=time_start)
+    timings["analysis"] = _time.perf_counter() - t0
+    report(f"{name}: done", True)
+    companions = {
+        "mesh_force": (np.asarray(response.mesh_force), "N"),
+        "transmission_error": (np.asarray(response.transmission_error), "m"),
+        "contact_loss": (np.asarray(response.contact_loss), "1"),
+    }
+    return CaseResult(
+        name=name, label=label or CASE_LABELS.get(name, name), config=config, system=system,
+        faults=faults, stiffness=stiffness, signal=signal, fs=settings.fs, time_start=time_start,
+        companions=companions,
+        contact_loss_fraction=float(np.mean(np.asarray(response.contact_loss))),
+        analysis=analysis, timings=timings,
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class Study:
+    """The four seed cases and the claims checked on them."""
+
+    cases: Mapping[str, CaseResult]
+    claims: tuple
+    duration: float
+    wall_time: float
+
+
+def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | None = None,
+              seed: int = 0, progress: Callable[[str, bool], None] | None = None) -> Study:
+    """Run the seed study: TVMS, dynamics and analysis of the four cases, then the claims.
+
+    ``progress`` is passed to :func:`run_case` (3 steps per case, 12 in all).
+    """
+    t0 = _time.perf_counter()
+    cases = {}
+    for name in SEED_CASES:
+        config = seed_config(name, duration=duration, fs=fs, snr_db=snr_db, seed=seed)
+        cases[name] = run_case(name, config, progress=progress)
+    claims = check_claims(cases)
+    return Study(cases=cases, claims=claims, duration=duration,
+                 wall_time=_time.perf_counter() - t0)
+
+
+# --- claims -----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of the seed, its measured evidence and the verdict."""
+
+    case: str
+    statement: str
+    measured: str
+    holds: bool
+
+    @property
+    def verdict(self) -> str:
+        return "holds" if self.holds else "does not hold"
+
+
+def _db(ratio: float) -> float:
+    return float(10 * np.log10(max(ratio, 1e-300)))
+
+
+def _faulty_window(stiffness, fault_tooth: int = 0) -> np.ndarray:
+    """Mask of the TVMS angles at which pinion tooth ``fault_tooth`` is (or would be) in mesh."""
+    pair = stiffness.pair
+    mesh = 2 * np.pi / pair.pinion.teeth
+    start = fault_tooth * mesh
+    length = pair.contact_ratio * mesh
+    phase = (stiffness.angle - start) % (2 * np.pi)
+    return phase <= length
+
+
+def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
+    """Check each claim of the seed on the four cases; see :data:`CLAIM_THRESHOLDS`."""
+    th = CLAIM_THRESHOLDS
+    h, c, p, m = (cases[k] for k in ("healthy", "crack", "pit", "missing"))
+    A = {k: v.analysis for k, v in cases.items()}
+    claims: list[Claim] = []
+    fm = A["healthy"].mesh_hz
+    fp = A["healthy"].shaft_hz
+
+    # Healthy: f_m and harmonics dominate.
+    frac = A["healthy"].mesh_power_fraction
+    spec = A["healthy"].spectrum
+    band = spec.frequency_hz > 0.5 * fp
+    f_top = float(spec.frequency_hz[band][np.argmax(spec.amplitude[band])])
+    top_is_mesh = abs(f_top / fm - round(f_top / fm)) * fm <= 2 * spec.resolution_hz and round(f_top / fm) >= 1
+    claims.append(Claim(
+        "healthy", f"the mesh frequency {fm:g} Hz and its harmonics dominate the spectrum",
+        f"{100 * frac:.1f} % of the spectral power within +-2 bins of k x {fm:g} Hz "
+        f"(threshold {100 * th['healthy_mesh_power_fraction']:.0f} %); largest line "
+        f"{f_top:.1f} Hz = {f_top / fm:.2f} f_m",
+        bool(frac >= th["healthy_mesh_power_fraction"] and top_is_mesh)))
+
+    # Crack: once-per-revolution impacts at f_p at the cracked tooth.
+    mesh_angle = 2 * np.pi / c.system.pair.pinion.teeth
+    window = c.system.pair.contact_ratio * mesh_angle
+    ang = A["crack"].residual_peak_angle
+    in_window = (ang <= window + mesh_angle) or (ang >= 2 * np.pi - mesh_angle)
+    kurt = {k: A[k].residual_kurtosis for k in A}
+    claims.append(Claim(
+        "crack", f"periodic impacts once per pinion revolution (f_p = {fp:g} Hz) at the cracked tooth",
+        f"TSA residual peak at {np.degrees(ang):.1f} deg (cracked tooth in mesh 0-"
+        f"{np.degrees(window):.1f} deg, +-1 mesh period allowed); residual kurtosis "
+        f"{kurt['crack']:.2f} vs healthy {kurt['healthy']:.2f}",
+        bool(in_window and kurt["crack"] > kurt["healthy"])))
+
+    # Crack: f_p sidebands, strongest around 2 f_m.
+    e = A["crack"].sideband_energy
+    e0 = A["healthy"].sideband_energy
+    strongest = HARMONICS[int(np.argmax(e))]
+    gain = _db(A["crack"].total_sideband_energy / max(A["healthy"].total_sideband_energy, 1e-300))
+    claims.append(Claim(
+        "crack", "f_p sidebands around the mesh harmonics, strongest around 2 f_m",
+        f"sideband energy {gain:+.1f} dB vs healthy; per harmonic 1..5: "
+        + ", ".join(f"{_db(v / max(e0.sum(), 1e-300)):+.1f}" for v in e)
+        + f" dB re healthy total; strongest around {strongest} f_m",
+        bool(gain > 0 and strongest == 2)))
+
+    # Pit: sidebands much weaker than for the crack.
+    ratio = _db(A["pit"].total_sideband_energy / max(A["crack"].total_sideband_energy, 1e-300))
+    claims.append(Claim(
+        "pit", "f_p sidebands present but much weaker than for the crack",
+        f"pit sideband energy {ratio:+.1f} dB re crack (threshold "
+        f"{th['pit_vs_crack_sideband_db']:+.0f} dB); "
+        f"{_db(A['pit'].total_sideband_energy / max(A['healthy'].total_sideband_energy, 1e-300)):+.1f}"
+        " dB re healthy",
+        bool(ratio <= th["pit_vs_crack_sideband_db"]
+             and A["pit"].total_sideband_energy > A["healthy"].total_sideband_energy)))
+
+    # Missing tooth: near-zero TVMS over its period.
+    mask = _faulty_window(m.stiffness)
+    kmin = float(np.min(m.stiffness.total[mask]))
+    kmean = float(h.stiffness.mean)
+    claims.append(Claim(
+        "missing", "near-zero TVMS over the missing tooth's mesh period",
+        f"min TVMS {kmin:.3g} N/m = {100 * kmin / kmean:.1f} % of the healthy mean "
+        f"{kmean:.3g} N/m (threshold {100 * th['missing_tvms_fraction']:.0f} %)",
+        bool(kmin <= th["missing_tvms_fraction"] * kmean)))
+
+    # Missing tooth: large shocks once per revolution.
+    shock = A["missing"].peak / A["healthy"].peak
+    per = A["missing"].periodic_fraction
+    claims.append(Claim(
+        "missing", "very large shocks once per pinion revolution",
+        f"peak |a| {A['missing'].peak:.3g} = {shock:.1f} x healthy (threshold "
+        f"{th['missing_shock_ratio']:g}); {100 * per:.0f} % of revolutions peak at the same angle "
+        f"(threshold {100 * th['periodic_fraction']:.0f} %); contact lost "
+        f"{100 * m.contact_loss_fraction:.2f} % of the time",
+        bool(shock >= th["missing_shock_ratio"] and per >= th["periodic_fraction"])))
+
+    # Missing tooth: wide comb with amplitudes comparable to the mesh harmonics.
+    tab = A["missing"].sidebands
+    per_h = tab.amplitude.reshape(len(HARMONICS), -1)
+    carrier = per_h[:, len(ORDERS)]
+    side_max = np.delete(per_h, len(ORDERS), axis=1).max(axis=1)
+    comparable = float(np.max(side_max / carrier))
+    lines = A["missing"].comb_lines
+    claims.append(Claim(
+        "missing", "a wide comb of f_p sidebands with amplitudes comparable to the mesh harmonics",
+        f"{lines} f_p lines up to {HARMONICS[-1]} f_m reach {100 * th['comb_relative']:.0f} % of the "
+        f"largest mesh harmonic (crack: {A['crack'].comb_lines}, healthy: "
+        f"{A['healthy'].comb_lines}; threshold {th['comb_min_lines']}); largest sideband / its "
+        f"harmonic = {comparable:.2f} (threshold {th['comparable_ratio']:g})",
+        bool(lines >= th["comb_min_lines"] and comparable >= th["comparable_ratio"])))
+
+    # Orderings the tests assert too.
+    order = ("missing", "crack", "pit", "healthy")
+    sbe = [A[k].total_sideband_energy for k in order]
+    claims.append(Claim(
+        "all", "severity ordering missing > crack > pit > healthy in sideband energy",
+        ", ".join(f"{k} {_db(v / max(sbe[-1], 1e-300)):+.1f} dB" for k, v in zip(order, sbe, strict=True))
+        + " (re healthy)",
+        bool(all(a > b for a, b in zip(sbe, sbe[1:])))))
+    ks = [kurt[k] for k in order]
+    claims.append(Claim(
+        "all", "severity ordering missing > crack > pit > healthy in residual kurtosis (NA4)",
+        ", ".join(f"{k} {v:.2f}" for k, v in zip(order, ks, strict=True)),
+        bool(all(a > b for a, b in zip(ks, ks[1:])))))
+    return tuple(claims)
