@@ -1,0 +1,165 @@
+"""Expanding a sweep spec into samples and simulation tasks, with every label of every sample.
+
+The sample order is fixed by the spec alone: cases, then their fault-field grids (fields in the
+order written), then speed, torque, friction, SNR and replicate (fastest). Samples that differ only
+in SNR and replicate share one simulation (a *combination*, one :class:`Task`): noise is the only
+thing that differs between them, so the dynamics run once per combination. Random draws come from
+``SeedSequence([seed, crc32(key path)])``, so they depend on the spec only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+import zlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from geardyn.config import FAULT_TYPES
+from geardyn.datasets.spec import AXES, Random, SweepSpec
+
+__all__ = ["Plan", "Task", "plan_sweep"]
+
+_OPERATING = ("pinion_speed_rpm", "pinion_torque", "friction_coefficient")
+
+
+@dataclass(frozen=True)
+class Task:
+    """One simulation (a combination) and the samples drawn from it.
+
+    Attributes
+    ----------
+    index : int
+        Combination number (the ``combination`` coordinate of its samples).
+    case : str
+        Case label.
+    faults : tuple of dict
+        Concrete fault fields, ``{"type": "crack", "depth": 1e-3, ...}``.
+    operating : dict
+        ``pinion_speed_rpm``, ``pinion_torque``, ``friction_coefficient`` that are swept (others
+        keep the base system's value).
+    samples : tuple of (int, float, int)
+        ``(sample index, snr_db, replicate)``; ``snr_db = inf`` means no noise.
+    """
+
+    index: int
+    case: str
+    faults: tuple[dict, ...]
+    operating: dict
+    samples: tuple[tuple[int, float, int], ...]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The expanded sweep: tasks in order and one label column per sample parameter."""
+
+    spec: SweepSpec
+    tasks: tuple[Task, ...]
+    coords: dict[str, np.ndarray]
+
+    @property
+    def n_samples(self) -> int:
+        return len(self.coords["case"])
+
+
+def _draw(spec: SweepSpec, path: str, value: Any) -> tuple:
+    """The values of an axis or field: a grid as given, or the seeded random draw."""
+    if not isinstance(value, Random):
+        return value if isinstance(value, tuple) else (value,)
+    rng = np.random.default_rng(np.random.SeedSequence([spec.seed, zlib.crc32(path.encode())]))
+    if value.distribution == "integers":
+        return tuple(int(v) for v in rng.integers(value.low, value.high, value.count, endpoint=True))
+    if value.distribution == "loguniform":
+        draws = np.exp(rng.uniform(math.log(value.low), math.log(value.high), value.count))
+    else:
+        draws = rng.uniform(value.low, value.high, value.count)
+    return tuple(float(v) for v in draws)
+
+
+def _fault_defaults(kind: str) -> dict[str, Any]:
+    """Defaults of the fault class, for the label columns of fields a spec leaves out."""
+    try:
+        import geardyn.faults as faults_module
+
+        cls = getattr(faults_module, FAULT_TYPES[kind][0])
+        return {f.name: f.default for f in dataclasses.fields(cls)
+                if f.default is not dataclasses.MISSING}
+    except (ImportError, AttributeError, TypeError):
+        return {}
+
+
+def _base_operating(spec: SweepSpec) -> dict[str, float]:
+    """The base system's speed, torque and friction (NaN when the dynamics stage is absent)."""
+    given = {**spec.base.get("system", {}), **spec.base.get("operation", {})}
+    try:
+        from geardyn.config import parse_simulation_config
+
+        system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
+        return {k: float(getattr(system, k)) for k in _OPERATING}
+    except ImportError:
+        return {k: float(given.get(k, math.nan)) for k in _OPERATING}
+
+
+def plan_sweep(spec: SweepSpec) -> Plan:
+    """Expand ``spec`` into its tasks and per-sample label columns (cheap: no simulation)."""
+    axes = {k: _draw(spec, f"axes.{k}", spec.axes[k]) if k in spec.axes else (None,) for k in AXES}
+    if "snr_db" not in spec.axes:
+        axes["snr_db"] = (math.inf,)
+    base = _base_operating(spec)
+    kinds = sorted({f["type"] for case in spec.cases for f in case.faults})
+    fault_columns = {kind: tuple(FAULT_TYPES[kind][1]) for kind in kinds}
+    defaults = {kind: _fault_defaults(kind) for kind in kinds}
+
+    rows: list[dict[str, Any]] = []
+    tasks: list[Task] = []
+    for case_index, case in enumerate(spec.cases):
+        # Every (fault, field) of the case is one grid axis, in the order written.
+        keys, grids = [], []
+        for j, fault in enumerate(case.faults):
+            for name, value in fault.items():
+                if name != "type":
+                    keys.append((j, name))
+                    grids.append(_draw(spec, f"cases[{case_index}].faults[{j}].{name}", value))
+        for fault_values in itertools.product(*grids):
+            faults = [{"type": f["type"]} for f in case.faults]
+            for (j, name), v in zip(keys, fault_values, strict=True):
+                faults[j][name] = v
+            for op in itertools.product(*(axes[k] for k in _OPERATING)):
+                operating = {k: v for k, v in zip(_OPERATING, op, strict=True) if v is not None}
+                samples = []
+                for snr in axes["snr_db"]:
+                    for replicate in range(spec.samples_per_combination):
+                        index = len(rows)
+                        samples.append((index, float(snr), replicate))
+                        row = {"case": case.label, "case_index": case_index,
+                               "combination": len(tasks), "replicate": replicate,
+                               "snr_db": float(snr),
+                               "fault_types": "+".join(f["type"] for f in faults) or "none"}
+                        row.update({k: float(operating.get(k, base[k])) for k in _OPERATING})
+                        present = {f["type"]: f for f in faults}
+                        for kind, names in fault_columns.items():
+                            for name in names:
+                                if kind in present:
+                                    v = present[kind].get(name, defaults[kind].get(name))
+                                else:
+                                    v = None
+                                row[f"{kind}_{name}"] = v
+                        rows.append(row)
+                tasks.append(Task(len(tasks), case.label, tuple(faults), operating, tuple(samples)))
+
+    coords: dict[str, np.ndarray] = {}
+    for name in rows[0]:
+        column = [row[name] for row in rows]
+        kind = name.split("_", 1)[0]
+        field_check = FAULT_TYPES[kind][1].get(name.split("_", 1)[1]) if kind in fault_columns else None
+        if isinstance(column[0], str) or (field_check is not None and field_check[0] == "str"):
+            coords[name] = np.array(["" if v is None else str(v) for v in column], dtype=object)
+        elif field_check is not None and field_check[0] == "int" or name in (
+                "case_index", "combination", "replicate"):
+            coords[name] = np.array([-1 if v is None else int(v) for v in column], dtype=np.int64)
+        else:
+            coords[name] = np.array([math.nan if v is None else float(v) for v in column])
+    return Plan(spec, tuple(tasks), coords)

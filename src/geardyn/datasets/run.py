@@ -1,0 +1,262 @@
+"""Running a sweep: serially, on a local process pool (default), or on a Dask cluster.
+
+Every executor does the same thing: send each pending task (one simulation and its samples) to a
+worker and hand each result, as it arrives, to the store's single writer. Results therefore do not
+depend on the executor, the number of workers or the completion order; only throughput does.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import signal
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_int
+from geardyn.datasets.plan import Plan, Task, plan_sweep
+from geardyn.datasets.sample import run_task, simulate_task
+from geardyn.datasets.spec import SweepSpec, load_spec
+from geardyn.datasets.store import DONE, FAILED, PENDING, StoreWriter, create_or_resume
+
+__all__ = ["DatasetSummary", "make_dataset"]
+
+
+@dataclass(frozen=True)
+class DatasetSummary:
+    """What one call of :func:`make_dataset` did.
+
+    Attributes
+    ----------
+    path : Path
+        The store.
+    samples : int
+        Samples in the dataset.
+    done, failed : int
+        Samples done and failed in the store after this call.
+    computed : int
+        Samples computed by this call (the others were already in the store).
+    simulations : int
+        Simulations run by this call (one per combination with pending samples).
+    wall_time : float
+        Seconds spent by this call, including store creation and worker start-up.
+    signal_seconds : float
+        Seconds of signal simulated by this call (simulations x duration).
+    """
+
+    path: Path
+    samples: int
+    done: int
+    failed: int
+    computed: int
+    simulations: int
+    wall_time: float
+    signal_seconds: float
+
+    @property
+    def throughput(self) -> float:
+        """Simulated signal seconds per wall-clock second."""
+        return self.signal_seconds / self.wall_time if self.wall_time > 0 else float("nan")
+
+
+def _pending_tasks(plan: Plan, status, retry_failed: bool) -> list[Task]:
+    redo = {PENDING, FAILED} if retry_failed else {PENDING}
+    out = []
+    for task in plan.tasks:
+        samples = tuple(s for s in task.samples if status[s[0]] in redo)
+        if samples:
+            out.append(dataclasses.replace(task, samples=samples))
+    return out
+
+
+def _ignore_sigint() -> None:
+    # Workers leave Ctrl-C to the parent, which stops them; otherwise each prints a traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _serial(fn, spec, tasks) -> Iterator[list]:
+    for task in tasks:
+        yield run_task(fn, spec, task)
+
+
+def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    # spawn: a clean interpreter per worker (fork would copy the parent's threads and locks).
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_ignore_sigint)
+    queue, running = iter(tasks), set()
+    try:
+        while True:
+            while len(running) < 2 * workers:  # a short queue bounds the results held in memory
+                task = next(queue, None)
+                if task is None:
+                    break
+                running.add(pool.submit(run_task, fn, spec, task))
+            if not running:
+                break
+            finished, running = wait(running, return_when=FIRST_COMPLETED)
+            for future in finished:
+                yield future.result()
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        # Stop the running simulations now instead of waiting for them (concurrent.futures has
+        # no public way to do this); their samples stay pending and are rerun on resume.
+        for process in list(getattr(pool, "_processes", {}).values()):
+            process.terminate()
+        raise
+    pool.shutdown(wait=True)
+
+
+def _dask(fn, spec, tasks, client) -> Iterator[list]:
+    from distributed import as_completed
+
+    slots = max(1, sum(client.nthreads().values()))
+    spec_future = client.scatter(spec, broadcast=True)
+    queue = iter(tasks)
+
+    def submit(task):
+        return client.submit(run_task, fn, spec_future, task, pure=False)
+
+    initial = [submit(t) for _, t in zip(range(2 * slots), queue, strict=False)]
+    futures = as_completed(initial)
+    try:
+        for future in futures:
+            result = future.result()
+            future.release()
+            task = next(queue, None)
+            if task is not None:
+                futures.add(submit(task))
+            yield result
+    except BaseException:
+        for future in list(futures.futures):
+            future.cancel()
+        raise
+
+
+def _progress(console, total: int, done: int):
+    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, ProgressColumn,
+                               TextColumn, TimeElapsedColumn, TimeRemainingColumn)
+    from rich.text import Text
+
+    class RateColumn(ProgressColumn):
+        def render(self, task):
+            speed = task.finished_speed or task.speed
+            return Text("" if speed is None else f"{speed:.2f} samples/s")
+
+    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                    RateColumn(), TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
+                    console=console, transient=False)
+
+
+def make_dataset(
+    spec: SweepSpec | str | Path,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    client=None,
+    task_function: Callable | None = None,
+    retry_failed: bool = False,
+    progress: bool = True,
+    console=None,
+) -> DatasetSummary:
+    """Write (or complete) the dataset of ``spec`` in the Zarr store ``out``.
+
+    Parameters
+    ----------
+    spec : SweepSpec or path
+        The sweep, or a TOML file of it.
+    out : path
+        The store. If it exists and was written by the same spec, only the samples not yet done
+        are computed (resume); another spec's store is refused.
+    workers : int, optional
+        Local worker processes (default: all cores; 1 runs in this process). With
+        ``scheduler="local"``: the workers of the local Dask cluster.
+    scheduler : str, optional
+        ``"tcp://HOST:PORT"`` of a Dask scheduler, or ``"local"`` for a local Dask cluster.
+    client : distributed.Client, optional
+        An existing Dask client to use (takes precedence over ``scheduler``).
+    task_function : callable, optional
+        ``fn(spec, task) -> list[SampleResult]`` (default :func:`~geardyn.datasets.sample.
+        simulate_task`); must be picklable for process or Dask workers.
+    retry_failed : bool
+        Also recompute samples recorded as failed (by default they are final: the simulation
+        is deterministic, so they would fail again).
+    progress : bool
+        Show a rich progress bar (samples done, rate, ETA).
+    console : rich.console.Console, optional
+        Where the progress bar goes.
+
+    Returns
+    -------
+    DatasetSummary
+
+    Raises
+    ------
+    GearDesignError
+        For a bad spec, bad options or a store written by another spec, before any work starts.
+    """
+    start = time.perf_counter()
+    if not isinstance(spec, SweepSpec):
+        spec = load_spec(spec)
+    if workers is not None:
+        workers = require_int("--workers", workers, 1, 1024)
+    if scheduler is not None and client is None and scheduler != "local" and not str(
+            scheduler).startswith(("tcp://", "tls://", "inproc://")):
+        raise GearDesignError(f"--scheduler must be 'tcp://HOST:PORT' (or --dask local); "
+                              f"got {scheduler!r}")
+    fn = task_function or simulate_task
+    plan = plan_sweep(spec)  # builds the base system: a bad base is refused here
+    path = create_or_resume(plan, out)
+    writer = StoreWriter(path, spec)
+    tasks = _pending_tasks(plan, writer.status, retry_failed)
+    total, pending = plan.n_samples, sum(len(t.samples) for t in tasks)
+
+    own_cluster = own_client = None
+    if client is None and scheduler is not None:
+        from distributed import Client, LocalCluster
+
+        if scheduler == "local":
+            own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1,
+                                       threads_per_worker=1, processes=True, host="127.0.0.1",
+                                       dashboard_address=None)
+            own_client = client = Client(own_cluster)
+        else:
+            own_client = client = Client(scheduler)
+    if client is not None:
+        results = _dask(fn, spec, tasks, client)
+    elif (workers or os.cpu_count() or 1) == 1 or len(tasks) <= 1:
+        results = _serial(fn, spec, tasks)
+    else:
+        results = _process_pool(fn, spec, tasks, min(workers or os.cpu_count() or 1, len(tasks)))
+
+    computed = simulations = 0
+    bar = _progress(console, total, total - pending) if progress else None
+    try:
+        if bar is not None:
+            bar.start()
+            job = bar.add_task("samples", total=total, completed=total - pending)
+        for task_results in results:
+            writer.write(task_results)
+            computed += len(task_results)
+            simulations += 1
+            if bar is not None:
+                bar.update(job, advance=len(task_results))
+    finally:
+        if bar is not None:
+            bar.stop()
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    status = writer.status
+    return DatasetSummary(
+        path=path, samples=total, done=int((status == DONE).sum()),
+        failed=int((status == FAILED).sum()), computed=computed, simulations=simulations,
+        wall_time=time.perf_counter() - start, signal_seconds=simulations * spec.duration,
+    )

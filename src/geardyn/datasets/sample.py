@@ -1,0 +1,167 @@
+"""One combination of a sweep: build the system and faults, simulate once, add noise, indicators.
+
+This is the only module of ``geardyn.datasets`` that knows the physics. A *task function* has the
+signature ``fn(spec, task) -> list[SampleResult]`` (one result per ``task.samples`` entry);
+:func:`simulate_task` is geardyn's, and any picklable function of that signature can replace it
+(``make_dataset(..., task_function=...)``), e.g. to store another model's signals in the same kind
+of store. :func:`run_task` wraps it so that a failure becomes recorded errors, never a crash.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from geardyn.datasets.plan import Task
+from geardyn.datasets.spec import SweepSpec
+
+__all__ = ["SampleResult", "noise_rng", "run_task", "simulate_task"]
+
+
+@dataclass(frozen=True)
+class SampleResult:
+    """What a task function returns for one sample.
+
+    Attributes
+    ----------
+    index : int
+        Sample index in the store.
+    signals : dict of str to ndarray
+        Each stored signal, shape ``(n_time,)``.
+    indicators : dict of str to float
+        Each stored indicator.
+    error : str
+        Empty on success; otherwise the failure, recorded in the store's ``error`` variable.
+    """
+
+    index: int
+    signals: dict = field(default_factory=dict)
+    indicators: dict = field(default_factory=dict)
+    error: str = ""
+
+
+def noise_rng(spec: SweepSpec, index: int) -> np.random.Generator:
+    """The noise generator of sample ``index``: a function of the spec seed and the index only,
+    so the data are bit-identical whatever the number of workers or the order of completion."""
+    return np.random.default_rng(np.random.SeedSequence([spec.seed, index]))
+
+
+def _checked(spec: SweepSpec, task: Task, results: list, n_time: int) -> list[SampleResult]:
+    """Turn a task function's output into one valid result per sample (bad ones become errors)."""
+    by_index = {r.index: r for r in results}
+    out = []
+    for index, _, _ in task.samples:
+        r = by_index.get(index)
+        if r is None:
+            out.append(SampleResult(index, error="task function returned no result for sample"))
+            continue
+        if r.error:
+            out.append(SampleResult(index, error=str(r.error)))
+            continue
+        signals, problem = {}, ""
+        for name in spec.signals:
+            x = np.asarray(r.signals.get(name, ()), dtype=spec.dtype)
+            if x.shape != (n_time,):
+                problem = f"signal {name!r} has shape {x.shape}, expected ({n_time},)"
+            elif not np.all(np.isfinite(x)):
+                problem = f"signal {name!r} is not finite (the simulation diverged)"
+            signals[name] = x
+        if problem:
+            out.append(SampleResult(index, error=problem))
+            continue
+        values = {k: float(r.indicators.get(k, math.nan)) for k in spec.indicators}
+        out.append(SampleResult(index, signals, values))
+    return out
+
+
+def run_task(task_function, spec: SweepSpec, task: Task) -> list[SampleResult]:
+    """Run one task in a worker; any exception is returned as the error of each of its samples."""
+    from geardyn.datasets.store import n_time
+
+    try:
+        results = task_function(spec, task)
+    except Exception as exc:  # noqa: BLE001 - a failed sample is data, not a crash of the run
+        message = " ".join(f"{type(exc).__name__}: {exc}".split())
+        return [SampleResult(index, error=message) for index, _, _ in task.samples]
+    return _checked(spec, task, list(results), n_time(spec))
+
+
+# --- geardyn's own task function ----------------------------------------------------------
+
+
+@lru_cache(maxsize=4)
+def _base(spec_hash: str, spec: SweepSpec):
+    """The base system and stiffness options of a spec (built once per worker)."""
+    from geardyn.config import parse_simulation_config
+
+    config = parse_simulation_config(dict(spec.base), source=spec.source)
+    return config.build_system(), dict(config.stiffness)
+
+
+def _build_faults(faults: tuple[dict, ...]) -> tuple:
+    import geardyn.faults as faults_module
+    from geardyn.config import FAULT_TYPES
+
+    out = []
+    for fault in faults:
+        kwargs = dict(fault)
+        cls = getattr(faults_module, FAULT_TYPES[kwargs.pop("type")][0])
+        out.append(cls(**kwargs))
+    return tuple(out)
+
+
+@lru_cache(maxsize=64)
+def _stiffness(pair, faults: tuple, options: tuple):
+    """Mesh stiffness per (pair, faults): independent of speed, torque, friction and noise, so a
+    worker computes it once for all the operating points of a fault combination."""
+    from geardyn import mesh_stiffness
+
+    return mesh_stiffness(pair, faults=faults, **dict(options))
+
+
+def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
+    """geardyn's task function: one ``geardyn.simulate`` run, then noise and indicators per sample.
+
+    Noise (``geardyn.signals.add_noise`` at the sample's ``snr_db``; none for ``inf``) goes on the
+    sensor signal only, and the indicators are computed on that noisy signal, as on a
+    measurement. Mesh force and transmission error are stored noise-free.
+    """
+    from geardyn import simulate
+    from geardyn.signals import add_noise, indicators
+
+    system, options = _base(spec.hash, spec)
+    if task.operating:
+        system = dataclasses.replace(system, **task.operating)
+    faults = _build_faults(task.faults)
+    if faults:
+        from geardyn.faults import check_faults
+
+        check_faults(system.pair, faults)
+    stiffness = _stiffness(system.pair, faults, tuple(sorted(options.items())))
+    response = simulate(system, spec.duration, faults=faults, fs=spec.fs, settle=spec.settle,
+                        stiffness=stiffness)
+    n = int(round(spec.duration * spec.fs))
+    clean = {
+        "acceleration": np.asarray(response.signal())[:n],
+        "mesh_force": np.asarray(response.mesh_force)[:n],
+        "transmission_error": np.asarray(response.transmission_error)[:n],
+    }
+    shaft_hz = system.pinion_speed_rpm / 60.0
+    teeth = system.pair.pinion.teeth
+    results = []
+    for index, snr_db, _ in task.samples:
+        measured = clean["acceleration"]
+        if math.isfinite(snr_db):
+            measured = add_noise(measured, snr_db, noise_rng(spec, index))
+        signals = {name: measured if name == "acceleration" else clean[name]
+                   for name in spec.signals}
+        values = {}
+        if spec.indicators:
+            table = indicators(measured, spec.fs, shaft_frequency_hz=shaft_hz, teeth=teeth)
+            values = {name: float(table[name]) for name in spec.indicators}
+        results.append(SampleResult(index, signals, values))
+    return results

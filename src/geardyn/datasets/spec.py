@@ -1,0 +1,411 @@
+"""The sweep spec: which labelled signals a dataset holds, as TOML or as Python objects.
+
+A sweep spec is a simulation config (``geardyn simulate``: ``[gears]``, ``[system]``,
+``[operation]``, ``[stiffness]``, all optional, over the reference rig) plus what to vary::
+
+    [dataset]      name, seed, duration, fs, settle, samples_per_combination,
+                   signals, indicators, dtype
+    [axes]         pinion_speed_rpm, pinion_torque, friction_coefficient, snr_db
+    [[cases]]      label, and its faults:
+    [[cases.faults]]  type = "crack" | "pit" | "missing", plus that fault's fields
+
+An axis or a fault field is a number, a list of numbers (a grid) or a seeded random draw
+``{ random = "uniform" | "loguniform" | "integers", low = .., high = .., count = .. }``. The dataset
+is the full product: cases x fault-field grids x speed x torque x friction x SNR x
+``samples_per_combination`` (replicates that differ only in their noise). Every key is validated
+when the spec is constructed, with the key path, the allowed values and the value found, so that a
+bad spec is refused before any work starts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Union
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import suggest
+from geardyn.config import FAULT_TYPES, _check_value, dump_toml, parse_simulation_config
+
+__all__ = [
+    "AXES",
+    "INDICATORS",
+    "SIGNALS",
+    "FaultCase",
+    "Random",
+    "SweepSpec",
+    "load_spec",
+    "parse_spec",
+]
+
+#: Signals a dataset can store, with their units. Noise is added to the sensor signal only: the
+#: mesh force and the transmission error are model quantities, not measurements.
+SIGNALS = {"acceleration": "m/s^2", "mesh_force": "N", "transmission_error": "m"}
+
+#: Condition indicators a dataset can store (``geardyn.signals.indicators``), computed on the
+#: noisy sensor signal.
+INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "fm0", "fm4", "na4", "m6a", "m8a",
+              "energy_ratio", "sideband_energy_ratio")
+
+#: Swept operating axes: (check as in geardyn.config, unit). Not given = the base system's value;
+#: snr_db not given = no noise (``inf``).
+_SNR_CHECK = ("real", -60.0, 200.0, "[")  # and inf: no noise
+AXES = {
+    "pinion_speed_rpm": (("real", 0.0, 1e5, "("), "rpm"),
+    "pinion_torque": (("real", 0.0, None, "("), "N m"),
+    "friction_coefficient": (("real", 0.0, 1.0, "["), "-"),
+    "snr_db": (_SNR_CHECK, "dB"),
+}
+_DISTRIBUTIONS = ("uniform", "loguniform", "integers")
+_DTYPES = ("float32", "float64")
+_BASE_TABLES = ("gears", "system", "operation", "stiffness")
+_TOP_KEYS = ("dataset", "axes", "cases", *_BASE_TABLES)
+_DATASET_KEYS = ("name", "seed", "duration", "fs", "settle", "samples_per_combination",
+                 "signals", "indicators", "dtype")
+# Bounds of the lowest sampling rate: the indicators use the mesh harmonics up to the third.
+_MIN_HARMONICS_RESOLVED = 3
+_REFERENCE_PINION_TEETH = 23  # the seed's rig, when [gears.pinion] does not say otherwise
+
+
+@dataclass(frozen=True)
+class Random:
+    """A seeded random draw of ``count`` values (the spec seed and the key path fix them).
+
+    Parameters
+    ----------
+    low, high : float
+        Bounds of the draw (``integers``: both included).
+    count : int
+        Number of values drawn; they are crossed with the other axes like a grid.
+    distribution : {"uniform", "loguniform", "integers"}
+        ``loguniform`` is uniform in log(value) (needs ``low > 0``), the natural choice for
+        severities spanning decades.
+    """
+
+    low: float
+    high: float
+    count: int
+    distribution: str = "uniform"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"random": self.distribution, "low": self.low, "high": self.high,
+                "count": self.count}
+
+
+Values = Union[float, int, str, Sequence, Random]
+
+
+@dataclass(frozen=True)
+class FaultCase:
+    """One labelled fault condition of the sweep: no, one or several faults (a combination).
+
+    Parameters
+    ----------
+    label : str
+        Class label stored with every sample of this case (``"healthy"``, ``"crack"``...).
+    faults : sequence of mapping
+        Each ``{"type": "crack" | "pit" | "missing", field: Values, ...}`` with the fields of
+        ``RootCrack``, ``SurfacePit`` or ``MissingTooth``; a list or :class:`Random` sweeps that
+        field. At most one fault of each type per case (each type has its own label columns).
+    """
+
+    label: str
+    faults: tuple[Mapping[str, Any], ...] = ()
+
+
+def _path_error(source: str, path: str, message: str) -> GearDesignError:
+    return GearDesignError(f"{source}: {path} {message}")
+
+
+def _check_keys(source: str, path: str, table: Mapping, allowed: Sequence[str]) -> None:
+    for key in table:
+        if key not in allowed:
+            where = f"[{path}]" if path else "the top level"
+            raise GearDesignError(
+                f"{source}: unknown key {(path + '.' + key) if path else key!r}; allowed keys in "
+                f"{where}: {', '.join(allowed)}{suggest(str(key), allowed)}"
+            )
+
+
+def _normalise_values(source: str, path: str, value: Any, check: tuple) -> Any:
+    """Validate an axis or fault field: a scalar, a non-empty list, or a Random draw."""
+    if isinstance(value, Mapping):
+        _check_keys(source, path, value, ("random", "low", "high", "count"))
+        if "random" not in value:
+            raise _path_error(source, path, "as a table must be a random draw "
+                              "{random = 'uniform', low = .., high = .., count = ..}; "
+                              f"got {dict(value)!r}")
+        missing = [k for k in ("low", "high", "count") if k not in value]
+        if missing:
+            raise _path_error(source, path, f"random draw needs {', '.join(missing)}")
+        value = Random(value["low"], value["high"], value["count"], value["random"])
+    if isinstance(value, Random):
+        _check_value(f"{path}.random", value.distribution, ("str", _DISTRIBUTIONS), source)
+        if check[0] not in ("real", "int"):
+            raise _path_error(source, path, f"cannot be drawn at random (a {check[0]})")
+        if value.distribution == "integers" or check[0] == "int":
+            low = _check_value(f"{path}.low", value.low, ("int", *check[1:]), source)
+            high = _check_value(f"{path}.high", value.high, ("int", *check[1:]), source)
+        else:
+            low = _check_value(f"{path}.low", value.low, check, source)
+            high = _check_value(f"{path}.high", value.high, check, source)
+        if not low < high:
+            raise _path_error(source, f"{path}.high", f"must be > low = {low!r}; got {high!r}")
+        if value.distribution == "loguniform" and low <= 0:
+            raise _path_error(source, f"{path}.low", f"must be > 0 for a loguniform draw; got {low!r}")
+        count = _check_value(f"{path}.count", value.count, ("int", 1, 1_000_000, "["), source)
+        return Random(low, high, count, value.distribution)
+    if isinstance(value, (list, tuple)):
+        if not value:
+            raise _path_error(source, path, "must be a value or a non-empty list of values; got []")
+        values = tuple(_normalise_values(source, f"{path}[{i}]", v, check)
+                       for i, v in enumerate(value))
+        if any(isinstance(v, (tuple, Random)) for v in values):
+            raise _path_error(source, path, "must be a flat list of values; got a nested list")
+        if len(set(values)) != len(values):
+            raise _path_error(source, path, f"must not repeat a value; got {list(values)!r}")
+        return values
+    if check is _SNR_CHECK and value == math.inf:
+        return math.inf  # inf dB: no noise
+    return _check_value(path, value, check, source)
+
+
+def _values_to_toml(value: Any) -> Any:
+    if isinstance(value, Random):
+        return value.to_dict()
+    return list(value) if isinstance(value, tuple) else value
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated dataset description; see the module docstring for the TOML form.
+
+    Parameters
+    ----------
+    cases : sequence of FaultCase
+        The labelled fault conditions (default: only ``healthy``).
+    axes : mapping
+        Operating axes among :data:`AXES` -> Values.
+    samples_per_combination : int
+        Replicates of every combination; they differ only in their noise seed.
+    duration : float
+        Signal length after settling [s].
+    fs : float
+        Sampling rate [Hz].
+    settle : float or None
+        Discarded start-up time [s]; None lets ``geardyn.simulate`` choose.
+    signals : sequence of str
+        Among :data:`SIGNALS`.
+    indicators : sequence of str
+        Among :data:`INDICATORS` (may be empty).
+    dtype : {"float32", "float64"}
+        Storage type of the signals (float32 halves the store; its 7 digits exceed any sensor's).
+    seed : int
+        Root of every random number: random axes and the noise of sample ``i``
+        (``SeedSequence([seed, i])``), so the data do not depend on the number of workers.
+    name : str
+        Title of the dataset.
+    base : mapping
+        Tables ``gears``, ``system``, ``operation``, ``stiffness`` of a ``geardyn simulate``
+        config: the base system as overrides of ``geardyn.reference_system()``.
+    source : str
+        Name used in error messages (the file name); not part of the spec's identity.
+    """
+
+    cases: tuple[FaultCase, ...] = (FaultCase("healthy"),)
+    axes: Mapping[str, Values] = field(default_factory=dict)
+    samples_per_combination: int = 1
+    duration: float = 1.0
+    fs: float = 51200.0
+    settle: float | None = None
+    signals: tuple[str, ...] = ("acceleration",)
+    indicators: tuple[str, ...] = ("rms", "peak", "crest_factor", "kurtosis", "fm0", "fm4")
+    dtype: str = "float32"
+    seed: int = 0
+    name: str = "geardyn dataset"
+    base: Mapping[str, Any] = field(default_factory=dict)
+    source: str = field(default="<spec>", compare=False)
+
+    def __post_init__(self):
+        src = self.source
+        put = object.__setattr__  # frozen: normalise once, here
+        if not isinstance(self.name, str):
+            raise _path_error(src, "dataset.name", f"must be a string; got {self.name!r}")
+        put(self, "seed", _check_value("dataset.seed", self.seed, ("int", 0, None, "["), src))
+        put(self, "duration", _check_value("dataset.duration", self.duration,
+                                           ("real", 0.0, 3600.0, "("), src))
+        put(self, "fs", _check_value("dataset.fs", self.fs, ("real", 0.0, 1e8, "("), src))
+        if self.settle is not None:
+            put(self, "settle", _check_value("dataset.settle", self.settle,
+                                             ("real", 0.0, 3600.0, "["), src))
+        put(self, "samples_per_combination", _check_value(
+            "dataset.samples_per_combination", self.samples_per_combination,
+            ("int", 1, 1_000_000, "["), src))
+        put(self, "dtype", _check_value("dataset.dtype", self.dtype, ("str", _DTYPES), src))
+        for key, allowed, minimum in (("signals", tuple(SIGNALS), 1),
+                                      ("indicators", INDICATORS, 0)):
+            names = getattr(self, key)
+            if isinstance(names, str) or not isinstance(names, Sequence):
+                raise _path_error(src, f"dataset.{key}", f"must be a list of names; got {names!r}")
+            if len(names) < minimum:
+                raise _path_error(src, f"dataset.{key}", f"must name at least one of "
+                                  f"{', '.join(map(repr, allowed))}; got []")
+            for i, name in enumerate(names):
+                _check_value(f"dataset.{key}[{i}]", name, ("str", allowed), src)
+            if len(set(names)) != len(names):
+                raise _path_error(src, f"dataset.{key}", f"must not repeat a name; got {list(names)!r}")
+            put(self, key, tuple(names))
+
+        if not isinstance(self.axes, Mapping):
+            raise _path_error(src, "axes", f"must be a table; got {self.axes!r}")
+        _check_keys(src, "axes", self.axes, tuple(AXES))
+        put(self, "axes", {key: _normalise_values(src, f"axes.{key}", self.axes[key], AXES[key][0])
+                           for key in AXES if key in self.axes})
+
+        if not isinstance(self.base, Mapping):
+            raise _path_error(src, "base", f"must be a mapping of tables; got {self.base!r}")
+        _check_keys(src, "", self.base, _BASE_TABLES)
+        # The simulate config's parser checks the base tables (keys, types, ranges, typos).
+        config = parse_simulation_config(dict(self.base), source=src)
+        put(self, "base", {k: v for k, v in config.to_dict().items() if k in _BASE_TABLES})
+
+        put(self, "cases", self._normalise_cases(self.cases))
+        self._check_sampling()
+
+    # -- validation helpers --------------------------------------------------------------------
+    def _normalise_cases(self, cases: Any) -> tuple[FaultCase, ...]:
+        src = self.source
+        if isinstance(cases, (str, Mapping)) or not isinstance(cases, Sequence) or not cases:
+            raise _path_error(src, "cases", f"must be a non-empty list of cases ([[cases]]); "
+                              f"got {cases!r}")
+        out, labels = [], set()
+        for i, case in enumerate(cases):
+            path = f"cases[{i}]"
+            if isinstance(case, Mapping):
+                _check_keys(src, path, case, ("label", "faults"))
+                if "label" not in case:
+                    raise _path_error(src, f"{path}.label", "is required (the class label)")
+                case = FaultCase(case["label"], tuple(case.get("faults", ())))
+            if not isinstance(case, FaultCase):
+                raise _path_error(src, path, f"must be a table or a FaultCase; got {case!r}")
+            if not isinstance(case.label, str) or not case.label.strip():
+                raise _path_error(src, f"{path}.label", f"must be a non-empty string; got {case.label!r}")
+            if case.label in labels:
+                raise _path_error(src, f"{path}.label", f"must be unique; {case.label!r} is repeated")
+            labels.add(case.label)
+            faults, types = [], []
+            if isinstance(case.faults, (str, Mapping)) or not isinstance(case.faults, Sequence):
+                raise _path_error(src, f"{path}.faults", f"must be a list of fault tables; got "
+                                  f"{case.faults!r}")
+            for j, fault in enumerate(case.faults):
+                fpath = f"{path}.faults[{j}]"
+                if not isinstance(fault, Mapping):
+                    raise _path_error(src, fpath, f"must be a table; got {fault!r}")
+                if "type" not in fault:
+                    raise _path_error(src, f"{fpath}.type", "is required: one of "
+                                      f"{', '.join(map(repr, FAULT_TYPES))}")
+                kind = _check_value(f"{fpath}.type", fault["type"], ("str", tuple(FAULT_TYPES)), src)
+                if kind in types:
+                    raise _path_error(src, f"{fpath}.type", f"{kind!r} appears twice in this case; "
+                                      "a case holds at most one fault of each type")
+                types.append(kind)
+                schema = FAULT_TYPES[kind][1]
+                fields = {k: v for k, v in fault.items() if k != "type"}
+                _check_keys(src, fpath, fields, tuple(schema))
+                faults.append({"type": kind, **{k: _normalise_values(src, f"{fpath}.{k}", v, schema[k])
+                                                for k, v in fields.items()}})
+            out.append(FaultCase(case.label, tuple(faults)))
+        return tuple(out)
+
+    def _check_sampling(self) -> None:
+        """fs must resolve the mesh harmonics the indicators use, at the fastest speed."""
+        speeds = self.axis_values("pinion_speed_rpm")
+        if speeds is None:
+            speeds = [self.base.get("operation", {}).get("pinion_speed_rpm", 1800.0)]
+        teeth = self.base.get("gears", {}).get("pinion", {}).get("teeth", _REFERENCE_PINION_TEETH)
+        f_mesh = max(speeds) / 60.0 * teeth
+        need = 2.0 * _MIN_HARMONICS_RESOLVED * f_mesh
+        if self.fs < need:
+            raise _path_error(self.source, "dataset.fs", f"must be >= {need:g} Hz (Nyquist above "
+                              f"{_MIN_HARMONICS_RESOLVED} x the mesh frequency {f_mesh:g} Hz at "
+                              f"{max(speeds):g} rpm); got {self.fs!r}")
+        if self.indicators:
+            rev = 60.0 / min(speeds)
+            if self.duration < rev:
+                raise _path_error(self.source, "dataset.duration", f"must be >= one pinion "
+                                  f"revolution ({rev:g} s at {min(speeds):g} rpm) when indicators "
+                                  f"are stored; got {self.duration!r}")
+
+    def axis_values(self, key: str) -> list[float] | None:
+        """Bounds-relevant values of an axis (draw bounds for a Random), None if not swept."""
+        value = self.axes.get(key)
+        if value is None:
+            return None
+        if isinstance(value, Random):
+            return [value.low, value.high]
+        return list(value) if isinstance(value, tuple) else [value]
+
+    # -- identity and text ---------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """The normalised spec as nested TOML tables (defaults filled in)."""
+        dataset = {"name": self.name, "seed": self.seed, "duration": self.duration, "fs": self.fs,
+                   "samples_per_combination": self.samples_per_combination,
+                   "signals": list(self.signals), "indicators": list(self.indicators),
+                   "dtype": self.dtype}
+        if self.settle is not None:
+            dataset["settle"] = self.settle
+        out: dict[str, Any] = {"dataset": dataset}
+        out.update(self.base)
+        if self.axes:
+            out["axes"] = {k: _values_to_toml(v) for k, v in self.axes.items()}
+        out["cases"] = [{"label": c.label,
+                         **({"faults": [{k: _values_to_toml(v) for k, v in f.items()}
+                                        for f in c.faults]} if c.faults else {})}
+                        for c in self.cases]
+        return out
+
+    def to_toml(self) -> str:
+        """TOML text that :func:`parse_spec` reads back to an equal spec."""
+        return dump_toml(self.to_dict())
+
+    @property
+    def hash(self) -> str:
+        """SHA-256 of the normalised spec: a store written by another spec is refused."""
+        text = json.dumps(self.to_dict(), sort_keys=True, allow_nan=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def parse_spec(mapping: Mapping[str, Any], source: str = "<spec>") -> SweepSpec:
+    """Validate a parsed TOML mapping (see the module docstring) and return a :class:`SweepSpec`."""
+    if not isinstance(mapping, Mapping):
+        raise GearDesignError(f"{source}: a sweep spec must be a table; got {type(mapping).__name__}")
+    _check_keys(source, "", mapping, _TOP_KEYS)
+    dataset = mapping.get("dataset", {})
+    if not isinstance(dataset, Mapping):
+        raise _path_error(source, "dataset", f"must be a table; got {dataset!r}")
+    _check_keys(source, "dataset", dataset, _DATASET_KEYS)
+    cases = mapping.get("cases", [{"label": "healthy"}])
+    return SweepSpec(
+        cases=cases, axes=mapping.get("axes", {}),
+        base={k: mapping[k] for k in _BASE_TABLES if k in mapping},
+        source=source, **dataset,
+    )
+
+
+def load_spec(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec TOML file; syntax errors become ``GearDesignError``."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise GearDesignError(f"spec file {str(path)!r} cannot be read: {exc.strerror}") from None
+    try:
+        mapping = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise GearDesignError(f"{path.name}: not valid TOML: {exc}") from None
+    return parse_spec(mapping, source=path.name)

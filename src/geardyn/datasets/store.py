@@ -1,0 +1,208 @@
+"""The Zarr store of a dataset: layout, creation, resume bookkeeping and the single writer.
+
+Layout (``xarray.open_zarr(path)``)::
+
+    dims      sample, time
+    coords    sample, time [s], and one label column per sample parameter (case, fault fields,
+              speed, torque, friction, snr_db, replicate, combination)
+    data      <signal> (sample, time)    chunked (1, n_time): one chunk file per sample and signal
+              <indicator> (sample,)      NaN until the sample is done
+              status (sample,) int8      0 = pending, 1 = done, 2 = failed
+              error (sample,) str        the failure message of a failed sample
+    attrs     spec_toml, spec_hash, geardyn_version, created_utc, title, units
+
+Why it cannot lose or corrupt data: only the parent process writes (workers return arrays), so no
+two writers ever share a chunk; zarr's local store writes every chunk file atomically (temporary
+file + rename), so a kill -9 leaves each chunk either old or new; a sample's signals and indicators
+are written before its ``status`` chunk, so a sample interrupted mid-write is still pending and is
+simply recomputed; the empty store is created under a temporary name and renamed into place, so a
+half-created store never exists.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import shutil
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn.datasets.plan import Plan
+from geardyn.datasets.spec import AXES, SIGNALS, SweepSpec
+
+__all__ = ["PENDING", "DONE", "FAILED", "StoreWriter", "create_or_resume", "read_status"]
+
+PENDING, DONE, FAILED = 0, 1, 2
+#: Samples per chunk of the per-sample scalars (indicators, status, error): rewritten whole from
+#: memory by the single writer, so their size only trades file count against rewrite cost.
+SCALAR_CHUNK = 256
+
+_UNITS = {**SIGNALS, **{k: u for k, (_, u) in AXES.items()}, "time": "s"}
+
+
+def n_time(spec: SweepSpec) -> int:
+    """Number of samples in each stored signal."""
+    return int(round(spec.duration * spec.fs))
+
+
+def _template(plan: Plan):
+    import dask.array as da
+    import xarray as xr
+
+    from geardyn import __version__
+
+    spec, n, nt = plan.spec, plan.n_samples, n_time(plan.spec)
+    dtype = np.dtype(spec.dtype)
+    data = {}
+    # Dask placeholders: with compute=False nothing but metadata and coordinates is written, and
+    # unwritten chunks read as the fill value (NaN, status 0 = pending, error "").
+    for name in spec.signals:
+        data[name] = (("sample", "time"), da.full((n, nt), np.nan, dtype=dtype, chunks=(1, nt)),
+                      {"units": SIGNALS[name]})
+    for name in spec.indicators:
+        data[name] = ("sample", da.full(n, np.nan, chunks=SCALAR_CHUNK), {"long_name": name})
+    data["status"] = ("sample", da.zeros(n, dtype=np.int8, chunks=SCALAR_CHUNK),
+                      {"flag_values": [PENDING, DONE, FAILED], "flag_meanings": "pending done failed"})
+    data["error"] = ("sample", np.full(n, "", dtype=object),  # written now: "" = no error
+                     {"long_name": "failure message of a failed sample"})
+    coords = {"sample": np.arange(n), "time": ("time", np.arange(nt) / spec.fs, {"units": "s"})}
+    for name, column in plan.coords.items():
+        coords[name] = ("sample", column, {"units": _UNITS[name]} if name in _UNITS else {})
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(
+        title=spec.name,
+        spec_toml=spec.to_toml(),
+        spec_hash=spec.hash,
+        geardyn_version=__version__,
+        created_utc=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        conventions="status: 0 pending, 1 done, 2 failed; samples of one combination share the "
+                    "noise-free simulation and differ only in noise (group splits by combination)",
+    )
+    encoding = {name: {"chunks": (1, nt)} for name in spec.signals}
+    encoding.update({name: {"chunks": (SCALAR_CHUNK,)} for name in
+                     (*spec.indicators, "status", "error")})
+    return ds, encoding
+
+
+def _open_group(path: Path, mode: str):
+    import zarr
+
+    return zarr.open_group(str(path), mode=mode)
+
+
+def create_or_resume(plan: Plan, path: str | Path) -> Path:
+    """Create the empty store for ``plan`` at ``path``, or check that an existing one matches.
+
+    Raises
+    ------
+    GearDesignError
+        If ``path`` exists but is not a geardyn dataset, or was written by a different spec.
+    """
+    path = Path(path)
+    spec = plan.spec
+    if path.exists():
+        try:
+            attrs = dict(_open_group(path, "r").attrs)
+        except Exception as exc:  # noqa: BLE001 - any unreadable store gets the same message
+            raise GearDesignError(f"--out {str(path)!r} exists and is not a readable Zarr store "
+                                  f"({type(exc).__name__}); choose another path") from None
+        if "spec_hash" not in attrs:
+            raise GearDesignError(f"--out {str(path)!r} exists and is not a geardyn dataset; "
+                                  "choose another path")
+        if attrs["spec_hash"] != spec.hash:
+            raise GearDesignError(
+                f"--out {str(path)!r} was written by a different spec (spec hash "
+                f"{attrs['spec_hash'][:12]} there, {spec.hash[:12]} now; changed: "
+                f"{_changed_keys(attrs.get('spec_toml', ''), spec)}); resume needs the same spec: "
+                "restore it, or write to a new --out"
+            )
+        return path
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.creating-{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    ds, encoding = _template(plan)
+    with warnings.catch_warnings():
+        # zarr 3 notes that consolidated metadata is not in the v3 spec; xarray relies on it.
+        warnings.filterwarnings("ignore", message="Consolidated metadata", category=UserWarning)
+        ds.to_zarr(str(tmp), mode="w-", compute=False, encoding=encoding, consolidated=True)
+    os.replace(tmp, path)
+    return path
+
+
+def _changed_keys(old_toml: str, spec: SweepSpec) -> str:
+    """Key paths whose values differ between the stored spec and ``spec``."""
+    import tomllib
+
+    try:
+        old = tomllib.loads(old_toml)
+    except tomllib.TOMLDecodeError:
+        return "stored spec unreadable"
+
+    def flat(d, prefix=""):
+        out = {}
+        for k, v in d.items():
+            key = f"{prefix}{k}"
+            if isinstance(v, dict):
+                out.update(flat(v, key + "."))
+            elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+                for i, x in enumerate(v):
+                    out.update(flat(x, f"{key}[{i}]."))
+            else:
+                out[key] = v
+        return out
+
+    a, b = flat(old), flat(spec.to_dict())
+    keys = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+    return ", ".join(keys[:8]) + (" ..." if len(keys) > 8 else "") if keys else "formatting only"
+
+
+def read_status(path: str | Path) -> np.ndarray:
+    """Per-sample status (PENDING, DONE, FAILED) of a store."""
+    return np.asarray(_open_group(Path(path), "r")["status"][:])
+
+
+class StoreWriter:
+    """The one writer of a store: signals first, then indicators, then the status record.
+
+    The per-sample scalars are kept in memory and their chunks rewritten whole, so a write never
+    reads back and always leaves a complete chunk.
+    """
+
+    def __init__(self, path: str | Path, spec: SweepSpec):
+        self.spec = spec
+        self.group = _open_group(Path(path), "r+")
+        self.status = np.asarray(self.group["status"][:])
+        self.error = np.asarray(self.group["error"][:], dtype=object)
+        self.indicators = {k: np.asarray(self.group[k][:]) for k in spec.indicators}
+        self.nt = n_time(spec)
+
+    def write(self, results) -> None:
+        """Write the results of one task (a list of ``SampleResult``)."""
+        results = [r for r in results if self.status[r.index] != DONE]
+        if not results:
+            return
+        for r in results:
+            if not r.error:
+                for name in self.spec.signals:
+                    self.group[name][r.index, :] = r.signals[name]
+        for r in results:
+            for name in self.spec.indicators:
+                self.indicators[name][r.index] = r.indicators.get(name, np.nan) if not r.error \
+                    else np.nan
+            self.error[r.index] = r.error
+        blocks = sorted({r.index // SCALAR_CHUNK for r in results})
+        for name in (*self.spec.indicators, "error"):
+            source = self.error if name == "error" else self.indicators[name]
+            for b in blocks:
+                sl = slice(b * SCALAR_CHUNK, (b + 1) * SCALAR_CHUNK)
+                self.group[name][sl] = source[sl]
+        # The completion record goes last: until it is on disk the samples count as pending.
+        for r in results:
+            self.status[r.index] = FAILED if r.error else DONE
+        for b in blocks:
+            sl = slice(b * SCALAR_CHUNK, (b + 1) * SCALAR_CHUNK)
+            self.group["status"][sl] = self.status[sl]
+

@@ -1,0 +1,165 @@
+"""Store layout, reproducibility across executors, resume after an interruption, failures.
+
+These tests drive the dataset machinery with the cheap deterministic task function of
+geardyn_dataset_fakes.py, whose exact output is known, so every stored number can be checked.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import geardyn
+from geardyn import GearDesignError
+from geardyn.datasets import DONE, FAILED, PENDING, make_dataset, parse_spec, read_status
+
+import geardyn_dataset_fakes as fakes
+
+SPEC = {
+    "dataset": {"seed": 11, "duration": 0.06, "fs": 20000.0, "samples_per_combination": 2,
+                "signals": ["acceleration", "mesh_force"], "indicators": ["rms", "kurtosis"]},
+    "axes": {"pinion_speed_rpm": [1200.0, 1800.0], "pinion_torque": [5.0, 20.0],
+             "snr_db": [6.0, math.inf]},
+    "cases": [{"label": "healthy"},
+              {"label": "crack", "faults": [{"type": "crack", "depth": [1e-3, 4e-3]}]}],
+}
+
+
+def spec(**dataset):
+    return parse_spec({**SPEC, "dataset": {**SPEC["dataset"], **dataset}})
+
+
+def arrays(path):
+    """Every variable and coordinate of a store, loaded, and its attributes but the timestamp."""
+    ds = xr.open_zarr(path).load()
+    attrs = {k: v for k, v in ds.attrs.items() if k != "created_utc"}
+    return {name: ds[name].values for name in ds.variables}, attrs
+
+
+def assert_same_store(a, b):
+    (va, aa), (vb, ab) = arrays(a), arrays(b)
+    assert aa == ab and va.keys() == vb.keys()
+    for name in va:
+        assert va[name].dtype == vb[name].dtype, name
+        assert np.array_equal(va[name], vb[name], equal_nan=va[name].dtype.kind == "f"), name
+
+
+@pytest.fixture(scope="module")
+def serial_store(tmp_path_factory):
+    path = tmp_path_factory.mktemp("serial") / "serial.zarr"
+    make_dataset(spec(), path, workers=1, task_function=fakes.fake_task, progress=False)
+    return path
+
+
+def test_store_layout_labels_and_values(serial_store):
+    ds = xr.open_zarr(serial_store)  # readable by plain xarray: the contract of the store
+    n = 3 * 2 * 2 * 2 * 2  # (healthy + 2 crack depths) x speeds x torques x SNRs x replicates
+    assert ds.sizes == {"sample": n, "time": round(0.06 * 20000.0)}
+    assert ds.acceleration.chunks[0] == (1,) * n  # one chunk per sample: one writer per chunk
+    assert ds.attrs["geardyn_version"] == geardyn.__version__
+    assert parse_spec(__import__("tomllib").loads(ds.attrs["spec_toml"])).hash == spec().hash
+    assert ds.attrs["spec_hash"] == spec().hash
+    assert ds.acceleration.attrs["units"] == "m/s^2" and ds.time.attrs["units"] == "s"
+    ds = ds.load()
+    status = ds.status.values
+    depth = ds.crack_depth.values
+    # The fake "diverges" for a 4 mm crack: those samples are recorded as failed, with the error.
+    assert np.array_equal(status == FAILED, depth == 4e-3)
+    assert all("fake divergence: depth > 3 mm" in e for e in ds.error.values[status == FAILED])
+    assert np.all(np.isnan(ds.acceleration.values[status == FAILED]))
+    assert set(ds.error.values[status == DONE]) == {""}
+    # Labels match the parameters that produced each signal: rebuild the fake's noise-free tone
+    # from the stored coordinates alone (amplitude from torque and depth, frequency from speed).
+    t = ds.time.values
+    for i in np.flatnonzero(status == DONE):
+        d = 0.0 if math.isnan(depth[i]) else depth[i]
+        tone = ds.pinion_torque.values[i] * (1 + 1e3 * d) * np.sin(
+            2 * np.pi * ds.pinion_speed_rpm.values[i] / 60 * fakes.TEETH * t)
+        np.testing.assert_allclose(ds.mesh_force.values[i], 2 * tone, rtol=1e-6, atol=1e-4)
+        x = ds.acceleration.values[i].astype(float)
+        if math.isinf(ds.snr_db.values[i]):
+            np.testing.assert_allclose(x, tone, rtol=1e-6, atol=1e-4)
+        else:  # 6 dB: noise power a quarter of the tone's, within sampling error (1200 points)
+            ratio = np.mean((x - tone) ** 2) / np.mean(tone**2)
+            assert abs(10 * np.log10(1 / ratio) - 6.0) < 0.5
+        assert ds.rms.values[i] == pytest.approx(np.sqrt(np.mean(x**2)), rel=1e-6)
+    # Replicates of one combination share the tone but not the noise.
+    noisy = np.flatnonzero((status == DONE) & (ds.snr_db.values == 6.0))
+    a, b = noisy[0], noisy[1]
+    assert ds.combination.values[a] == ds.combination.values[b]
+    assert not np.array_equal(ds.acceleration.values[a], ds.acceleration.values[b])
+
+
+def test_process_pool_and_dask_give_identical_stores(serial_store, tmp_path):
+    from distributed import Client, LocalCluster
+
+    pool = tmp_path / "pool.zarr"
+    summary = make_dataset(spec(), pool, workers=2, task_function=fakes.fake_task, progress=False)
+    assert (summary.samples, summary.computed, summary.failed) == (48, 48, 16)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        dask_path = tmp_path / "dask.zarr"
+        make_dataset(spec(), dask_path, client=client, task_function=fakes.fake_task,
+                     progress=False)
+    assert_same_store(serial_store, pool)
+    assert_same_store(serial_store, dask_path)
+
+
+def test_interrupted_run_resumes_without_recomputing(serial_store, tmp_path):
+    path = tmp_path / "resumed.zarr"
+    fakes.CALLS.clear()
+    fakes.STOP_AFTER[0] = 5
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            make_dataset(spec(), path, workers=1, task_function=fakes.counting_task, progress=False)
+    finally:
+        fakes.STOP_AFTER[0] = None
+    status = read_status(path)
+    first = [s for _, samples in fakes.CALLS for s in samples]
+    assert sorted(np.flatnonzero(status != PENDING)) == sorted(first)  # all finished were written
+    fakes.CALLS.clear()
+    summary = make_dataset(spec(), path, workers=1, task_function=fakes.counting_task,
+                           progress=False)
+    second = [s for _, samples in fakes.CALLS for s in samples]
+    assert not set(first) & set(second)  # nothing recomputed
+    assert sorted(first + second) == list(range(48))  # every sample exactly once
+    assert summary.computed == 48 - len(first)
+    assert_same_store(serial_store, path)
+    # A third run has nothing to do.
+    fakes.CALLS.clear()
+    assert make_dataset(spec(), path, workers=1, task_function=fakes.counting_task,
+                        progress=False).computed == 0 and not fakes.CALLS
+
+
+def test_retry_failed_recomputes_only_failed(serial_store, tmp_path):
+    path = tmp_path / "retry.zarr"
+    make_dataset(spec(), path, workers=1, task_function=fakes.fake_task, progress=False)
+    fakes.CALLS.clear()
+    summary = make_dataset(spec(), path, workers=1, task_function=fakes.counting_task,
+                           progress=False, retry_failed=True)
+    retried = sorted(s for _, samples in fakes.CALLS for s in samples)
+    assert retried == sorted(np.flatnonzero(read_status(path) == FAILED))
+    assert summary.computed == 16 and summary.failed == 16
+
+
+def test_changed_spec_and_foreign_store_refused(serial_store, tmp_path):
+    with pytest.raises(GearDesignError, match=r"was written by a different spec .*changed: "
+                       r"dataset\.seed\).*restore it, or write to a new --out"):
+        make_dataset(spec(seed=12), serial_store, workers=1, task_function=fakes.fake_task)
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine")
+    with pytest.raises(GearDesignError, match=r"exists and is not a (readable Zarr store|geardyn "
+                       r"dataset)"):
+        make_dataset(spec(), foreign, workers=1, task_function=fakes.fake_task)
+    assert (foreign / "notes.txt").read_text() == "mine"
+
+
+def test_bad_options_refused_before_work(tmp_path):
+    path = tmp_path / "never.zarr"
+    with pytest.raises(GearDesignError, match=r"--workers must be an integer in \[1, 1024\]; got 0"):
+        make_dataset(spec(), path, workers=0, task_function=fakes.fake_task)
+    with pytest.raises(GearDesignError, match=r"--scheduler must be 'tcp://HOST:PORT'.*got 'http://x'"):
+        make_dataset(spec(), path, scheduler="http://x", task_function=fakes.fake_task)
+    assert not path.exists()
