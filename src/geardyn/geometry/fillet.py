@@ -53,7 +53,6 @@ __all__ = [
     "trochoid_derivative",
     "undercut_occurs",
     "form_gamma",
-    "trochoid_x_of_y",
     "FilletArcLength",
 ]
 
@@ -121,16 +120,25 @@ def trochoid_derivative(gamma, pitch_radius, a, b, rho):
 
     .. math:: Y' = -r\sin\varphi\,\varphi' - A'\sin(\gamma-\varphi) - A\cos(\gamma-\varphi)(1-\varphi')
     """
+    return _trochoid_with_derivative(gamma, pitch_radius, a, b, rho)[2:]
+
+
+def _trochoid_with_derivative(gamma, pitch_radius, a, b, rho):
+    """(x, y, dx/dgamma, dy/dgamma) in one pass (shared trigonometry for Newton steps)."""
     gamma = np.asarray(gamma, dtype=float)
-    sin_g = np.sin(gamma)
-    phi = (a / np.tan(gamma) + b) / pitch_radius
+    sin_g, cos_g = np.sin(gamma), np.cos(gamma)
+    phi = (a * cos_g / sin_g + b) / pitch_radius
+    sin_p, cos_p = np.sin(phi), np.cos(phi)
     dphi = -a / (pitch_radius * sin_g**2)
     arm = a / sin_g + rho
-    darm = -a * np.cos(gamma) / sin_g**2
-    s, c = np.sin(gamma - phi), np.cos(gamma - phi)
-    dx = pitch_radius * np.cos(phi) * dphi - darm * c + arm * s * (1 - dphi)
-    dy = -pitch_radius * np.sin(phi) * dphi - darm * s - arm * c * (1 - dphi)
-    return dx, dy
+    darm = -a * cos_g / sin_g**2
+    s = sin_g * cos_p - cos_g * sin_p  # sin(gamma - phi)
+    c = cos_g * cos_p + sin_g * sin_p  # cos(gamma - phi)
+    x = pitch_radius * sin_p - arm * c
+    y = pitch_radius * cos_p - arm * s
+    dx = pitch_radius * cos_p * dphi - darm * c + arm * s * (1 - dphi)
+    dy = -pitch_radius * sin_p * dphi - darm * s - arm * c * (1 - dphi)
+    return x, y, dx, dy
 
 
 def undercut_occurs(pitch_radius, pressure_angle, a, rho):
@@ -185,35 +193,6 @@ def form_gamma(teeth, pitch_radius, base_radius, profile_shift, pressure_angle, 
         raise RuntimeError("no trochoid/involute crossing found for an undercut gear")
     i = int(above[0])
     return float(brentq(gap, grid[i], grid[i - 1], **tol))
-
-
-def trochoid_x_of_y(y, gamma_table, y_table, pitch_radius, a, b, rho, iterations=3):
-    """Invert y -> x on the fillet: table look-up for gamma, then vectorised Newton steps.
-
-    Parameters
-    ----------
-    y : ndarray
-        Centre-line coordinates inside ``[y_table[0], y_table[-1]]`` [m].
-    gamma_table, y_table : ndarray
-        Fillet parameters (decreasing from pi/2 to gamma_G) [rad] and their increasing y [m].
-    pitch_radius, a, b, rho : float
-        As in :func:`trochoid_point` [m].
-    iterations : int
-        Newton steps on gamma (dy/dgamma < 0 on the whole fillet, also at the root circle).
-
-    Returns
-    -------
-    x, gamma : ndarray
-        Half-thickness coordinate [m] and fillet parameter [rad] at each y.
-    """
-    gamma = np.interp(y, y_table, gamma_table)
-    lo, hi = gamma_table[-1], gamma_table[0]
-    for _ in range(iterations):
-        _, y_now = trochoid_point(gamma, pitch_radius, a, b, rho)
-        _, dy = trochoid_derivative(gamma, pitch_radius, a, b, rho)
-        gamma = np.clip(gamma - (y_now - y) / dy, lo, hi)
-    x, _ = trochoid_point(gamma, pitch_radius, a, b, rho)
-    return x, gamma
 
 
 class FilletArcLength:

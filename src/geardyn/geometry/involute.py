@@ -14,7 +14,8 @@ symmetric. The involute is parametrised by the radius ``R`` [m] of the point:
 with ``inv a = tan a - a``, ``z`` teeth, ``x_s`` the profile shift coefficient and ``alpha_0`` the
 standard pressure angle. Because ``d psi / dR = -tan(alpha_R) / R``, the derivatives are simply
 ``dx/dR = sin psi - cos psi tan alpha_R`` and ``dy/dR = cos psi + sin psi tan alpha_R`` (> 0), so
-``y`` is monotone in ``R`` and Newton's method on ``R`` inverts ``y -> x`` quickly.
+``y`` is monotone in ``R`` and Newton's method on ``R`` inverts ``y -> x`` quickly
+(:mod:`geardyn.geometry._inverse`).
 
 References
 ----------
@@ -31,7 +32,6 @@ __all__ = [
     "involute_half_angle",
     "involute_point",
     "involute_derivative",
-    "involute_x_of_y",
 ]
 
 
@@ -96,40 +96,19 @@ def involute_derivative(radius, teeth, base_radius, profile_shift, pressure_angl
     From ``d psi/dR = -tan(alpha_R)/R``:
     ``dx/dR = sin psi - cos psi tan alpha_R``, ``dy/dR = cos psi + sin psi tan alpha_R``.
     """
+    return _involute_with_derivative(radius, teeth, base_radius, profile_shift,
+                                     pressure_angle)[2:]
+
+
+def _involute_with_derivative(radius, teeth, base_radius, profile_shift, pressure_angle):
+    """(x, y, dx/dR, dy/dR) in one pass (shared trigonometry for Newton steps)."""
     radius = np.asarray(radius, dtype=float)
-    psi = involute_half_angle(radius, teeth, base_radius, profile_shift, pressure_angle)
     tan_alpha = np.sqrt(np.maximum(radius * radius - base_radius**2, 0.0)) / base_radius
+    psi0 = (
+        np.pi / (2 * teeth)
+        + 2 * profile_shift * np.tan(pressure_angle) / teeth
+        + float(involute_function(pressure_angle))
+    )
+    psi = psi0 - (tan_alpha - np.arctan(tan_alpha))
     s, c = np.sin(psi), np.cos(psi)
-    return s - c * tan_alpha, c + s * tan_alpha
-
-
-def involute_x_of_y(y, radius_table, y_table, teeth, base_radius, profile_shift, pressure_angle,
-                    iterations=3):
-    """Invert y -> x on the involute: table look-up for R, then vectorised Newton steps.
-
-    Parameters
-    ----------
-    y : ndarray
-        Centre-line coordinates inside ``[y_table[0], y_table[-1]]`` [m].
-    radius_table, y_table : ndarray
-        Increasing radii R_i [m] and their y(R_i) [m] (y is monotone in R).
-    teeth, base_radius, profile_shift, pressure_angle
-        As in :func:`involute_half_angle`.
-    iterations : int
-        Newton steps; the linear-interpolation start is within ~(dR)^2 curvature, so 3 steps reach
-        machine precision for tables of a few hundred points.
-
-    Returns
-    -------
-    x, radius : ndarray
-        Half-thickness coordinate [m] and radius [m] of the involute point at each y.
-    """
-    radius = np.interp(y, y_table, radius_table)
-    lo, hi = radius_table[0], radius_table[-1]
-    args = (teeth, base_radius, profile_shift, pressure_angle)
-    for _ in range(iterations):
-        _, y_now = involute_point(radius, *args)
-        _, dy = involute_derivative(radius, *args)
-        radius = np.clip(radius - (y_now - y) / dy, lo, hi)
-    x, _ = involute_point(radius, *args)
-    return x, radius
+    return radius * s, radius * c, s - c * tan_alpha, c + s * tan_alpha

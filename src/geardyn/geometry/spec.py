@@ -23,12 +23,12 @@ from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import require_finite_array, require_in_range, require_int, require_positive
 from geardyn.geometry import fillet as _fil
 from geardyn.geometry import involute as _inv
+from geardyn.geometry._inverse import UniformInverse
 
 __all__ = ["Material", "STEEL", "Gear", "GearPair", "ToothProfile", "FILLET", "INVOLUTE"]
 
 FILLET = 0  #: ``ToothProfile.segment`` value of fillet (trochoid) points
 INVOLUTE = 1  #: ``ToothProfile.segment`` value of involute points
-_TABLE_POINTS = 257  # look-up table for the y -> x inversions (Newton polishes to ~1e-16 m)
 
 
 def _in_range(name, value, low, high, unit, **kwargs):
@@ -135,15 +135,16 @@ class _Flank:
         self.y_root = self.rf * math.cos(self.theta_f)
         self.y_form = float(yg)
         self.y_tip = float(_inv.involute_point(self.ra, *self.inv_args)[1])
-        # y -> parameter tables (y increases along both segments)
-        self.gamma_table = np.linspace(np.pi / 2, self.gamma_g, _TABLE_POINTS)
-        self.y_fil_table = _fil.trochoid_point(self.gamma_table, *self.fil_args)[1]
-        self.r_table = np.linspace(self.r_form, self.ra, _TABLE_POINTS)
-        self.y_inv_table = _inv.involute_point(self.r_table, *self.inv_args)[1]
-        if np.any(np.diff(self.y_fil_table) <= 0):
+        # y -> x inversions (y increases along both segments: gamma decreasing, R increasing)
+        gamma = np.linspace(np.pi / 2, self.gamma_g, 513)
+        if np.any(np.diff(_fil.trochoid_point(gamma, *self.fil_args)[1]) <= 0):
             raise GearDesignError(
                 f"profile_shift={gear.profile_shift!r} with teeth={gear.teeth}: the undercut "
                 "fillet is not single-valued along the tooth centre line; raise profile_shift")
+        self.fillet_x_of_y = UniformInverse(
+            lambda g: _fil._trochoid_with_derivative(g, *self.fil_args), np.pi / 2, self.gamma_g)
+        self.involute_x_of_y = UniformInverse(
+            lambda r: _inv._involute_with_derivative(r, *self.inv_args), self.r_form, self.ra)
         self.arc = _fil.FilletArcLength(self.gamma_g, *self.fil_args)
 
 
@@ -401,8 +402,9 @@ class Gear:
     def half_thickness(self, y):
         """Half thickness x(y) [m] of the tooth at centre-line coordinate ``y`` [m].
 
-        Vectorised and exact on both segments (table look-up, then Newton on the segment's own
-        parameter to ~1e-16 m). ``y`` must lie in [root_section_y, tip_point[1]].
+        Vectorised and exact on both segments: cubic Hermite look-up of the segment parameter on
+        a table uniform in y, then one Newton step on that parameter (rounding-level error;
+        :mod:`geardyn.geometry._inverse`). ``y`` must lie in [root_section_y, tip_point[1]].
 
         Notes
         -----
@@ -420,10 +422,8 @@ class Gear:
         y = np.clip(y, f.y_root, f.y_tip)
         x = np.empty_like(y)
         on_fillet = y <= f.y_form
-        x[on_fillet] = _fil.trochoid_x_of_y(
-            y[on_fillet], f.gamma_table, f.y_fil_table, *f.fil_args)[0]
-        x[~on_fillet] = _inv.involute_x_of_y(
-            y[~on_fillet], f.r_table, f.y_inv_table, *f.inv_args)[0]
+        x[on_fillet] = f.fillet_x_of_y(y[on_fillet])[0]
+        x[~on_fillet] = f.involute_x_of_y(y[~on_fillet])[0]
         return x[()]
 
     def fillet_point(self, fraction):
