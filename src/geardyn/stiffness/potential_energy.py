@@ -26,7 +26,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from geardyn._validate import require_choice
+from geardyn._validate import require_choice, require_finite_array, require_int
+from geardyn._errors import GearDesignError
 from geardyn.stiffness.foundation import foundation_compliance
 
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
     "locate",
     "section_integrals",
     "tooth_compliance",
+    "tooth_compliance_quad",
 ]
 
 ROOT_MODELS = ("trochoid", "simplified")
@@ -49,7 +51,7 @@ SHEAR_FACTOR = 1.2  # Timoshenko shear coefficient of a rectangular section (REF
 # Default grid: converged to < 1e-6 relative on the reference pair (tests/stiffness).
 GAUSS_POINTS = 8
 FILLET_SEGMENTS = 6
-INVOLUTE_SEGMENTS = 10
+INVOLUTE_SEGMENTS = 16
 
 
 # --------------------------------------------------------------------------- quadrature
@@ -348,12 +350,12 @@ def _healthy_tooth(gear, root, n_gauss=GAUSS_POINTS, fillet_segments=FILLET_SEGM
     return grid, section_integrals(grid.y, grid.jacobian, area, inertia, grid.y_root, widths)
 
 
-def _faulted_tooth(gear, faults, root):
+def _faulted_tooth(gear, faults, root, grid_size):
     """Grid and section integrals of a tooth carrying faults (the faults stage gives sections)."""
     from geardyn import faults as fault_models
 
     breaks = tuple(fault_models.section_breaks(gear, faults))
-    grid = _tooth_grid(gear, root, breaks)
+    grid = _tooth_grid(gear, root, breaks, *grid_size)
     area, inertia, widths = fault_models.tooth_sections(gear, faults, grid.y.ravel())
     area = np.asarray(area, float).reshape((-1,) + grid.y.shape)
     inertia = np.asarray(inertia, float).reshape((-1,) + grid.y.shape)
@@ -431,7 +433,9 @@ def _compliance_from(gear, grid, integrals, contact_radius, elasticity):
 
 
 def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
-                     elasticity: str = "plane_strain", faults=()) -> ToothCompliance:
+                     elasticity: str = "plane_strain", faults=(), gauss_points: int = GAUSS_POINTS,
+                     fillet_segments: int = FILLET_SEGMENTS,
+                     involute_segments: int = INVOLUTE_SEGMENTS) -> ToothCompliance:
     r"""Compliance terms of one tooth loaded at contact radii on its involute flank.
 
     Parameters
@@ -454,6 +458,10 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
     faults : tuple of faults, optional
         Faults of this tooth (``geardyn.faults``): sections come from
         ``geardyn.faults.tooth_sections`` on a grid that includes ``section_breaks``.
+    gauss_points, fillet_segments, involute_segments : int
+        Quadrature grid: Gauss points per segment, segments on the fillet (graded towards the
+        root) and on the involute (uniform in pressure angle). The defaults are converged to
+        better than 1e-6 relative (``tests/stiffness``).
 
     Returns
     -------
@@ -477,18 +485,17 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
        spur gear with tooth root crack," MSc thesis, U. Alberta, 2004.
     .. [2] P. Sainsot, P. Velex and O. Duverger, J. Mech. Des. 126:748-752, 2004.
     """
-    from geardyn._validate import require_finite_array
-
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
+    grid_size = (require_int("gauss_points", gauss_points, 2, 64),
+                 require_int("fillet_segments", fillet_segments, 1, 1000),
+                 require_int("involute_segments", involute_segments, 1, 1000))
     radius = require_finite_array("contact_radius", contact_radius)
     low = float(gear.form_radius) if root == "trochoid" else float(gear.base_radius)
     high = float(gear.tip_radius)
     tol = 1e-9 * high
     bad = (radius < low - tol) | (radius > high + tol)
     if bad.any():
-        from geardyn._errors import GearDesignError
-
         raise GearDesignError(
             f"contact_radius must be in [{low:.6g}, {high:.6g}] m (the involute of this gear, "
             f"root={root!r}); got {radius[bad].ravel()[0]!r}"
@@ -497,14 +504,61 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
     flat = np.clip(radius.ravel(), low, high)
     if faults:
         if root != "trochoid":
-            from geardyn._errors import GearDesignError
-
             raise GearDesignError(
                 f"faults are modelled on the real tooth: root must be 'trochoid' with faults; got {root!r}"
             )
-        grid, integrals = _faulted_tooth(gear, tuple(faults), root)
+        grid, integrals = _faulted_tooth(gear, tuple(faults), root, grid_size)
     else:
-        grid, integrals = _healthy_tooth(gear, root)
+        grid, integrals = _healthy_tooth(gear, root, *grid_size)
     result = _compliance_from(gear, grid, integrals, flat, elasticity)
     return ToothCompliance(*(np.asarray(getattr(result, f)).reshape(shape) for f in
                              ("bending", "shear", "axial", "foundation", "load_angle", "d", "h", "u_f")))
+
+
+def tooth_compliance_quad(gear, contact_radius, *, elasticity: str = "plane_strain") -> ToothCompliance:
+    """Straightforward reference: every beam integral by ``scipy.integrate.quad`` in y.
+
+    Integrates REFERENCES section 3 term by term at each contact radius with
+    ``gear.half_thickness(y)`` (the geometry's own inversion), splitting at the form point.
+    Slow (hundreds of integrand calls per term and position); an independent check of
+    :func:`tooth_compliance` (``root="trochoid"``, healthy tooth) and the baseline of
+    ``benchmarks/bench_tvms.py``.
+    """
+    from scipy.integrate import quad
+
+    e_eff, g_mod = effective_moduli(gear.material, elasticity)
+    width = gear.face_width
+    y0 = float(gear.root_section_y)
+    y_form = float(gear.form_point[1])
+    radii = np.atleast_1d(np.asarray(contact_radius, float))
+    out = {name: np.empty(radii.shape) for name in ToothCompliance.__dataclass_fields__}
+    for i, radius in enumerate(radii):
+        psi = float(gear.half_angle(radius))
+        alpha = float(np.arccos(gear.base_radius / radius)) - psi
+        h, y_load = radius * np.sin(psi), radius * np.cos(psi)
+        d = y_load - y0
+        breaks = [y0, min(y_form, y_load), y_load]
+
+        def integral(f):
+            return sum(quad(f, a, b, epsabs=0.0, epsrel=1e-11, limit=200)[0]
+                       for a, b in zip(breaks[:-1], breaks[1:]) if b > a)
+
+        def inertia(y):
+            return (2.0 * float(gear.half_thickness(y))) ** 3 * width / 12.0
+
+        def area(y):
+            return 2.0 * float(gear.half_thickness(y)) * width
+
+        cos_a, sin_a = np.cos(alpha), np.sin(alpha)
+        out["bending"][i] = integral(
+            lambda y: ((d - (y - y0)) * cos_a - h * sin_a) ** 2 / (e_eff * inertia(y)))
+        out["shear"][i] = integral(lambda y: SHEAR_FACTOR * cos_a**2 / (g_mod * area(y)))
+        out["axial"][i] = integral(lambda y: sin_a**2 / (e_eff * area(y)))
+        out["load_angle"][i], out["d"][i], out["h"][i] = alpha, d, h
+        out["u_f"][i] = y_load - h * np.tan(alpha) - gear.root_radius
+    r_f, theta_f = float(gear.root_radius), float(gear.root_half_angle)
+    out["foundation"] = np.asarray(foundation_compliance(
+        out["load_angle"], out["u_f"], 2 * r_f * theta_f, width, e_eff, theta_f,
+        r_f / gear.rim_radius))
+    shape = np.shape(contact_radius)
+    return ToothCompliance(**{k: v.reshape(shape) for k, v in out.items()})

@@ -1,0 +1,257 @@
+"""Time-varying mesh stiffness of a spur pair over pinion rotation, healthy or faulted.
+
+A healthy tooth pair's stiffness depends only on its contact position s on the line of action,
+so it is computed once on the positions the uniform angle grid visits
+(:func:`geardyn.geometry.contact.mesh_grid`) and gathered for every pair; only the pairs with a
+faulted tooth are recomputed, each faulted tooth once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from geardyn._validate import require_choice
+from geardyn.geometry.contact import gear_contact_radius, mesh_grid, pinion_contact_radius
+from geardyn.stiffness.hertz import hertz_stiffness
+from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS, tooth_compliance
+
+__all__ = ["MeshStiffness", "mesh_stiffness", "pair_stiffness_at"]
+
+DEFAULT_POINTS_PER_MESH = 200
+
+
+@dataclass(frozen=True)
+class MeshStiffness:
+    """Mesh stiffness over pinion rotation, per tooth pair and in total.
+
+    Attributes
+    ----------
+    pair : GearPair
+    faults : tuple
+        The fault specs applied.
+    revolutions : int
+        Pinion revolutions covered.
+    root : str
+        Root model, ``"trochoid"`` or ``"simplified"``.
+    angle : ndarray, shape (n,)
+        Pinion rotation [rad], uniform from 0, endpoint excluded (the record is periodic).
+    total : ndarray, shape (n,)
+        k_m, sum of the pair stiffnesses [N/m].
+    pair_stiffness : ndarray, shape (n_slots, n)
+        K of the j-th pair in contact counted from the one nearest the end of the line of
+        action [N/m]; 0 where the slot is empty (or its pair has a missing tooth).
+    pair_position : ndarray, shape (n_slots, n)
+        Contact position from T1 [m]; NaN where the slot is empty. A pair with a missing
+        tooth keeps the position where it would touch.
+    pinion_tooth, gear_tooth : ndarray of int, shape (n_slots, n)
+        Teeth of the pair in each slot, -1 where empty.
+    pairs_in_contact : ndarray of int, shape (n,)
+        Number of pairs carrying load (a missing tooth's pair carries none).
+    elasticity : str
+        ``"plane_strain"`` or ``"plane_stress"``.
+    """
+
+    pair: object
+    faults: tuple
+    revolutions: int
+    root: str
+    angle: np.ndarray
+    total: np.ndarray
+    pair_stiffness: np.ndarray
+    pair_position: np.ndarray
+    pinion_tooth: np.ndarray
+    gear_tooth: np.ndarray
+    pairs_in_contact: np.ndarray
+    elasticity: str = "plane_strain"
+
+    @property
+    def mean(self) -> float:
+        """Mean of ``total`` over the record [N/m]."""
+        return float(np.mean(self.total))
+
+    @property
+    def mesh_period_angle(self) -> float:
+        """2 pi / z_p [rad]."""
+        return 2.0 * math.pi / self.pair.pinion.teeth
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` on dims ``(slot, angle)`` with units in the attributes."""
+        import xarray as xr
+
+        slot = np.arange(self.pair_stiffness.shape[0])
+        coords = {"angle": ("angle", self.angle, {"units": "rad", "long_name": "pinion rotation"}),
+                  "slot": ("slot", slot)}
+        data = {
+            "total": ("angle", self.total, {"units": "N/m", "long_name": "mesh stiffness"}),
+            "pairs_in_contact": ("angle", self.pairs_in_contact),
+            "pair_stiffness": (("slot", "angle"), self.pair_stiffness, {"units": "N/m"}),
+            "pair_position": (("slot", "angle"), self.pair_position, {"units": "m"}),
+            "pinion_tooth": (("slot", "angle"), self.pinion_tooth),
+            "gear_tooth": (("slot", "angle"), self.gear_tooth),
+        }
+        attrs = {"root": self.root, "elasticity": self.elasticity,
+                 "revolutions": self.revolutions, "faults": repr(self.faults)}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def to_pandas(self):
+        """A ``pandas.DataFrame`` indexed by ``angle`` [rad]: total, pairs, per-slot columns."""
+        import pandas as pd
+
+        columns = {"total": self.total, "pairs_in_contact": self.pairs_in_contact}
+        for j in range(self.pair_stiffness.shape[0]):
+            columns[f"pair_stiffness_{j}"] = self.pair_stiffness[j]
+            columns[f"pair_position_{j}"] = self.pair_position[j]
+            columns[f"pinion_tooth_{j}"] = self.pinion_tooth[j]
+            columns[f"gear_tooth_{j}"] = self.gear_tooth[j]
+        return pd.DataFrame(columns, index=pd.Index(self.angle, name="angle"))
+
+
+def _hertz(pair, width):
+    p, g = pair.pinion.material, pair.gear.material
+    return hertz_stiffness(width, p.youngs_modulus, p.poisson_ratio, g.youngs_modulus, g.poisson_ratio)
+
+
+def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str = "plane_strain"):
+    r"""Stiffness of one healthy tooth pair touching at positions s on the line of action.
+
+    Parameters
+    ----------
+    pair : GearPair
+    position : array_like
+        s from T1 [m], within [contact_start_position, contact_end_position].
+    root, elasticity : str
+        See :func:`geardyn.tooth_compliance`.
+
+    Returns
+    -------
+    ndarray
+        K_pair [N/m], shaped like ``position``.
+
+    Notes
+    -----
+    .. math:: \frac{1}{K} = \frac{1}{k_h} + \sum_{\text{pinion, gear}}
+              \left(\frac{1}{k_b} + \frac{1}{k_s} + \frac{1}{k_a} + \frac{1}{k_f}\right)
+    """
+    s = np.asarray(position, dtype=float)
+    c_p = tooth_compliance(pair.pinion, pinion_contact_radius(pair, s), root=root, elasticity=elasticity)
+    c_g = tooth_compliance(pair.gear, gear_contact_radius(pair, s), root=root, elasticity=elasticity)
+    width = min(pair.pinion.face_width, pair.gear.face_width)
+    return 1.0 / (1.0 / _hertz(pair, width) + c_p.total + c_g.total)
+
+
+def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_POINTS_PER_MESH,
+                   faults=(), root: str = "trochoid", elasticity: str = "plane_strain") -> MeshStiffness:
+    r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
+
+    Parameters
+    ----------
+    pair : GearPair
+    revolutions : int
+        Pinion revolutions, >= 1 (a gear-tooth fault repeats over the hunting period
+        ``geardyn.faults.hunting_period_revolutions(pair)``).
+    points_per_mesh : int
+        Angle steps per mesh period 2 pi / z_p (default 200).
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        Faults on any teeth of either gear (checked with ``geardyn.faults.check_faults``).
+    root : {"trochoid", "simplified"}
+        Root model (see :func:`geardyn.tooth_compliance`); faults need ``"trochoid"``.
+    elasticity : {"plane_strain", "plane_stress"}
+        See :func:`geardyn.tooth_compliance`.
+
+    Returns
+    -------
+    MeshStiffness
+
+    Notes
+    -----
+    k_m(theta) = sum over the pairs in contact of K_pair(s_k(theta)), with the roll-angle
+    relation s_k = s_start + r_bp (theta - 2 pi k / z_p) and K_pair from
+    :func:`pair_stiffness_at` (Hertz once per pair, REFERENCES section 3). A faulted tooth
+    changes its compliance (sections from ``geardyn.faults``) and, on a pit, the Hertz contact
+    width: the narrower of the two flanks' widths is used, the pits' positions across the face
+    being unknown to each other. A ``MissingTooth`` makes each of its pairs carry 0.
+    Independent pair stiffnesses are summed; the coupling of neighbouring loaded teeth through
+    the gear body is not modelled (REFERENCES section 8: about 20 % too stiff in double contact).
+    """
+    require_choice("root", root, ROOT_MODELS)
+    require_choice("elasticity", elasticity, ELASTICITY)
+    faults = tuple(faults)
+    grid = mesh_grid(pair, revolutions, points_per_mesh)
+    s = grid.positions
+    r_pinion, r_gear = pinion_contact_radius(pair, s), gear_contact_radius(pair, s)
+    options = {"root": root, "elasticity": elasticity}
+    healthy = {"pinion": tooth_compliance(pair.pinion, r_pinion, **options).total,
+               "gear": tooth_compliance(pair.gear, r_gear, **options).total}
+    width = min(pair.pinion.face_width, pair.gear.face_width)
+    k_position = 1.0 / (1.0 / _hertz(pair, width) + healthy["pinion"] + healthy["gear"])
+
+    occupied = grid.position_index >= 0
+    j = np.where(occupied, grid.position_index, 0)
+    stiffness = np.where(occupied, k_position[j], 0.0)
+    k = grid.pair_index
+    z_p, z_g = pair.pinion.teeth, pair.gear.teeth
+    pinion_tooth = np.where(occupied, k % z_p, -1)
+    gear_tooth = np.where(occupied, k % z_g, -1)
+
+    if faults:
+        stiffness = _apply_faults(pair, faults, grid, stiffness, healthy, (r_pinion, r_gear),
+                                  width, root, elasticity)
+
+    return MeshStiffness(
+        pair=pair, faults=faults, revolutions=int(revolutions), root=root,
+        angle=grid.angle, total=stiffness.sum(axis=0), pair_stiffness=stiffness,
+        pair_position=np.where(occupied, s[j], np.nan), pinion_tooth=pinion_tooth,
+        gear_tooth=gear_tooth, pairs_in_contact=(stiffness > 0).sum(axis=0),
+        elasticity=elasticity,
+    )
+
+
+def _apply_faults(pair, faults, grid, stiffness, healthy, radii, width, root, elasticity):
+    """Recompute the pairs that have a faulted tooth (each faulted tooth integrated once)."""
+    from geardyn import faults as fault_models
+
+    if root != "trochoid":
+        from geardyn._errors import GearDesignError
+
+        raise GearDesignError(f"faults are modelled on the real tooth: root must be 'trochoid' "
+                              f"when faults are given; got {root!r}")
+    fault_models.check_faults(pair, faults)
+    gears = {"pinion": pair.pinion, "gear": pair.gear}
+    radius = {"pinion": radii[0], "gear": radii[1]}
+    # per faulted tooth: compliance and contact width along the positions, or None if missing
+    faulted = {}
+    for (side, tooth), group in fault_models.faults_by_tooth(faults).items():
+        if any(isinstance(f, fault_models.MissingTooth) for f in group):
+            faulted[(side, tooth)] = None
+            continue
+        gear = gears[side]
+        compliance = tooth_compliance(gear, radius[side], root=root, elasticity=elasticity,
+                                      faults=group).total
+        contact = np.asarray(fault_models.contact_width(gear, group, radius[side]), float)
+        faulted[(side, tooth)] = (compliance, contact)
+
+    stiffness = stiffness.copy()
+    occupied = grid.position_index >= 0
+    j = np.where(occupied, grid.position_index, 0)
+    for k in np.unique(grid.pair_index[occupied]):
+        keys = (("pinion", int(k % pair.pinion.teeth)), ("gear", int(k % pair.gear.teeth)))
+        if not any(key in faulted for key in keys):
+            continue
+        where = occupied & (grid.pair_index == k)
+        if any(key in faulted and faulted[key] is None for key in keys):
+            stiffness[where] = 0.0
+            continue
+        compliance = np.zeros_like(healthy["pinion"])
+        contact = np.full_like(compliance, width)
+        for key in keys:
+            if key in faulted:
+                compliance = compliance + faulted[key][0]
+                contact = np.minimum(contact, faulted[key][1])
+            else:
+                compliance = compliance + healthy[key[0]]
+        k_pair = 1.0 / (1.0 / _hertz(pair, contact) + compliance)
+        stiffness[where] = k_pair[j[where]]
+    return stiffness

@@ -1,0 +1,90 @@
+"""Tooth compliance on real rack-cut teeth: convergence, independent quadrature, options."""
+
+import numpy as np
+import pytest
+
+from geardyn._errors import GearDesignError
+from geardyn.geometry.spec import Gear
+from geardyn.stiffness.potential_energy import tooth_compliance, tooth_compliance_quad
+
+PINION = Gear(23, 2e-3, 20e-3, bore_radius=10e-3)
+GEAR = Gear(84, 2e-3, 20e-3, bore_radius=20e-3)
+pytestmark = pytest.mark.filterwarnings("ignore:fillet-foundation fit")
+
+
+def _radii(gear, n=7):
+    return np.linspace(gear.form_radius, gear.tip_radius, n)
+
+
+@pytest.mark.parametrize("gear", [PINION, GEAR], ids=["z23", "z84"])
+@pytest.mark.parametrize("root", ["trochoid", "simplified"])
+def test_quadrature_converged(gear, root):
+    # Issue 3: refining the grid (Gauss points 8 -> 12, segments doubled) changes every term
+    # by less than 0.01 %; measured: < 1e-8.
+    radii = _radii(gear)
+    coarse = tooth_compliance(gear, radii, root=root)
+    fine = tooth_compliance(gear, radii, root=root, gauss_points=12, fillet_segments=12,
+                            involute_segments=32)
+    for term in ("bending", "shear", "axial"):
+        np.testing.assert_allclose(getattr(coarse, term), getattr(fine, term), rtol=1e-6)
+
+
+@pytest.mark.parametrize("gear", [PINION, GEAR], ids=["z23", "z84"])
+def test_matches_adaptive_quadrature_in_y(gear):
+    # Independent construction: scipy.integrate.quad of each integrand in y, with the
+    # geometry's own half_thickness(y) inversion (no moments, no involute parametrisation).
+    radii = np.array([gear.form_radius * 1.0002, gear.pitch_radius, gear.tip_radius])
+    fast = tooth_compliance(gear, radii)
+    ref = tooth_compliance_quad(gear, radii)
+    for term in ("bending", "shear", "axial", "foundation", "load_angle", "d", "h", "u_f"):
+        np.testing.assert_allclose(getattr(fast, term), getattr(ref, term), rtol=1e-7)
+
+
+def test_load_geometry_at_pitch_point():
+    # On the pitch circle of a standard gear psi = pi / (2 z) (half the arc thickness pi m / 2),
+    # so h = r sin(pi/46) and alpha_1 = 20 deg - pi/46 (REFERENCES section 3).
+    r = PINION.pitch_radius
+    c = tooth_compliance(PINION, r)
+    assert float(c.h) == pytest.approx(r * np.sin(np.pi / 46), rel=1e-12)
+    assert float(c.load_angle) == pytest.approx(np.radians(20) - np.pi / 46, rel=1e-12)
+
+
+def test_plane_strain_scales_normal_terms_only():
+    # Plane strain replaces E by E / (1 - nu^2) = E / 0.91 in bending, axial and foundation;
+    # in-plane shear keeps G.
+    strain = tooth_compliance(PINION, PINION.pitch_radius, elasticity="plane_strain")
+    stress = tooth_compliance(PINION, PINION.pitch_radius, elasticity="plane_stress")
+    assert float(strain.bending / stress.bending) == pytest.approx(0.91, rel=1e-12)
+    assert float(strain.axial / stress.axial) == pytest.approx(0.91, rel=1e-12)
+    assert float(strain.foundation / stress.foundation) == pytest.approx(0.91, rel=1e-12)
+    assert float(strain.shear / stress.shear) == pytest.approx(1.0, rel=1e-12)
+
+
+def test_simplified_model_clamps_at_base_circle_when_root_is_above_it():
+    # z = 84: r_f = 81.5 mm > r_b = 78.934 mm, so the common model's beam starts on the base
+    # circle, at y0 = r_b cos(psi_b), below the real root section (REFERENCES section 2).
+    r = GEAR.pitch_radius
+    simple = tooth_compliance(GEAR, r, root="simplified")
+    real = tooth_compliance(GEAR, r)
+    psi_b = float(GEAR.half_angle(GEAR.base_radius))
+    offset = GEAR.root_section_y - GEAR.base_radius * np.cos(psi_b)
+    assert float(simple.d - real.d) == pytest.approx(offset, rel=1e-12)
+    assert offset > 2.5e-3  # r_f - r_b = 2.566 mm of extra beam
+    assert float(simple.beam) > 2 * float(real.beam)  # a longer, thinner cantilever
+
+
+def test_contact_radius_outside_involute_is_rejected():
+    with pytest.raises(GearDesignError, match=r"contact_radius must be in \[0.0217\d*, 0.025\] m"):
+        tooth_compliance(PINION, [0.022, 0.026])
+
+
+def test_unknown_root_model_is_rejected_with_hint():
+    with pytest.raises(GearDesignError, match=r"root must be one of .*got 'trochoide'.*did you mean 'trochoid'"):
+        tooth_compliance(PINION, 0.023, root="trochoide")
+
+
+def test_faults_need_the_real_root():
+    from geardyn.faults import RootCrack
+
+    with pytest.raises(GearDesignError, match=r"root must be 'trochoid' with faults; got 'simplified'"):
+        tooth_compliance(PINION, 0.023, root="simplified", faults=(RootCrack(),))
