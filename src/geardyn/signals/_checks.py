@@ -19,7 +19,10 @@ def as_signal(name: str, value: object, *, min_length: int = 2) -> np.ndarray:
     """Return ``value`` as a finite 1-D float array of at least ``min_length`` samples."""
     if isinstance(value, np.ndarray) and np.iscomplexobj(value):
         raise GearDesignError(f"{name} must be real-valued; got a complex array")
-    array = require_finite_array(name, value)
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        array = require_finite_array(name, value)  # raises with the helper's message
     if array.ndim != 1:
         raise GearDesignError(
             f"{name} must be a 1-D array (one channel, time on the only axis); "
@@ -28,6 +31,13 @@ def as_signal(name: str, value: object, *, min_length: int = 2) -> np.ndarray:
     if array.size < min_length:
         raise GearDesignError(
             f"{name} must have at least {min_length} samples; got {array.size}"
+        )
+    bad = ~np.isfinite(array)
+    if bad.any():
+        first = int(np.argmax(bad))
+        raise GearDesignError(
+            f"{name} must be finite everywhere; got {float(array[first])!r} at index {first} "
+            f"({int(bad.sum())} non-finite of {array.size} samples)"
         )
     return array
 

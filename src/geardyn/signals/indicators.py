@@ -68,7 +68,7 @@ def normalized_moment(x, power: int, name: str = "x") -> float:
     if m2 <= (np.finfo(float).eps * np.max(np.abs(x))) ** 2:
         raise GearDesignError(
             f"{name} must vary: its variance is 0 (to rounding), so its normalised moments "
-            f"are undefined; got a constant {x[0]!r}"
+            f"are undefined; got a constant {float(x[0])!r}"
         )
     return float(np.mean(centred**power) / m2 ** (power / 2))
 
@@ -99,9 +99,13 @@ def fm0(average, teeth: int, n_mesh_harmonics: int | None = None) -> float:
     h = top if n_mesh_harmonics is None else require_int("n_mesh_harmonics",
                                                          n_mesh_harmonics, low=1, high=top)
     total = amplitude[teeth * np.arange(1, h + 1)].sum()
-    if total == 0.0:
-        raise GearDesignError("average must contain the mesh frequency: FM0 undefined; got 0")
-    return float((x.max() - x.min()) / total)
+    peak_to_peak = x.max() - x.min()
+    if total <= 1e-12 * peak_to_peak:  # rounding-level mesh lines: FM0 would be ~1e15
+        raise GearDesignError(
+            f"average must contain the mesh frequency: FM0 undefined; got mesh amplitudes "
+            f"summing to {float(total):.3g} for a peak-to-peak of {float(peak_to_peak):.3g}"
+        )
+    return float(peak_to_peak / total)
 
 
 def fm4(difference) -> float:
@@ -142,7 +146,7 @@ def na4(residual, run_variances: Iterable[float] | None = None) -> float:
                           min_length=1)
     if np.any(variances <= 0):
         raise GearDesignError(
-            f"run_variances must all be > 0; got min {variances.min()!r}"
+            f"run_variances must all be > 0; got min {float(variances.min())!r}"
         )
     centred = r - r.mean()
     m2 = np.mean(centred * centred)

@@ -1,0 +1,151 @@
+"""TSA against closed forms: periodic waveforms recovered, noise down by sqrt(R), exact
+decomposition into regular / residual / difference, speed drift followed with a tacho."""
+
+import numpy as np
+import pytest
+
+from geardyn import GearDesignError, GearDesignWarning
+from geardyn.signals import decompose, pulse_times, tsa
+
+FS = 51200.0
+F_SHAFT = 30.0  # 51200 / 30 = 1706.67 samples per revolution: not an integer
+TEETH = 23
+
+
+def mesh_waveform(theta):
+    # mesh harmonics with phases, as a function of shaft angle [rad]
+    return (np.cos(TEETH * theta) + 0.4 * np.cos(2 * TEETH * theta + 0.3)
+            + 0.2 * np.cos(3 * TEETH * theta + 1.0))
+
+
+def test_default_points_per_rev_is_the_first_multiple_of_the_tooth_count():
+    # ceil(1706.67 / 23) = 75 -> 1725 points: no decimation, 75 points per tooth.
+    t = np.arange(int(FS)) / FS
+    result = tsa(mesh_waveform(2 * np.pi * F_SHAFT * t), FS, F_SHAFT, teeth=TEETH)
+    assert result.points_per_rev == 1725
+    assert result.revolutions == 29  # floor(30 rev x 51199/51200) whole revolutions
+    assert result.mesh_frequency_hz == pytest.approx(690.0)
+
+
+def test_periodic_signal_is_recovered_at_non_integer_samples_per_rev():
+    # The TSA of a synchronous signal is the signal itself; the only error is the cubic
+    # B-spline interpolation, ~1e-5 relative at 2070 Hz (f^4 law) for fs = 51.2 kHz.
+    t = np.arange(int(FS)) / FS
+    result = tsa(mesh_waveform(2 * np.pi * F_SHAFT * t), FS, F_SHAFT, teeth=TEETH)
+    np.testing.assert_allclose(result.average, mesh_waveform(result.angle), atol=2e-5)
+    amplitudes = result.order_amplitudes()
+    np.testing.assert_allclose(amplitudes[[23, 46, 69]], [1.0, 0.4, 0.2], rtol=5e-5)
+    spec = result.order_spectrum()
+    assert spec.order[np.argmax(spec.amplitude)] == 23.0  # mesh order on an exact bin
+    assert spec.frequency_hz[23] == pytest.approx(690.0)
+
+
+def test_noise_std_falls_as_one_over_sqrt_revolutions_integer_grid():
+    # 51200 / 25 = 2048 samples per rev and N = 2048: the resampling is the identity, so the
+    # average of R revolutions of white noise has std sigma / sqrt(R) exactly in expectation.
+    # Estimated from 2048 points: relative std of the estimate 1/sqrt(2 x 2048) = 1.6 %.
+    rng = np.random.default_rng(1)
+    sigma, revolutions = 0.5, 24
+    noise = sigma * rng.standard_normal(int(FS))
+    t = np.arange(noise.size) / FS
+    clean = mesh_waveform(2 * np.pi * 25.0 * t)
+    result = tsa(clean + noise, FS, 25.0, revolutions=revolutions, points_per_rev=2048,
+                 teeth=TEETH)
+    left = result.average - mesh_waveform(result.angle)
+    assert np.std(left) == pytest.approx(sigma / np.sqrt(revolutions), rel=0.06)
+
+
+def test_noise_reduction_holds_with_resampling(spline_noise_gain):
+    # At 1706.67 samples/rev the spline scales the noise variance by its mean gain (0.874,
+    # conftest), equally in every revolution; averaging R then divides the std by sqrt(R).
+    # Each std is estimated from 1725 points: ~1.7 % -> tolerances ~4 sigma.
+    rng = np.random.default_rng(7)
+    noise = rng.standard_normal(int(FS))
+    one = tsa(noise, FS, F_SHAFT, revolutions=1, teeth=TEETH).average
+    many = tsa(noise, FS, F_SHAFT, revolutions=29, teeth=TEETH).average
+    assert np.std(one) == pytest.approx(np.sqrt(spline_noise_gain), rel=0.07)
+    assert np.std(many) == pytest.approx(np.sqrt(spline_noise_gain / 29), rel=0.07)
+
+
+def test_decomposition_is_exact_on_known_orders():
+    # x = mean + mesh order + first sideband + a low order: each lands in its signal exactly
+    # (REFERENCES section 9: y = mesh harmonics, r = x - mean - y, d = r - first sidebands).
+    n = 1725
+    theta = 2 * np.pi * np.arange(n) / n
+    mesh = 1.0 * np.cos(TEETH * theta)
+    side = 0.3 * np.cos((TEETH + 1) * theta + 0.5)
+    low = 0.1 * np.cos(5 * theta)
+    result = decompose(0.7 + mesh + side + low, TEETH)
+    np.testing.assert_allclose(result.regular, mesh, atol=1e-12)
+    np.testing.assert_allclose(result.residual, side + low, atol=1e-12)
+    np.testing.assert_allclose(result.difference, low, atol=1e-12)
+    stripped = decompose(0.7 + mesh + side + low, TEETH, remove_shaft_orders=5)
+    np.testing.assert_allclose(stripped.difference, 0.0, atol=1e-12)
+    assert result.mesh_orders[:3] == (23, 46, 69)
+    assert len(result.mesh_orders) == 862 // 23  # all mesh harmonics below order N/2 = 862
+
+
+def _ramp(duration=1.0, f0=28.0, f1=32.0):
+    # shaft speed rising linearly f0 -> f1: revolutions n(t) = f0 t + (f1 - f0) t^2 / (2 T)
+    t = np.arange(int(duration * FS)) / FS
+    rate = (f1 - f0) / duration
+    turns = f0 * t + 0.5 * rate * t * t
+    k = np.arange(int(turns[-1]) + 1)
+    pulses = (-f0 + np.sqrt(f0 * f0 + 2 * rate * k)) / rate  # n(t_k) = k, exact
+    return t, turns, pulses
+
+
+def test_tacho_follows_a_speed_ramp_that_smears_a_constant_speed_average():
+    t, turns, pulses = _ramp()
+    x = mesh_waveform(2 * np.pi * turns)
+    tracked = tsa(x, FS, tacho=pulses, teeth=TEETH)
+    # PCHIP through the pulse times of a quadratic n(t): waveform error measured 1.3e-4.
+    np.testing.assert_allclose(tracked.average, mesh_waveform(tracked.angle), atol=5e-4)
+    assert tracked.order_amplitudes()[23] == pytest.approx(1.0, rel=1e-3)
+    assert tracked.shaft_frequency_hz == pytest.approx(tracked.revolutions / (
+        pulses[tracked.revolutions] - pulses[0]))
+    # A constant 30 Hz assumption drifts by up to +-2 mesh periods over the record: the
+    # mesh order averages out to well below half its amplitude.
+    smeared = tsa(x, FS, 30.0, teeth=TEETH)
+    assert smeared.order_amplitudes()[23] < 0.5
+
+
+def test_tacho_pulse_signal_edges_are_found_to_a_sample():
+    t, turns, pulses = _ramp()
+    key = (np.mod(turns, 1.0) < 0.02).astype(float)  # pulse starts at each whole turn
+    found = pulse_times(key, FS)
+    # the first pulse (t = 0, already high) has no rising edge; the others within 1/fs
+    np.testing.assert_allclose(found, pulses[1:], atol=1.0 / FS)
+    x = mesh_waveform(2 * np.pi * turns)
+    result = tsa(x, FS, tacho=key, teeth=TEETH)
+    assert result.order_amplitudes()[23] == pytest.approx(1.0, rel=1e-2)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"signal": np.zeros(1000)}, r"signal must cover at least one revolution at "
+                                     r"shaft_frequency_hz=30 \(1706.7 samples\); got 1000"),
+        ({"fs": 1000.0}, r"fs must be > 2 x the highest requested frequency \(the mesh "
+                         r"frequency\) = 1380 Hz"),
+        ({"revolutions": 40}, r"revolutions must be an integer in \[1, 29\]; got 40"),
+        ({"points_per_rev": 40}, r"points_per_rev must be an integer in \[48, inf\]; got 40"),
+        ({"shaft_frequency_hz": None}, r"give exactly one of shaft_frequency_hz and tacho"),
+        ({"tacho": [0.0, 0.1]}, r"give exactly one of shaft_frequency_hz and tacho"),
+        ({"teeth": 0}, r"teeth must be an integer in \[1, inf\]; got 0"),
+    ],
+)
+def test_bad_input_raises_clear_errors(kwargs, message):
+    args = {"signal": np.ones(int(FS)), "fs": FS, "shaft_frequency_hz": F_SHAFT,
+            "teeth": TEETH} | kwargs
+    with pytest.raises(GearDesignError, match=message):
+        tsa(args.pop("signal"), args.pop("fs"), **args)
+
+
+def test_bad_tacho_raises_and_decimation_warns():
+    with pytest.raises(GearDesignError, match=r"tacho pulse times must be strictly increasing"):
+        tsa(np.ones(int(FS)), FS, tacho=[0.0, 0.5, 0.4], teeth=TEETH)
+    with pytest.raises(GearDesignError, match=r"tacho must cross the threshold .* at least twice"):
+        tsa(np.ones(100), FS, tacho=np.r_[np.zeros(50), np.ones(50)], teeth=TEETH)
+    with pytest.warns(GearDesignWarning, match=r"points_per_rev=1024 is below the 1706.7"):
+        tsa(np.ones(int(FS)), FS, F_SHAFT, points_per_rev=1024, teeth=TEETH)
