@@ -19,7 +19,8 @@ Schema (all values SI, as everywhere in geardyn)::
     [operation]         pinion_speed_rpm, pinion_torque
     [[faults]]          type = "crack" | "pit" | "missing", plus that fault's fields
     [stiffness]         points_per_mesh, root = "trochoid" | "simplified"
-    [simulation]        duration, fs, settle, snr_db, seed
+    [simulation]        duration, fs, settle, snr_db, seed, sensor_location,
+                        sensor_direction_deg, sensor_quantity
 """
 
 from __future__ import annotations
@@ -52,7 +53,6 @@ __all__ = [
 
 _POS = ("real", 0.0, None, "(")      # > 0
 _NONNEG = ("real", 0.0, None, "[")   # >= 0
-_REAL = ("real", None, None, "[")
 
 _GEAR_KEYS: dict[str, tuple] = {
     "teeth": ("int", 5, 10_000, "["),
@@ -80,12 +80,12 @@ _SYSTEM_KEYS: dict[str, tuple] = {
     "bearing_stiffness": ("real_or_list", 0.0, None, "("),
     "bearing_damping": ("real_or_list", 0.0, None, "["),
     "mesh_damping_ratio": ("real", 0.0, 1.0, "["),
-    "friction_coefficient": ("real", 0.0, 1.0, "["),
+    "friction_coefficient": ("real", 0.0, 0.5, "["),
     "backlash": _NONNEG,
 }
 _OPERATION_KEYS: dict[str, tuple] = {
     "pinion_speed_rpm": ("real", 0.0, 1e5, "("),
-    "pinion_torque": _REAL,
+    "pinion_torque": _NONNEG,
 }
 _STIFFNESS_KEYS: dict[str, tuple] = {
     "points_per_mesh": ("int", 8, 100_000, "["),
@@ -97,6 +97,9 @@ _SIMULATION_KEYS: dict[str, tuple] = {
     "settle": _NONNEG,
     "snr_db": ("real", -60.0, 200.0, "["),
     "seed": ("int", 0, None, "["),
+    "sensor_location": ("str", ("pinion", "gear")),
+    "sensor_direction_deg": ("real", -360.0, 360.0, "["),
+    "sensor_quantity": ("str", ("acceleration", "velocity", "displacement")),
 }
 _GEAR_NAMES = ("pinion", "gear")
 _FAULT_COMMON: dict[str, tuple] = {
@@ -136,9 +139,8 @@ def _check_value(path: str, value: Any, check: tuple, source: str) -> Any:
     if kind == "real_or_list" and isinstance(value, list):
         if not value:
             raise GearDesignError(f"{source}: {path} must be a number or a non-empty list; got []")
-        return tuple(
-            _check_value(f"{path}[{i}]", v, ("real", *check[1:]), source) for i, v in enumerate(value)
-        )
+        # nested lists too: bearing values per gear and per direction, ((px, py), (gx, gy))
+        return tuple(_check_value(f"{path}[{i}]", v, check, source) for i, v in enumerate(value))
     low, high, brackets = check[1], check[2], check[3]
     if kind == "int":
         if isinstance(value, bool) or not isinstance(value, int):
@@ -218,6 +220,13 @@ class SimulationSettings:
         Signal-to-noise ratio of added white Gaussian noise [dB]; None = no noise.
     seed : int
         Seed of the noise generator (the same seed gives the same signal).
+    sensor_location : {"pinion", "gear"}
+        Bearing whose housing motion is the signal (the seed: radial, on the housing).
+    sensor_direction_deg : float or None
+        Sensor axis from the x (friction) towards the y (line of action) axis [deg]; None = 90,
+        along the line of action.
+    sensor_quantity : {"acceleration", "velocity", "displacement"}
+        What the sensor measures [m/s^2, m/s, m].
     """
 
     duration: float = 1.0
@@ -225,6 +234,14 @@ class SimulationSettings:
     settle: float | None = None
     snr_db: float | None = None
     seed: int = 0
+    sensor_location: str = "pinion"
+    sensor_direction_deg: float | None = None
+    sensor_quantity: str = "acceleration"
+
+    @property
+    def units(self) -> str:
+        """Unit of the sensor signal."""
+        return {"acceleration": "m/s^2", "velocity": "m/s", "displacement": "m"}[self.sensor_quantity]
 
 
 class BuiltSimulation(NamedTuple):

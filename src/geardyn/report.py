@@ -431,6 +431,9 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
         "<p class='note'>Verdicts use fixed thresholds that read the seed's words; they are listed "
         "under <code>geardyn.study.CLAIM_THRESHOLDS</code> and in docs/cli.md. A claim that does not "
         "hold is reported as such.</p>")
+    if study.warnings:
+        intro += ("<p><b>Warnings raised by the model:</b></p><ul>"
+                  + "".join(f"<li>{html.escape(w)}</li>" for w in study.warnings) + "</ul>")
     files = sorted(written)
     report = write_report(
         out / "report.html", title="geardyn: the seed study", intro=intro, claims=study.claims,

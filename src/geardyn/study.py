@@ -110,8 +110,9 @@ class SignalAnalysis:
     residual_peak_angle : float
         Shaft angle of the largest |TSA residual| [rad], 0 = start of a revolution.
     periodic_fraction : float
-        Share of revolutions whose largest |signal| lies within one mesh period of the most
-        common angle (1 for impacts once per revolution).
+        Share of revolutions whose largest event starts (first sample at half the revolution's
+        max |signal|) within one mesh period of the median onset angle: 1 for one impact per
+        revolution at a fixed angle, about 2/z or less for a healthy, mesh-periodic signal.
     rms, peak : float
         Of the whole signal.
     """
@@ -216,13 +217,15 @@ def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
     angle = 2 * np.pi * np.argmax(np.abs(residual)) / residual.size
     inds = signals.indicators(sync, ser_harmonics=HARMONICS).as_dict()
 
-    # Once-per-revolution events: angle of the largest |x| in each revolution.
+    # Once-per-revolution events: in each revolution, the onset of its largest event (first
+    # sample reaching half the revolution's max |x|). The onset, not the max: after a shock
+    # the structure rings for several mesh periods and the largest sample wanders among them.
     per_rev = int(round(fs / shaft_hz))
-    usable = x[: (x.size // per_rev) * per_rev].reshape(-1, per_rev)
-    peak_idx = np.argmax(np.abs(usable), axis=1)
+    usable = np.abs(x[: (x.size // per_rev) * per_rev].reshape(-1, per_rev))
+    onset = np.argmax(usable >= 0.5 * usable.max(axis=1, keepdims=True), axis=1)
     mesh_samples = per_rev / teeth
-    centre = np.median(peak_idx)
-    dist = np.abs((peak_idx - centre + per_rev / 2) % per_rev - per_rev / 2)
+    centre = np.median(onset)
+    dist = np.abs((onset - centre + per_rev / 2) % per_rev - per_rev / 2)
     periodic = float(np.mean(dist <= mesh_samples))
 
     return SignalAnalysis(
@@ -267,7 +270,9 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     ``progress(message, done)`` is called before (``done=False``) and after (``done=True``) each
     of the three steps (stiffness, dynamics, analysis), for a progress bar.
     """
-    from geardyn import mesh_stiffness, simulate
+    from geardyn import mesh_stiffness
+    # (not `from geardyn import simulate`: the lazy export returns the module of that name)
+    from geardyn.dynamics.simulate import simulate
 
     report = progress or (lambda _msg, _done: None)
 
@@ -288,7 +293,8 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     t0 = _time.perf_counter()
     response = simulate(system, settings.duration, faults=faults, fs=settings.fs,
                         settle=settings.settle, stiffness=stiffness)
-    signal = np.asarray(response.signal(), dtype=float)
+    signal = np.asarray(response.signal(settings.sensor_direction_deg, settings.sensor_location,
+                                        settings.sensor_quantity), dtype=float)
     if settings.snr_db is not None:
         from geardyn.signals import add_noise
 
@@ -325,6 +331,7 @@ class Study:
     claims: tuple
     duration: float
     wall_time: float
+    warnings: tuple[str, ...] = ()
 
 
 def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | None = None,
@@ -333,14 +340,20 @@ def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | Non
 
     ``progress`` is passed to :func:`run_case` (3 steps per case, 12 in all).
     """
+    import warnings
+
     t0 = _time.perf_counter()
     cases = {}
-    for name in SEED_CASES:
-        config = seed_config(name, duration=duration, fs=fs, snr_db=snr_db, seed=seed)
-        cases[name] = run_case(name, config, progress=progress)
+    # Warnings of the stages (e.g. a fit used outside its range) go into the report, once each.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for name in SEED_CASES:
+            config = seed_config(name, duration=duration, fs=fs, snr_db=snr_db, seed=seed)
+            cases[name] = run_case(name, config, progress=progress)
+    notes = tuple(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught))
     claims = check_claims(cases)
     return Study(cases=cases, claims=claims, duration=duration,
-                 wall_time=_time.perf_counter() - t0)
+                 wall_time=_time.perf_counter() - t0, warnings=notes)
 
 
 # --- claims -----------------------------------------------------------------------------------
@@ -448,8 +461,10 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     claims.append(Claim(
         "missing", "very large shocks once per pinion revolution",
         f"peak |a| {A['missing'].peak:.3g} = {shock:.1f} x healthy (threshold "
-        f"{th['missing_shock_ratio']:g}); {100 * per:.0f} % of revolutions peak at the same angle "
-        f"(threshold {100 * th['periodic_fraction']:.0f} %); contact lost "
+        f"{th['missing_shock_ratio']:g}); the largest event of {100 * per:.0f} % of the revolutions "
+        f"starts within one mesh period of the same angle (healthy: "
+        f"{100 * A['healthy'].periodic_fraction:.0f} %; threshold "
+        f"{100 * th['periodic_fraction']:.0f} %); contact lost "
         f"{100 * m.contact_loss_fraction:.2f} % of the time",
         bool(shock >= th["missing_shock_ratio"] and per >= th["periodic_fraction"])))
 

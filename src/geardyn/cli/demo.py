@@ -75,6 +75,8 @@ def demo(
         bar.update(task, description="writing report")
         written = write_study_outputs(study, out)
         bar.advance(task)
+    for note in study.warnings:
+        console.print(f"[yellow]note[/]: {note}")
     print_claims(console, study.claims)
     held = sum(c.holds for c in study.claims)
     console.print(f"{held} of {len(study.claims)} claims hold. Wrote {len(written)} files to "
