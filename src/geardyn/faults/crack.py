@@ -23,7 +23,8 @@ from geardyn.faults.spec import RootCrack
 
 __all__ = ["CrackSlices", "crack_slices", "tooth_top_y"]
 
-_BISECTION_STEPS = 48  # halves a ~5 mm bracket to ~2e-17 m: below any geometric tolerance
+_TABLE_POINTS = 65  # bracket table over the flank (~70 um steps on the reference pinion)
+_SECANT_STEPS = 8  # Illinois steps from a ~70 um bracket: rounding level (tests/faults)
 
 
 @dataclass(frozen=True)
@@ -61,14 +62,13 @@ class CrackSlices:
 
 def tooth_top_y(gear) -> float:
     """Beam coordinate of the tooth tip corner, r_a cos(theta_a) [m]: the top of the beam."""
-    tip = gear.tip_radius
-    return float(tip * np.cos(gear.half_angle(tip)))
+    return float(gear.tip_point[1])
 
 
 def _slice_depths(crack: RootCrack, face_width: float) -> tuple[np.ndarray, np.ndarray]:
     """Slice boundaries [m] and the crack depth at each slice centre [m]."""
     cracked = face_width if crack.face_length is None else min(crack.face_length, face_width)
-    if crack.is_uniform or (crack.depth_end == crack.depth and cracked == face_width):
+    if not crack.is_sliced:
         return np.array([0.0, face_width]), np.array([crack.depth])
     end = crack.depth if crack.depth_end is None else crack.depth_end
     edges = np.linspace(0.0, cracked, crack.slices + 1)
@@ -79,6 +79,36 @@ def _slice_depths(crack: RootCrack, face_width: float) -> tuple[np.ndarray, np.n
         edges = np.append(edges, face_width)
         depth = np.append(depth, 0.0)
     return edges, depth
+
+
+def _solve_half_thickness(gear, target: np.ndarray, y_low: float, y_high: float) -> np.ndarray:
+    """y in (y_low, y_high] where the half-thickness falls to each ``target`` [m]; inf if never.
+
+    The half-thickness decreases with y above the crack origin: bracket each root on a table,
+    then refine by the secant method inside its bracket (a handful of vectorised calls of
+    ``gear.half_thickness``, each of which costs more than the arithmetic).
+    """
+    table_y = np.linspace(y_low, y_high, _TABLE_POINTS)
+    table_h = np.asarray(gear.half_thickness(table_y), dtype=float)
+    reaches_tip = table_h[-1] > target  # weakened up to the tip: no root on the flank
+    # first table index where h <= target (h decreasing): the root lies in [k - 1, k]
+    k = np.clip(np.argmax(table_h[None, :] <= target[:, None], axis=1), 1, _TABLE_POINTS - 1)
+    lo_y, hi_y = table_y[k - 1], table_y[k]
+    lo_f, hi_f = table_h[k - 1] - target, table_h[k] - target
+    side = np.zeros(target.shape, dtype=int)  # which end moved last: Illinois rule
+    for _ in range(_SECANT_STEPS):
+        span = np.where(lo_f - hi_f > 0, lo_f - hi_f, 1.0)
+        guess = np.clip(lo_y + lo_f * (hi_y - lo_y) / span, lo_y, hi_y)
+        f = np.asarray(gear.half_thickness(guess), dtype=float) - target
+        above = f > 0
+        # Illinois: halve the value kept at the end that did not move twice in a row
+        hi_f = np.where(above & (side == 1), 0.5 * hi_f, hi_f)
+        lo_f = np.where(~above & (side == -1), 0.5 * lo_f, lo_f)
+        side = np.where(above, 1, -1)
+        lo_y, lo_f = np.where(above, guess, lo_y), np.where(above, f, lo_f)
+        hi_y, hi_f = np.where(above, hi_y, guess), np.where(above, hi_f, f)
+    root = np.where(np.abs(lo_f) < np.abs(hi_f), lo_y, hi_y)
+    return np.where(reaches_tip, np.inf, root)
 
 
 @lru_cache(maxsize=512)
@@ -99,7 +129,7 @@ def crack_slices(gear, crack: RootCrack) -> CrackSlices:
     Notes
     -----
     The upper end of the weakened region solves h_x(y) = h_q on the flank above the crack
-    origin, by bisection on all slices at once (the half-thickness decreases with y there).
+    origin, for all slices at once (the half-thickness decreases with y there).
     The result is cached: ``Gear`` and ``RootCrack`` are frozen and hashable.
     """
     edges, depth = _slice_depths(crack, float(gear.face_width))
@@ -109,15 +139,7 @@ def crack_slices(gear, crack: RootCrack) -> CrackSlices:
     tip_y = y_c - depth * np.cos(alpha)
 
     y_top = tooth_top_y(gear)
-    reaches_tip = np.asarray(gear.half_thickness(np.full_like(tip_x, y_top))) > tip_x
-    low = np.full_like(tip_x, y_c)
-    high = np.full_like(tip_x, y_top)
-    for _ in range(_BISECTION_STEPS):
-        mid = 0.5 * (low + high)
-        above = np.asarray(gear.half_thickness(mid)) > tip_x  # still weakened at mid
-        low = np.where(above, mid, low)
-        high = np.where(above, high, mid)
-    region_top = np.where(reaches_tip, np.inf, 0.5 * (low + high))
+    region_top = _solve_half_thickness(gear, tip_x, y_c, y_top)
     region_top = np.where(depth > 0, region_top, y_c)  # intact slice: empty region
 
     arrays = [np.diff(edges), edges, depth, tip_x, tip_y, region_top]

@@ -70,8 +70,9 @@ class RootCrack:
         Length of the crack along the face width [m], from the face z = 0; None = the whole
         face width. The rest of the face is intact.
     slices : int
-        Number of face-width slices over the cracked length when the depth is not uniform
-        (the sliced tooth is that many beams in parallel); ignored for a uniform full-face crack.
+        Number of face-width slices over the cracked length when ``depth_end`` or
+        ``face_length`` is given (the sliced tooth is that many beams in parallel, each with
+        the depth at its centre); unused otherwise, where one slice is exact.
     """
 
     gear: str = "pinion"
@@ -98,10 +99,12 @@ class RootCrack:
         object.__setattr__(self, "slices", require_int("slices", self.slices, 1, 1000))
 
     @property
-    def is_uniform(self) -> bool:
-        """True when the crack has one depth over the whole face (a single slice is exact)."""
-        same = self.depth_end is None or self.depth_end == self.depth
-        return same and self.face_length is None
+    def is_sliced(self) -> bool:
+        """True when the face width is sliced: ``depth_end`` or ``face_length`` is given.
+
+        A crack with neither is uniform across the face and one slice is exact.
+        """
+        return self.depth_end is not None or self.face_length is not None
 
 
 @dataclass(frozen=True)
