@@ -60,6 +60,7 @@ CLAIM_THRESHOLDS = {
     "missing_tvms_fraction": 0.05,       # "near zero": min TVMS <= 5 % of the healthy mean
     "missing_shock_ratio": 3.0,          # "large shocks": peak |a| >= 3 x the healthy peak
     "periodic_fraction": 0.8,            # once per revolution in >= 80 % of the revolutions
+    "dominance": 2.0,                    # ... standing out: >= 2 x the rest of the revolution
     "comb_relative": 0.1,                # a comb line counts when >= 10 % of the largest k f_m
     "comb_min_lines": 20,                # "wide comb": >= 20 such f_p lines besides k f_m
     "comparable_ratio": 0.5,             # "comparable": largest sideband >= 0.5 x its harmonic
@@ -97,7 +98,12 @@ class SignalAnalysis:
     harmonic_amplitude : ndarray, shape (n_harmonics,)
         Amplitude of each mesh harmonic.
     sideband_energy : ndarray, shape (n_harmonics,)
-        Sum of the squared sideband amplitudes around each harmonic [unit^2].
+        Sum of the squared sideband amplitudes around each harmonic, in the spectrum of the
+        whole record [unit^2].
+    sync_sideband_energy : ndarray, shape (n_harmonics,)
+        The same on the TSA's order spectrum (orders h z +- 1..6): only what is synchronous
+        with the shaft, so non-synchronous lines and noise do not count [unit^2]. The claims and
+        orderings use this one, as a diagnostician would.
     mesh_power_fraction : float
         Share of the spectral power (DC excluded) within +-2 bins of the mesh harmonics.
     comb_lines : int
@@ -112,7 +118,11 @@ class SignalAnalysis:
     periodic_fraction : float
         Share of revolutions whose largest event starts (first sample at half the revolution's
         max |signal|) within one mesh period of the median onset angle: 1 for one impact per
-        revolution at a fixed angle, about 2/z or less for a healthy, mesh-periodic signal.
+        revolution at a fixed angle. A deterministic periodic signal repeats every revolution,
+        so this alone does not make an impact: see ``dominance``.
+    dominance : float
+        Median over revolutions of max |signal| / max |signal| farther than a quarter revolution
+        from it: about 1 when every mesh looks alike, >> 1 for one shock per revolution.
     rms, peak : float
         Of the whole signal.
     """
@@ -124,19 +134,21 @@ class SignalAnalysis:
     sidebands: Any
     harmonic_amplitude: np.ndarray
     sideband_energy: np.ndarray
+    sync_sideband_energy: np.ndarray
     mesh_power_fraction: float
     comb_lines: int
     tsa: Any
     indicators: Mapping[str, float]
     residual_peak_angle: float
     periodic_fraction: float
+    dominance: float
     rms: float
     peak: float
 
     @property
     def total_sideband_energy(self) -> float:
-        """Sideband energy summed over the analysed harmonics [unit^2]."""
-        return float(np.sum(self.sideband_energy))
+        """Synchronous (TSA) sideband energy summed over the analysed harmonics [unit^2]."""
+        return float(np.sum(self.sync_sideband_energy))
 
     @property
     def residual_kurtosis(self) -> float:
@@ -146,9 +158,11 @@ class SignalAnalysis:
     def summary(self) -> dict[str, float]:
         """The numbers of one row of the indicators table."""
         row = {"rms": self.rms, "peak": self.peak, **{k: float(v) for k, v in self.indicators.items()}}
-        row["sideband_energy"] = self.total_sideband_energy
-        for h, e in zip(HARMONICS, self.sideband_energy, strict=True):
-            row[f"sideband_energy_h{h}"] = float(e)
+        row["sideband_energy_tsa"] = self.total_sideband_energy
+        for h, e in zip(HARMONICS, self.sync_sideband_energy, strict=True):
+            row[f"sideband_energy_tsa_h{h}"] = float(e)
+        row["sideband_energy_spectrum"] = float(np.sum(self.sideband_energy))
+        row["dominance"] = self.dominance
         row["mesh_power_fraction"] = self.mesh_power_fraction
         row["comb_lines"] = self.comb_lines
         return row
@@ -216,6 +230,15 @@ def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
     residual = np.asarray(sync.residual)
     angle = 2 * np.pi * np.argmax(np.abs(residual)) / residual.size
     inds = signals.indicators(sync, ser_harmonics=HARMONICS).as_dict()
+    order_amp = sync.order_amplitudes()
+    side_orders = np.array([[h * teeth + sgn * o for sgn in (-1, 1) for o in ORDERS]
+                            for h in HARMONICS])
+    if side_orders.max() >= order_amp.size:
+        raise GearDesignError(
+            f"the TSA resolves orders up to {order_amp.size - 1}; harmonic {HARMONICS[-1]} "
+            f"+ {ORDERS[-1]} sidebands needs {side_orders.max()}: raise fs"
+        )
+    sync_energy = np.sum(order_amp[side_orders] ** 2, axis=1)
 
     # Once-per-revolution events: in each revolution, the onset of its largest event (first
     # sample reaching half the revolution's max |x|). The onset, not the max: after a shock
@@ -227,12 +250,17 @@ def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
     centre = np.median(onset)
     dist = np.abs((onset - centre + per_rev / 2) % per_rev - per_rev / 2)
     periodic = float(np.mean(dist <= mesh_samples))
+    peak_at = np.argmax(usable, axis=1)
+    lag = np.abs((np.arange(per_rev)[None, :] - peak_at[:, None] + per_rev / 2) % per_rev
+                 - per_rev / 2)
+    far = np.where(lag > per_rev / 4, usable, 0.0).max(axis=1)
+    dominance = float(np.median(usable.max(axis=1) / np.maximum(far, np.finfo(float).tiny)))
 
     return SignalAnalysis(
         fs=fs, shaft_hz=shaft_hz, mesh_hz=mesh_hz, spectrum=spec, sidebands=table,
         harmonic_amplitude=harmonic_amp, sideband_energy=sideband_energy,
-        mesh_power_fraction=mesh_fraction, comb_lines=comb, tsa=sync, indicators=inds,
-        residual_peak_angle=float(angle), periodic_fraction=periodic,
+        sync_sideband_energy=sync_energy, mesh_power_fraction=mesh_fraction, comb_lines=comb, tsa=sync, indicators=inds,
+        residual_peak_angle=float(angle), periodic_fraction=periodic, dominance=dominance,
         rms=float(np.sqrt(np.mean(x**2))), peak=float(np.max(np.abs(x))),
     )
 
@@ -423,13 +451,13 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
         bool(in_window and kurt["crack"] > kurt["healthy"])))
 
     # Crack: f_p sidebands, strongest around 2 f_m.
-    e = A["crack"].sideband_energy
-    e0 = A["healthy"].sideband_energy
+    e = A["crack"].sync_sideband_energy
+    e0 = A["healthy"].sync_sideband_energy
     strongest = HARMONICS[int(np.argmax(e))]
     gain = _db(A["crack"].total_sideband_energy / max(A["healthy"].total_sideband_energy, 1e-300))
     claims.append(Claim(
         "crack", "f_p sidebands around the mesh harmonics, strongest around 2 f_m",
-        f"sideband energy {gain:+.1f} dB vs healthy; per harmonic 1..5: "
+        f"synchronous (TSA) sideband energy {gain:+.1f} dB vs healthy; per harmonic 1..5: "
         + ", ".join(f"{_db(v / max(e0.sum(), 1e-300)):+.1f}" for v in e)
         + f" dB re healthy total; strongest around {strongest} f_m",
         bool(gain > 0 and strongest == 2)))
@@ -438,7 +466,7 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     ratio = _db(A["pit"].total_sideband_energy / max(A["crack"].total_sideband_energy, 1e-300))
     claims.append(Claim(
         "pit", "f_p sidebands present but much weaker than for the crack",
-        f"pit sideband energy {ratio:+.1f} dB re crack (threshold "
+        f"pit synchronous sideband energy {ratio:+.1f} dB re crack (threshold "
         f"{th['pit_vs_crack_sideband_db']:+.0f} dB); "
         f"{_db(A['pit'].total_sideband_energy / max(A['healthy'].total_sideband_energy, 1e-300)):+.1f}"
         " dB re healthy",
@@ -458,15 +486,18 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     # Missing tooth: large shocks once per revolution.
     shock = A["missing"].peak / A["healthy"].peak
     per = A["missing"].periodic_fraction
+    dom = A["missing"].dominance
     claims.append(Claim(
         "missing", "very large shocks once per pinion revolution",
         f"peak |a| {A['missing'].peak:.3g} = {shock:.1f} x healthy (threshold "
         f"{th['missing_shock_ratio']:g}); the largest event of {100 * per:.0f} % of the revolutions "
         f"starts within one mesh period of the same angle (healthy: "
         f"{100 * A['healthy'].periodic_fraction:.0f} %; threshold "
-        f"{100 * th['periodic_fraction']:.0f} %); contact lost "
-        f"{100 * m.contact_loss_fraction:.2f} % of the time",
-        bool(shock >= th["missing_shock_ratio"] and per >= th["periodic_fraction"])))
+        f"{100 * th['periodic_fraction']:.0f} %); it is {dom:.1f} x the largest |a| a quarter "
+        f"revolution away (healthy {A['healthy'].dominance:.2f}; threshold "
+        f"{th['dominance']:g}); contact lost {100 * m.contact_loss_fraction:.2f} % of the time",
+        bool(shock >= th["missing_shock_ratio"] and per >= th["periodic_fraction"]
+             and dom >= th["dominance"])))
 
     # Missing tooth: wide comb with amplitudes comparable to the mesh harmonics.
     tab = A["missing"].sidebands
@@ -487,7 +518,7 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     order = ("missing", "crack", "pit", "healthy")
     sbe = [A[k].total_sideband_energy for k in order]
     claims.append(Claim(
-        "all", "severity ordering missing > crack > pit > healthy in sideband energy",
+        "all", "severity ordering missing > crack > pit > healthy in synchronous sideband energy",
         ", ".join(f"{k} {_db(v / max(sbe[-1], 1e-300)):+.1f} dB" for k, v in zip(order, sbe, strict=True))
         + " (re healthy)",
         bool(all(a > b for a, b in zip(sbe, sbe[1:])))))
