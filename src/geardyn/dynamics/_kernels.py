@@ -1,0 +1,277 @@
+"""Every numba kernel of the dynamics stage: the 6-DOF right-hand side and the RK4 integrators.
+
+Array rules (one place where "no Python objects" holds):
+
+- ``params`` is a float64 vector laid out by the ``P_*`` indices below (built by
+  ``geardyn.dynamics.simulate._pack_params``); SI units.
+- ``table`` is a float64 (4, n_table) periodic mesh table over the nominal pinion angle, rows
+  ``TAB_*``: total stiffness [N/m] and the three friction factors [-, m, m] (see
+  ``geardyn.dynamics.simulate.mesh_table``). Only the first ``n_table`` columns are read, so tables
+  of different lengths can share one padded batch array.
+- State: ``q`` = (x_p, y_p, theta_p, x_g, y_g, theta_g) [m, m, rad, m, m, rad], ``v`` = dq/dt.
+- Outputs are preallocated by the caller; a kernel returns a status vector
+  ``(code, sample, dof)``: code 0 = success, 1 = a non-finite or runaway state at that output
+  sample in that DOF.
+
+Everything is compiled with ``cache=True`` so that a new process (a dataset worker) loads the
+machine code instead of compiling it again. The kernels are plain functions: tests run them both
+compiled and through ``.py_func``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+# parameter vector layout
+P_M_P, P_M_G, P_I_P, P_I_G = 0, 1, 2, 3
+P_K_PX, P_K_PY, P_K_GX, P_K_GY = 4, 5, 6, 7
+P_C_PX, P_C_PY, P_C_GX, P_C_GY = 8, 9, 10, 11
+P_R_P, P_R_G, P_C_MESH, P_MU = 12, 13, 14, 15
+P_T_P, P_T_G, P_BACKLASH, P_OMEGA, P_PERIOD = 16, 17, 18, 19, 20
+# derived by ``derive_params`` (reciprocals and rigid-mode weights, to keep divisions out of rhs)
+P_INV_M_P, P_INV_M_G, P_INV_I_P, P_INV_I_G = 21, 22, 23, 24
+P_RIGID_P, P_RIGID_G, P_INV_R_P, P_INV_R_G = 25, 26, 27, 28
+N_PARAMS = 29
+
+# mesh table rows
+TAB_K, TAB_A, TAB_BP, TAB_BG = 0, 1, 2, 3
+
+# contact states returned by the right-hand side
+CONTACT_DRIVE, CONTACT_LOST, CONTACT_BACK = 0, 1, 2
+
+# a state beyond 1 m or 1 rad of vibratory motion has diverged, whatever the gears
+RUNAWAY = 1.0
+
+
+@njit(cache=True, inline="always")
+def table_position(n_table, period, angle):
+    """Column ``i`` and fraction ``frac`` of a pinion ``angle`` [rad] in a periodic table.
+
+    The table's column j sits at angle j period / n_table; the value at ``angle`` is
+    table[i] + frac (table[i + 1] - table[i]) with i + 1 wrapping to 0 (linear, periodic).
+    """
+    u = angle * (n_table / period)
+    u -= math.floor(u / n_table) * n_table
+    i = int(u)
+    frac = u - i
+    if i >= n_table:  # u rounds up to n_table for angles a hair below a whole period
+        i = n_table - 1
+        frac = 1.0
+    return i, frac
+
+
+def derive_params(params):
+    """Fill the derived entries of a parameter vector in place (done once per run, in Python)."""
+    i_p, i_g, r_p, r_g = params[P_I_P], params[P_I_G], params[P_R_P], params[P_R_G]
+    params[P_INV_M_P] = 1.0 / params[P_M_P]
+    params[P_INV_M_G] = 1.0 / params[P_M_G]
+    params[P_INV_I_P] = 1.0 / i_p
+    params[P_INV_I_G] = 1.0 / i_g
+    # rigid rotation (theta_p, theta_g) = (1/R_p, 1/R_g) s: modal inertia I_p/R_p^2 + I_g/R_g^2
+    modal = i_p / r_p**2 + i_g / r_g**2
+    params[P_RIGID_P] = i_p / r_p / modal
+    params[P_RIGID_G] = i_g / r_g / modal
+    params[P_INV_R_P] = 1.0 / r_p
+    params[P_INV_R_G] = 1.0 / r_g
+    return params
+
+
+@njit(cache=True, inline="always")
+def rhs(t, q, v, params, table, n_table, a):
+    """Accelerations ``a`` (6,) of the 6-DOF pair at time ``t``; returns (mesh force, contact state).
+
+    Notes
+    -----
+    y = y_p - y_g + R_p theta_p - R_g theta_g is the mesh compression along the line of action
+    (theta_g positive in the gear's own direction of rotation). The mesh force is
+
+        F = k(phi) y + c_m y'            for y > 0 (drive flank), never tensile,
+        F = k(phi) (y + b) + c_m y'      for y < -b (back flank, only when a backlash b > 0),
+        F = 0                            otherwise (teeth separated),
+
+    with phi = omega_p t the nominal pinion angle. Signs follow from the mesh potential
+    k y^2 / 2, so F pushes the pinion back (-y) and the gear forward (+y):
+
+        m_p x_p'' + c_px x_p' + k_px x_p = +F_f       F_f = mu F A(phi)
+        m_g x_g'' + c_gx x_g' + k_gx x_g = -F_f
+        m_p y_p'' + c_py y_p' + k_py y_p = -F
+        m_g y_g'' + c_gy y_g' + k_gy y_g = +F
+        I_p theta_p'' = T_p - F R_p + M_p             M_p = -mu F B_p(phi)
+        I_g theta_g'' = -T_g + F R_g + M_g            M_g = +mu F B_g(phi)
+
+    A, B_p, B_g are the load-share-weighted sums over the tooth pairs in contact of the sliding
+    sign and the two moment arms (``simulate.mesh_table``). Friction acts on the drive flank only.
+    Finally the rigid-body rotation (theta_p, theta_g) = (1/R_p, 1/R_g) s, which no mesh force
+    strains, is removed from the accelerations by the mass-orthogonal projection: a speed-held
+    drive absorbs the torque imbalance, and theta_p, theta_g stay vibratory rotations about the
+    nominal rotation.
+    """
+    r_p = params[P_R_P]
+    r_g = params[P_R_G]
+    period = params[P_PERIOD]
+    angle = params[P_OMEGA] * t
+
+    i, frac = table_position(n_table, period, angle)
+    j = i + 1 if i + 1 < n_table else 0
+    k_mesh = table[TAB_K, i] + frac * (table[TAB_K, j] - table[TAB_K, i])
+    y = q[1] - q[4] + r_p * q[2] - r_g * q[5]
+    dy = v[1] - v[4] + r_p * v[2] - r_g * v[5]
+    c_mesh = params[P_C_MESH]
+    backlash = params[P_BACKLASH]
+
+    # contact is lost whenever no force is transmitted: separated flanks, a zero-stiffness
+    # (missing-tooth) zone, or damping that would pull separating teeth together
+    force = 0.0
+    state = CONTACT_LOST
+    if y > 0.0:
+        force = max(k_mesh * y + c_mesh * dy, 0.0)
+        if force > 0.0:
+            state = CONTACT_DRIVE
+    elif backlash > 0.0 and y < -backlash:
+        force = min(k_mesh * (y + backlash) + c_mesh * dy, 0.0)
+        if force < 0.0:
+            state = CONTACT_BACK
+
+    friction = 0.0
+    moment_p = 0.0
+    moment_g = 0.0
+    mu = params[P_MU]
+    if mu != 0.0 and force > 0.0:
+        mu_f = mu * force
+        friction = mu_f * (table[TAB_A, i] + frac * (table[TAB_A, j] - table[TAB_A, i]))
+        moment_p = -mu_f * (table[TAB_BP, i] + frac * (table[TAB_BP, j] - table[TAB_BP, i]))
+        moment_g = mu_f * (table[TAB_BG, i] + frac * (table[TAB_BG, j] - table[TAB_BG, i]))
+
+    inv_m_p = params[P_INV_M_P]
+    inv_m_g = params[P_INV_M_G]
+    a[0] = (friction - params[P_C_PX] * v[0] - params[P_K_PX] * q[0]) * inv_m_p
+    a[1] = (-force - params[P_C_PY] * v[1] - params[P_K_PY] * q[1]) * inv_m_p
+    a[3] = (-friction - params[P_C_GX] * v[3] - params[P_K_GX] * q[3]) * inv_m_g
+    a[4] = (force - params[P_C_GY] * v[4] - params[P_K_GY] * q[4]) * inv_m_g
+    a_p = (params[P_T_P] - force * r_p + moment_p) * params[P_INV_I_P]
+    a_g = (-params[P_T_G] + force * r_g + moment_g) * params[P_INV_I_G]
+    # remove the rigid-body rotation: its generalised force over its modal inertia
+    rigid = params[P_RIGID_P] * a_p + params[P_RIGID_G] * a_g
+    a[2] = a_p - rigid * params[P_INV_R_P]
+    a[5] = a_g - rigid * params[P_INV_R_G]
+    return force, state
+
+
+@njit(cache=True)
+def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
+              out_q, out_v, out_a, out_force, out_loss):
+    """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
+
+    Stores ``n_store`` samples, the first at ``t0`` [s]: displacement, velocity and acceleration
+    (6, n_store), the mesh force (n_store,) and a contact-loss flag (n_store,) that is set when
+    no mesh force was transmitted at any right-hand-side evaluation since the previous sample.
+    Returns the status vector (code, sample, dof).
+
+    The four stages share one call site of ``rhs`` (inlined once), which keeps both the
+    compiled code small and the compilation short.
+    """
+    q = q0.copy()
+    v = v0.copy()
+    qs = np.empty(6)
+    vs = np.empty(6)
+    acc = np.empty(6)
+    sum_q = np.empty(6)
+    sum_v = np.empty(6)
+    status = np.zeros(3, dtype=np.int64)
+    lost = False
+    n_steps = (n_store - 1) * n_sub
+    for step in range(n_steps + 1):
+        t = t0 + step * dt  # from the step count: no round-off drift over long runs
+        for stage in range(4):
+            if stage == 0:
+                for d in range(6):
+                    qs[d] = q[d]
+                    vs[d] = v[d]
+                ts = t
+            else:
+                h = dt if stage == 3 else 0.5 * dt
+                for d in range(6):
+                    qs[d] = q[d] + h * vs[d]
+                    vs[d] = v[d] + h * acc[d]
+                ts = t + h
+            force, state = rhs(ts, qs, vs, params, table, n_table, acc)
+            lost = lost or state == CONTACT_LOST
+            if stage == 0:
+                if step % n_sub == 0:
+                    sample = step // n_sub
+                    for d in range(6):
+                        out_q[d, sample] = q[d]
+                        out_v[d, sample] = v[d]
+                        out_a[d, sample] = acc[d]
+                        if not (abs(q[d]) < RUNAWAY and abs(v[d]) < 1e12 and abs(acc[d]) < 1e18):
+                            status[0] = 1  # NaN fails every comparison, so it lands here too
+                            status[1] = sample
+                            status[2] = d
+                            return status
+                    out_force[sample] = force
+                    out_loss[sample] = lost
+                    lost = False
+                    if step == n_steps:
+                        return status
+                for d in range(6):
+                    sum_q[d] = vs[d]
+                    sum_v[d] = acc[d]
+            else:
+                w = 1.0 if stage == 3 else 2.0
+                for d in range(6):
+                    sum_q[d] += w * vs[d]
+                    sum_v[d] += w * acc[d]
+        for d in range(6):
+            q[d] += dt / 6.0 * sum_q[d]
+            v[d] += dt / 6.0 * sum_v[d]
+    return status
+
+
+@njit(cache=True, parallel=True)
+def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table,
+                    out_q, out_v, out_a, out_force, out_loss):
+    """``integrate`` over many parameter sets in parallel threads (first axis = run).
+
+    ``t0``, ``dt``, ``n_sub`` and ``n_table`` are per run; every run stores ``n_store`` samples.
+    Returns the (n_runs, 3) status array.
+    """
+    n_runs = q0.shape[0]
+    status = np.zeros((n_runs, 3), dtype=np.int64)
+    for run in prange(n_runs):
+        status[run] = integrate(q0[run], v0[run], t0[run], dt[run], n_sub[run], n_store,
+                                params[run], tables[run], n_table[run], out_q[run],
+                                out_v[run], out_a[run], out_force[run], out_loss[run])
+    return status
+
+
+@njit(cache=True)
+def fir_decimate(x, taps, factor, out):
+    """Symmetric (linear-phase) FIR filter and keep every ``factor``-th sample ("valid" part).
+
+    out[r, j] = sum_k taps[k] x[r, factor j + k] for the odd-length symmetric ``taps``; zero
+    taps are skipped and the symmetric pairs share one multiplication, so a half-band filter
+    costs about a quarter of a plain convolution.
+    """
+    n_taps = taps.size
+    half = n_taps // 2
+    pairs = 0
+    lag = np.empty(half, dtype=np.int64)
+    weight = np.empty(half)
+    for k in range(half):
+        if taps[k] != 0.0:
+            lag[pairs] = k
+            weight[pairs] = taps[k]
+            pairs += 1
+    centre = taps[half]
+    for r in range(x.shape[0]):
+        for j in range(out.shape[1]):
+            base = factor * j
+            acc = centre * x[r, base + half]
+            for p in range(pairs):
+                k = lag[p]
+                acc += weight[p] * (x[r, base + k] + x[r, base + n_taps - 1 - k])
+            out[r, j] = acc
+    return out

@@ -1,0 +1,278 @@
+r"""The 6-DOF gear-pair system: its validated spec, the seed's reference rig, the linear model.
+
+DOF order everywhere: ``("x_p", "y_p", "theta_p", "x_g", "y_g", "theta_g")`` -- x along the
+friction direction (perpendicular to the line of action), y along the line of action, theta the
+vibratory rotation of each gear about its nominal rotation, positive in that gear's own direction
+of rotation (so the mesh compression is y = y_p - y_g + R_p theta_p - R_g theta_g).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.linalg
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_in_range, require_positive
+
+__all__ = ["DOF_NAMES", "GearSystem", "reference_system"]
+
+DOF_NAMES = ("x_p", "y_p", "theta_p", "x_g", "y_g", "theta_g")
+DOF_UNITS = ("m", "m", "rad", "m", "m", "rad")
+
+BearingValues = tuple[tuple[float, float], tuple[float, float]]
+
+
+def _bearing_values(name: str, value: Any, *, allow_zero: bool) -> BearingValues:
+    """Normalise a bearing stiffness/damping to ((pinion_x, pinion_y), (gear_x, gear_y))."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if not isinstance(value, (list, tuple)):
+        v = require_positive(name, value, allow_zero=allow_zero)
+        return ((v, v), (v, v))
+    if len(value) != 2:
+        raise GearDesignError(
+            f"{name} must be a scalar, (pinion, gear) or ((pinion_x, pinion_y), (gear_x, gear_y));"
+            f" got {value!r}")
+    rows = []
+    for gear, entry in zip(("pinion", "gear"), value):
+        if isinstance(entry, (list, tuple)):
+            if len(entry) != 2:
+                raise GearDesignError(f"{name}[{gear}] must be a scalar or an (x, y) pair; "
+                                      f"got {entry!r}")
+            x = require_positive(f"{name}[{gear}][x]", entry[0], allow_zero=allow_zero)
+            y = require_positive(f"{name}[{gear}][y]", entry[1], allow_zero=allow_zero)
+        else:
+            x = y = require_positive(f"{name}[{gear}]", entry, allow_zero=allow_zero)
+        rows.append((x, y))
+    return (rows[0], rows[1])
+
+
+@dataclass(frozen=True)
+class GearSystem:
+    r"""A spur gear pair on compliant bearings: everything the 6-DOF model needs but the stiffness.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The gears (``geardyn.GearPair``): base radii, line of action, pitch point.
+    pinion_mass, gear_mass : float
+        Translating masses m_p, m_g [kg].
+    pinion_inertia, gear_inertia : float
+        Polar mass moments of inertia I_p, I_g about the gear axes [kg m^2].
+    bearing_stiffness : float or sequence
+        Support stiffness [N/m]. Accepted shapes: a scalar (all four supports); ``(pinion, gear)``
+        with a scalar per gear (both directions); or ``((k_px, k_py), (k_gx, k_gy))`` per gear and
+        per direction (x = friction direction, y = line of action). Stored in the last form.
+    bearing_damping : float or sequence
+        Support damping [N s/m], same shapes as ``bearing_stiffness``; zero allowed.
+    mesh_damping_ratio : float
+        zeta of the mesh damping c_m = 2 zeta sqrt(k_mean m_e) [-], in [0, 1]. Default 0.07.
+    friction_coefficient : float
+        Sliding (Coulomb) friction coefficient mu at the teeth [-], in [0, 0.5]. Default 0.05.
+    pinion_torque : float
+        Driving torque T_p on the pinion [N m], >= 0 (drive flank loaded). The load torque on the
+        gear is the balancing T_g = T_p R_g / R_p. Default 20.
+    pinion_speed_rpm : float
+        Nominal pinion speed [rpm], in (0, 1e5]. Default 1800.
+    backlash : float
+        Clearance between the back flanks along the line of action [m], >= 0. ``0`` (default)
+        means the back flanks are not modelled: separated teeth fly freely (the seed's model);
+        ``b > 0`` adds back-side contact when y < -b.
+
+    Notes
+    -----
+    Equations of motion: see ``geardyn.dynamics._kernels.rhs`` and ``docs/dynamics.md``. The
+    equivalent torsional mass is
+
+    .. math:: m_e = \frac{I_p I_g}{I_p R_g^2 + I_g R_p^2}.
+
+    References
+    ----------
+    .. [1] The seed paper, "Research on multi-fault dynamic response of spur gears considering
+       tooth root transition curve", equations of motion; REFERENCES.md section 6.
+    """
+
+    pair: Any
+    pinion_mass: float
+    gear_mass: float
+    pinion_inertia: float
+    gear_inertia: float
+    bearing_stiffness: Any
+    bearing_damping: Any
+    mesh_damping_ratio: float = 0.07
+    friction_coefficient: float = 0.05
+    pinion_torque: float = 20.0
+    pinion_speed_rpm: float = 1800.0
+    backlash: float = 0.0
+
+    def __post_init__(self):
+        for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
+            if not hasattr(self.pair, attr):
+                raise GearDesignError(
+                    f"pair must be a geardyn.GearPair (with .{attr}); got {type(self.pair).__name__}")
+        set_ = object.__setattr__
+        for name in ("pinion_mass", "gear_mass", "pinion_inertia", "gear_inertia"):
+            set_(self, name, require_positive(name, getattr(self, name)))
+        set_(self, "bearing_stiffness",
+             _bearing_values("bearing_stiffness", self.bearing_stiffness, allow_zero=False))
+        set_(self, "bearing_damping",
+             _bearing_values("bearing_damping", self.bearing_damping, allow_zero=True))
+        set_(self, "mesh_damping_ratio",
+             require_in_range("mesh_damping_ratio", self.mesh_damping_ratio, 0.0, 1.0))
+        set_(self, "friction_coefficient",
+             require_in_range("friction_coefficient", self.friction_coefficient, 0.0, 0.5))
+        set_(self, "pinion_torque", require_positive("pinion_torque", self.pinion_torque,
+                                                     allow_zero=True))
+        set_(self, "pinion_speed_rpm",
+             require_in_range("pinion_speed_rpm", self.pinion_speed_rpm, 0.0, 1e5, low_open=True))
+        set_(self, "backlash", require_in_range("backlash", self.backlash, 0.0, 1e-3))
+
+    # -- derived quantities (SI) ---------------------------------------------------------------
+    @property
+    def pinion_base_radius(self) -> float:
+        """R_p [m]."""
+        return float(self.pair.pinion.base_radius)
+
+    @property
+    def gear_base_radius(self) -> float:
+        """R_g [m]."""
+        return float(self.pair.gear.base_radius)
+
+    @property
+    def gear_torque(self) -> float:
+        """Load torque T_g = T_p R_g / R_p that balances the drive [N m]."""
+        return self.pinion_torque * self.gear_base_radius / self.pinion_base_radius
+
+    @property
+    def omega_pinion(self) -> float:
+        """Nominal pinion speed [rad/s]."""
+        return self.pinion_speed_rpm * 2.0 * math.pi / 60.0
+
+    @property
+    def pinion_rotation_hz(self) -> float:
+        """Pinion shaft frequency f_p [Hz]."""
+        return self.pinion_speed_rpm / 60.0
+
+    @property
+    def mesh_frequency_hz(self) -> float:
+        """Mesh frequency f_m = z_p f_p [Hz]."""
+        return self.pair.pinion.teeth * self.pinion_rotation_hz
+
+    @property
+    def equivalent_mass(self) -> float:
+        """Torsional equivalent mass m_e = I_p I_g / (I_p R_g^2 + I_g R_p^2) [kg]."""
+        r_p, r_g = self.pinion_base_radius, self.gear_base_radius
+        return (self.pinion_inertia * self.gear_inertia
+                / (self.pinion_inertia * r_g**2 + self.gear_inertia * r_p**2))
+
+    def mesh_damping(self, mean_mesh_stiffness: float) -> float:
+        """c_m = 2 zeta sqrt(k_mean m_e) [N s/m] for a mean mesh stiffness [N/m]."""
+        k_mean = require_positive("mean_mesh_stiffness", mean_mesh_stiffness)
+        return 2.0 * self.mesh_damping_ratio * math.sqrt(k_mean * self.equivalent_mass)
+
+    # -- linearised model ---------------------------------------------------------------------
+    def linear_matrices(self, mesh_stiffness: float, mesh_damping: float | None = None):
+        r"""Mass, damping and stiffness matrices (6, 6) of the model linearised in contact.
+
+        Parameters
+        ----------
+        mesh_stiffness : float
+            Constant mesh stiffness k [N/m] (e.g. the maximum or the mean of the TVMS).
+        mesh_damping : float, optional
+            c_m [N s/m]; default ``mesh_damping(mesh_stiffness)``.
+
+        Returns
+        -------
+        (M, C, K) : tuple of ndarray
+            In the DOF order ``DOF_NAMES``; friction is left out (it makes K non-symmetric by a
+            term of order mu).
+
+        Notes
+        -----
+        With g = (0, 1, R_p, 0, -1, -R_g) the mesh compression y = g . q, the mesh adds
+        k g g^T to K and c_m g g^T to C; the bearings add their diagonal.
+        """
+        k = require_positive("mesh_stiffness", mesh_stiffness)
+        c_m = self.mesh_damping(k) if mesh_damping is None else require_positive(
+            "mesh_damping", mesh_damping, allow_zero=True)
+        g = np.array([0.0, 1.0, self.pinion_base_radius, 0.0, -1.0, -self.gear_base_radius])
+        (k_px, k_py), (k_gx, k_gy) = self.bearing_stiffness
+        (c_px, c_py), (c_gx, c_gy) = self.bearing_damping
+        mass = np.diag([self.pinion_mass, self.pinion_mass, self.pinion_inertia,
+                        self.gear_mass, self.gear_mass, self.gear_inertia])
+        damping = np.diag([c_px, c_py, 0.0, c_gx, c_gy, 0.0]) + c_m * np.outer(g, g)
+        stiffness = np.diag([k_px, k_py, 0.0, k_gx, k_gy, 0.0]) + k * np.outer(g, g)
+        return mass, damping, stiffness
+
+    def natural_frequencies_hz(self, mesh_stiffness: float) -> np.ndarray:
+        """The five elastic undamped natural frequencies [Hz], ascending, at a mesh stiffness [N/m].
+
+        The sixth eigenvalue, zero, is the rigid-body rotation, which the model removes.
+        """
+        mass, _, stiffness = self.linear_matrices(mesh_stiffness, 0.0)
+        omega2 = scipy.linalg.eigh(stiffness, mass, eigvals_only=True)
+        return np.sqrt(np.clip(np.sort(omega2)[1:], 0.0, None)) / (2.0 * math.pi)
+
+    def decay_rates(self, mesh_stiffness: float, mesh_damping: float) -> np.ndarray:
+        """Modal decay rates -Re(lambda) [1/s] of the damped linear model, rigid mode excluded."""
+        mass, damping, stiffness = self.linear_matrices(mesh_stiffness, mesh_damping)
+        inv_m = np.diag(1.0 / np.diag(mass))
+        state = np.block([[np.zeros((6, 6)), np.eye(6)], [-inv_m @ stiffness, -inv_m @ damping]])
+        eig = np.linalg.eigvals(state)
+        elastic = eig[np.abs(eig) > 1e-6 * np.abs(eig).max()]  # the rigid mode's double zero
+        return np.sort(-elastic.real)
+
+
+def reference_system(**overrides) -> GearSystem:
+    r"""The seed's test rig, with every value the paper leaves open chosen and justified.
+
+    From the seed's table: 23/84 teeth, module 2 mm, 20 deg, face width 20 mm, masses 0.22 / 1.90 kg,
+    inertias 4.858e-5 / 3.509e-3 kg m^2, pinion 1800 rpm (f_p = 30 Hz, f_m = 690 Hz). Chosen here:
+
+    - Material ``STEEL`` (E = 206 GPa, nu = 0.3, rho = 7850 kg/m^3) and the ISO 53 A basic rack
+      (the geometry defaults).
+    - Bores: pinion 10 mm, gear 20 mm radius (20 and 40 mm shafts, sized for the torque below with
+      a wide margin). They set the Sainsot foundation term through h_fi = r_f / r_int = 2.05 and
+      4.08, inside the fit's 1.4-7 range. (The table's masses and inertias are used as given: they
+      include hub and shaft and do not follow from a plain ring.)
+    - Pinion torque 20 N m: a line load of about 46 N/mm (F = T_p / R_p = 925 N over 20 mm), a
+      moderate test-rig load, static mesh deflection of a few micrometres.
+    - Bearing stiffness 1e8 N/m in both directions for both gears, the usual value for rolling
+      bearings in lumped gear models (e.g. Chaari et al. 2009; Mohammed et al. 2013).
+    - Bearing damping from a 5 % modal ratio on each support, c = 2 (0.05) sqrt(k m):
+      469 N s/m (pinion), 1378 N s/m (gear).
+    - Friction coefficient 0.05 (lubricated, ground steel teeth: 0.03-0.1).
+    - Mesh damping ratio 0.07 (REFERENCES section 6), no backlash.
+
+    Parameters
+    ----------
+    **overrides
+        Any ``GearSystem`` field, replacing the value above.
+
+    Returns
+    -------
+    GearSystem
+    """
+    from geardyn.geometry.spec import STEEL, Gear, GearPair
+
+    pinion = Gear(23, 2e-3, 20e-3, bore_radius=10e-3, material=STEEL)
+    gear = Gear(84, 2e-3, 20e-3, bore_radius=20e-3, material=STEEL)
+    bearing_stiffness = 1e8
+    zeta_bearing = 0.05
+    c_p = round(2 * zeta_bearing * math.sqrt(bearing_stiffness * 0.22))
+    c_g = round(2 * zeta_bearing * math.sqrt(bearing_stiffness * 1.90))
+    values = dict(
+        pair=GearPair(pinion, gear),
+        pinion_mass=0.22, gear_mass=1.90,
+        pinion_inertia=4.858e-5, gear_inertia=3.509e-3,
+        bearing_stiffness=bearing_stiffness,
+        bearing_damping=((c_p, c_p), (c_g, c_g)),
+        mesh_damping_ratio=0.07, friction_coefficient=0.05,
+        pinion_torque=20.0, pinion_speed_rpm=1800.0, backlash=0.0,
+    )
+    values.update(overrides)
+    return GearSystem(**values)

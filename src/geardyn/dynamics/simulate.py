@@ -1,0 +1,546 @@
+r"""Time response of the 6-DOF gear pair: ``simulate``, ``simulate_batch`` and ``Response``.
+
+The flow of one run:
+
+1. The mesh record (a ``MeshStiffness``, computed from the faults or given) becomes a periodic
+   table over the nominal pinion angle (``mesh_table``): total stiffness and three friction
+   factors, linearly and periodically interpolated by the kernel.
+2. The step comes from the highest natural frequency of the linearised model at the maximum
+   stiffness: omega_max dt <= 0.5 (RK4 is stable to 2.8; 0.5 keeps its phase error near 1e-4),
+   shortened to an integer number of steps per stored sample.
+3. The run starts from the static deflection at rest, integrates through the settling time and
+   stores the state at ``oversample * fs``. As a DAQ would, a linear-phase low-pass FIR (Kaiser,
+   80 dB, -6 dB at fs/2, transition 0.453-0.547 fs) is applied before keeping every
+   ``oversample``-th sample, so content above fs/2 does not fold into the band below 0.453 fs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numba
+import numpy as np
+import scipy.signal
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_choice, require_finite_array, require_in_range, \
+    require_positive, require_real
+from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
+
+__all__ = ["Response", "SimulationDivergedError", "mesh_table", "simulate", "simulate_batch",
+           "static_deflection"]
+
+STEP_OMEGA = 0.5        # omega_max * dt for the default step
+STABLE_OMEGA = 2.0      # largest omega_max * dt accepted for a user step (RK4 limit ~2.83)
+OVERSAMPLE = 2          # stored rate / fs when anti-aliasing
+SETTLE_DECAY = math.log(1e3)  # settle until the slowest mode has decayed by 60 dB
+
+
+class SimulationDivergedError(GearDesignError):
+    """The integration produced a non-finite or runaway state (names the DOF and the time)."""
+
+
+# --------------------------------------------------------------------------------------------
+# mesh table
+# --------------------------------------------------------------------------------------------
+def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
+    r"""Periodic table over the pinion angle for the kernel, from a ``MeshStiffness`` record.
+
+    Parameters
+    ----------
+    stiffness : MeshStiffness or duck-typed equivalent
+        Needs ``angle`` (n,) [rad] uniform from 0 (period excluded), ``total`` (n,) [N/m],
+        ``pair_stiffness`` and ``pair_position`` (n_slots, n) [N/m, m from T1, NaN where empty]
+        and ``revolutions``.
+    pair : GearPair
+        For the line of action length T1T2 and the pitch point position [m].
+
+    Returns
+    -------
+    table : ndarray (4, n)
+        Rows: k(phi) [N/m]; A = sum_i K_i lambda_i / k [-]; B_p = sum_i K_i lambda_i s_i / k [m];
+        B_g = sum_i K_i lambda_i (T1T2 - s_i) / k [m].
+    period : float
+        The table's period, ``revolutions * 2 pi`` [rad].
+
+    Notes
+    -----
+    Pair i carries the share K_i / k of the normal force F. Its friction force on the pinion is
+    mu lambda_i F K_i / k along +x with lambda_i = sign(s_i - s_pitch): the pinion flank slides
+    towards +x relative to the gear before the pitch point and the friction opposes it. Its
+    moment arms are s_i (pinion, from T1) and T1T2 - s_i (gear, from T2). Summing over the pairs
+    before interpolating makes the table independent of how the pairs are ordered in slots.
+    """
+    angle = require_finite_array("stiffness.angle", stiffness.angle, ndim=1)
+    total = require_finite_array("stiffness.total", stiffness.total, ndim=1)
+    revolutions = require_positive("stiffness.revolutions", stiffness.revolutions)
+    n = angle.size
+    period = 2.0 * math.pi * revolutions
+    if n < 4 or total.shape != angle.shape:
+        raise GearDesignError(f"stiffness.total must have the shape of stiffness.angle (n >= 4); "
+                              f"got {total.shape} and {angle.shape}")
+    step = period / n
+    if abs(angle[0]) > 1e-9 * period or np.max(np.abs(np.diff(angle) - step)) > 1e-6 * step:
+        raise GearDesignError("stiffness.angle must be uniform over [0, revolutions * 2 pi) with "
+                              f"the endpoint excluded; got {angle[0]!r} .. {angle[-1]!r} (n = {n})")
+    if total.min() < 0.0 or total.max() <= 0.0:
+        raise GearDesignError(f"stiffness.total must be >= 0 and not all zero [N/m]; got min "
+                              f"{total.min()!r}, max {total.max()!r}")
+    k_pairs = np.atleast_2d(np.asarray(stiffness.pair_stiffness, dtype=float))
+    s_pairs = np.atleast_2d(np.asarray(stiffness.pair_position, dtype=float))
+    if k_pairs.shape != s_pairs.shape or k_pairs.shape[-1] != n:
+        raise GearDesignError(f"stiffness.pair_stiffness and pair_position must be (n_slots, {n});"
+                              f" got {k_pairs.shape} and {s_pairs.shape}")
+    in_contact = np.isfinite(s_pairs) & (k_pairs > 0.0)
+    k_pairs = np.where(in_contact, k_pairs, 0.0)
+    s_pairs = np.where(in_contact, s_pairs, 0.0)
+    sign = np.sign(s_pairs - float(pair.pitch_point_position))
+    length = float(pair.line_of_action_length)
+    safe_total = np.where(total > 0.0, total, 1.0)
+    share = k_pairs * sign / safe_total
+    table = np.vstack([total, share.sum(axis=0), (share * s_pairs).sum(axis=0),
+                       (share * (length - s_pairs)).sum(axis=0)])
+    table[1:, total <= 0.0] = 0.0
+    return np.ascontiguousarray(table), period
+
+
+def _revolutions_for(system: GearSystem, faults) -> int:
+    """1 pinion revolution, or the hunting period (z_g / gcd(z_p, z_g)) when a gear tooth is
+    faulted, so that the record is periodic."""
+    if any(getattr(f, "gear", "pinion") == "gear" for f in faults):
+        z_p, z_g = system.pair.pinion.teeth, system.pair.gear.teeth
+        return z_g // math.gcd(z_p, z_g)
+    return 1
+
+
+# --------------------------------------------------------------------------------------------
+# parameters, static state, step
+# --------------------------------------------------------------------------------------------
+def _pack_params(system: GearSystem, mesh_damping: float, period: float) -> np.ndarray:
+    p = np.zeros(K.N_PARAMS)
+    p[K.P_M_P], p[K.P_M_G] = system.pinion_mass, system.gear_mass
+    p[K.P_I_P], p[K.P_I_G] = system.pinion_inertia, system.gear_inertia
+    (p[K.P_K_PX], p[K.P_K_PY]), (p[K.P_K_GX], p[K.P_K_GY]) = system.bearing_stiffness
+    (p[K.P_C_PX], p[K.P_C_PY]), (p[K.P_C_GX], p[K.P_C_GY]) = system.bearing_damping
+    p[K.P_R_P], p[K.P_R_G] = system.pinion_base_radius, system.gear_base_radius
+    p[K.P_C_MESH] = mesh_damping
+    p[K.P_MU] = system.friction_coefficient
+    p[K.P_T_P], p[K.P_T_G] = system.pinion_torque, system.gear_torque
+    p[K.P_BACKLASH] = system.backlash
+    p[K.P_OMEGA] = system.omega_pinion
+    p[K.P_PERIOD] = period
+    return K.derive_params(p)
+
+
+def _static_state(system: GearSystem, table_column: np.ndarray) -> np.ndarray:
+    r"""Static deflection q (6,) for the mesh state ``(k, A, B_p, B_g)`` of one table column.
+
+    Solves P M^-1 (f0 - K_b q - k h g^T q) = 0 with the rigid-mode constraint phi^T M q = 0
+    (least squares on the 7 x 6 system), where g maps q to the compression y and h collects the
+    normal-force and friction directions: the friction force mu k y A is linear in y, so the
+    static problem is linear.
+    """
+    k, fa, fbp, fbg = table_column
+    if k <= 0.0:
+        raise GearDesignError("the mesh stiffness at pinion angle 0 is zero (no tooth in contact);"
+                              " pass initial_state or a record that starts in contact")
+    mu = system.friction_coefficient
+    r_p, r_g = system.pinion_base_radius, system.gear_base_radius
+    mass, _, _ = system.linear_matrices(k, 0.0)
+    stiff = np.diag([system.bearing_stiffness[0][0], system.bearing_stiffness[0][1], 0.0,
+                     system.bearing_stiffness[1][0], system.bearing_stiffness[1][1], 0.0])
+    g = np.array([0.0, 1.0, r_p, 0.0, -1.0, -r_g])
+    h = np.array([-mu * fa, 1.0, r_p + mu * fbp, mu * fa, -1.0, -(r_g + mu * fbg)])
+    stiff = stiff + k * np.outer(h, g)
+    f0 = np.array([0.0, 0.0, system.pinion_torque, 0.0, 0.0, -system.gear_torque])
+    phi = np.array([0.0, 0.0, 1.0 / r_p, 0.0, 0.0, 1.0 / r_g])
+    m_diag = np.diag(mass)
+    modal = phi @ (m_diag * phi)
+    project = np.eye(6) - np.outer(phi, m_diag * phi) / modal  # removes the rigid acceleration
+    lhs = np.vstack([project @ (stiff / m_diag[:, None]), (m_diag * phi)[None, :] / modal])
+    rhs = np.concatenate([project @ (f0 / m_diag), [0.0]])
+    return np.linalg.lstsq(lhs, rhs, rcond=None)[0]
+
+
+def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> np.ndarray:
+    """Static deflection (6,) [m, rad] at pinion angle 0, the default initial state of ``simulate``.
+
+    In contact, y = T_p / (R_p k(0)) when friction is zero (the static transmission error).
+    """
+    if stiffness is None:
+        stiffness = _compute_stiffness(system, faults)
+    table, _ = mesh_table(stiffness, system.pair)
+    return _static_state(system, table[:, 0])
+
+
+def _compute_stiffness(system: GearSystem, faults) -> Any:
+    from geardyn.stiffness.tvms import mesh_stiffness
+
+    return mesh_stiffness(system.pair, revolutions=_revolutions_for(system, faults),
+                          faults=tuple(faults))
+
+
+def _fir(fs: float, oversample: int) -> np.ndarray:
+    """Linear-phase anti-alias FIR at the stored rate: 80 dB, band edges 0.453 fs and 0.547 fs."""
+    nyquist = 0.5 * oversample * fs
+    numtaps, beta = scipy.signal.kaiserord(80.0, 0.094 * fs / nyquist)
+    numtaps |= 1  # odd: an integer group delay
+    taps = scipy.signal.firwin(numtaps, 0.5 * fs, window=("kaiser", beta), fs=oversample * fs)
+    # a half-band filter when oversample = 2: every other tap is zero in theory; make it exact
+    taps[np.abs(taps) < 1e-12 * taps.max()] = 0.0
+    return taps
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """Everything one kernel run needs, prepared in Python."""
+    system: GearSystem
+    faults: tuple
+    params: np.ndarray
+    table: np.ndarray
+    q0: np.ndarray
+    v0: np.ndarray
+    dt: float
+    n_sub: int
+    n_skip: int       # stored samples before the record's filter window
+    n_store: int      # stored samples in total
+    n_out: int
+    oversample: int
+    fir: np.ndarray | None
+    fs: float
+    start_time: float
+
+
+def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
+          initial_state) -> _Plan:
+    if not isinstance(system, GearSystem):
+        raise GearDesignError(f"system must be a GearSystem; got {type(system).__name__}")
+    duration = require_in_range("duration", duration, 0.0, 3600.0, low_open=True)
+    fs = require_in_range("fs", fs, 0.0, 1e8, low_open=True)
+    faults = tuple(faults)
+    if stiffness is None:
+        stiffness = _compute_stiffness(system, faults)
+    elif not faults:
+        faults = tuple(getattr(stiffness, "faults", ()) or ())
+    table, period = mesh_table(stiffness, system.pair)
+    k_max, k_mean = float(table[0].max()), float(table[0].mean())
+    c_mesh = system.mesh_damping(k_mean)
+    params = _pack_params(system, c_mesh, period)
+
+    omega_max = 2.0 * math.pi * system.natural_frequencies_hz(k_max)[-1]
+    oversample = OVERSAMPLE if anti_alias else 1
+    store_interval = 1.0 / (oversample * fs)
+    if time_step is None:
+        target = STEP_OMEGA / omega_max
+    else:
+        target = require_positive("time_step", time_step)
+        if omega_max * target > STABLE_OMEGA:
+            raise GearDesignError(
+                f"time_step must be in (0, {STABLE_OMEGA / omega_max:.4g}] s for this system "
+                f"(highest natural frequency {omega_max / (2 * math.pi):.5g} Hz at the maximum "
+                f"mesh stiffness, RK4 stability); got {time_step!r}")
+    n_sub = max(1, math.ceil(store_interval / target * (1.0 - 1e-12)))
+    dt = store_interval / n_sub
+
+    if settle is None:
+        decay = system.decay_rates(k_mean, c_mesh)
+        slowest = float(decay.min()) if decay.size else 0.0
+        t_settle = SETTLE_DECAY / slowest if slowest > 0.0 else 0.0
+        rev = 1.0 / system.pinion_rotation_hz  # record starts at pinion angle 0 (whole turns)
+        settle = max(1, math.ceil(t_settle / rev * (1.0 - 1e-12))) * rev
+    settle = require_in_range("settle", settle, 0.0, 3600.0)
+    fir = _fir(fs, oversample) if anti_alias else None
+    half = 0 if fir is None else fir.size // 2
+    n_out = max(1, round(duration * fs))
+    n_skip = max(round(settle / store_interval), half) - half
+    n_store = n_skip + oversample * (n_out - 1) + 1 + 2 * half
+    start_time = (n_skip + half) * store_interval
+
+    if initial_state is None:
+        q0, v0 = _static_state(system, table[:, 0]), np.zeros(6)
+    else:
+        state = require_finite_array("initial_state", initial_state, ndim=2)
+        if state.shape != (2, 6):
+            raise GearDesignError(f"initial_state must be (2, 6) [displacement; velocity]; got "
+                                  f"shape {state.shape}")
+        q0, v0 = state[0].copy(), state[1].copy()
+    return _Plan(system, faults, params, table, q0, v0, dt, n_sub, n_skip, n_store, n_out,
+                 oversample, fir, fs, start_time)
+
+
+def _raise_if_diverged(status, plan: _Plan):
+    if status[0] != 0:
+        sample, dof = int(status[1]), int(status[2])
+        t = sample * plan.n_sub * plan.dt
+        raise SimulationDivergedError(
+            f"the integration diverged in {DOF_NAMES[dof]} at t = {t:.6g} s (stored sample "
+            f"{sample}, step {plan.dt:.4g} s): the state left the finite range (|q| < 1 m or rad); "
+            "check the time step and the system parameters")
+
+
+def _allocate(n_runs, n_store):
+    return (np.empty((n_runs, 6, n_store)), np.empty((n_runs, 6, n_store)),
+            np.empty((n_runs, 6, n_store)), np.empty((n_runs, n_store)),
+            np.empty((n_runs, n_store), dtype=np.bool_))
+
+
+def _finish(plan: _Plan, q, v, a, force, loss) -> "Response":
+    """Anti-alias filter and decimate the stored run into a Response."""
+    start = plan.n_skip
+    q, v, a = q[:, start:], v[:, start:], a[:, start:]
+    force, loss = force[start:], loss[start:]
+    step = plan.oversample
+    if plan.fir is None:
+        half = 0
+        q_out, v_out, a_out = q, v, a
+    else:
+        half = plan.fir.size // 2
+        stacked = np.concatenate([q, v, a])
+        filtered = K.fir_decimate(stacked, plan.fir, step, np.empty((18, plan.n_out)))
+        q_out, v_out, a_out = filtered[:6], filtered[6:12], filtered[12:]
+    centre = half + step * np.arange(plan.n_out)
+    force_out = force[centre]
+    cum = np.concatenate([[0], np.cumsum(loss)])
+    loss_out = (cum[centre + 1] - cum[np.maximum(centre + 1 - step, 0)]) > 0
+    r_p, r_g = plan.system.pinion_base_radius, plan.system.gear_base_radius
+    te = q_out[1] - q_out[4] + r_p * q_out[2] - r_g * q_out[5]
+    return Response(time=np.arange(plan.n_out) / plan.fs, displacement=q_out, velocity=v_out,
+                    acceleration=a_out, mesh_force=force_out, transmission_error=te,
+                    contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
+                    start_time=plan.start_time, time_step=plan.dt)
+
+
+# --------------------------------------------------------------------------------------------
+# public API
+# --------------------------------------------------------------------------------------------
+def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0,
+             settle: float | None = None, stiffness: Any = None, *,
+             time_step: float | None = None, anti_alias: bool = True,
+             initial_state: Any = None) -> "Response":
+    r"""Vibration of the gear pair over ``duration`` seconds, sampled at ``fs``.
+
+    Parameters
+    ----------
+    system : GearSystem
+    duration : float
+        Length of the returned record [s], in (0, 3600].
+    faults : sequence of fault specs
+        ``RootCrack``, ``SurfacePit``, ``MissingTooth``; used when ``stiffness`` is None
+        (``geardyn.mesh_stiffness`` over 1 revolution, or the hunting period for a gear fault).
+    fs : float
+        Output sampling rate [Hz]. Default 51.2 kHz (the seed's accelerometer).
+    settle : float, optional
+        Time integrated and discarded before the record [s]. Default: until the slowest linear
+        mode has decayed by 60 dB, rounded up to whole pinion revolutions so that the record
+        starts at pinion angle 0 (tooth 0 entering the mesh).
+    stiffness : MeshStiffness, optional
+        A precomputed mesh record (``angle``, ``total``, ``pair_stiffness``, ``pair_position``,
+        ``revolutions``), e.g. to reuse one record for many systems.
+    time_step : float, optional
+        Integration step [s]; default omega_max dt = 0.5. It is shortened to an integer number
+        of steps per stored sample; a step with omega_max dt > 2 is refused (GearDesignError).
+    anti_alias : bool
+        Low-pass (DAQ-like FIR) before decimating to fs (default). False returns point samples
+        of the integrated state, stored directly at fs.
+    initial_state : array (2, 6), optional
+        Displacement and velocity at t = 0 (start of the settling time); default: the static
+        deflection at rest (``static_deflection``), which shortens the transient.
+
+    Returns
+    -------
+    Response
+
+    Raises
+    ------
+    GearDesignError
+        Bad input; ``SimulationDivergedError`` (a subclass) when the state becomes non-finite.
+    """
+    plan = _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
+                 initial_state)
+    q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
+    status = K.integrate(plan.q0, plan.v0, 0.0, plan.dt, plan.n_sub, plan.n_store, plan.params,
+                         plan.table, plan.table.shape[1], q, v, a, force, loss)
+    _raise_if_diverged(status, plan)
+    return _finish(plan, q, v, a, force, loss)
+
+
+def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
+                   settle: float | None = None, stiffness: Any = None, *,
+                   anti_alias: bool = True, workers: int | None = None) -> list["Response"]:
+    """Run many systems in one call, in parallel threads (numba ``prange``) over all cores.
+
+    Parameters
+    ----------
+    systems : sequence of GearSystem
+    duration, fs, settle, anti_alias
+        As in ``simulate``, common to all runs.
+    faults : tuple of faults, or a sequence of such tuples (one per system)
+    stiffness : MeshStiffness, or a sequence (one per system), optional
+        Records computed once and reused (mesh records are computed per distinct
+        (pair, faults) otherwise).
+    workers : int, optional
+        Threads; default all cores (``numba.config.NUMBA_NUM_THREADS``).
+
+    Returns
+    -------
+    list of Response, in the order of ``systems``.
+
+    Notes
+    -----
+    Memory: each run stores 18 rows at 2 fs through its settling time before decimation
+    (about 30 MB per signal-second); split very large batches.
+    """
+    systems = list(systems)
+    if not systems:
+        raise GearDesignError("systems must hold at least one GearSystem; got an empty sequence")
+    n = len(systems)
+    per_run_faults = _per_run("faults", faults, n, is_single=lambda f: len(f) == 0 or
+                              not isinstance(next(iter(f)), (tuple, list)))
+    per_run_stiffness = _per_run("stiffness", stiffness, n,
+                                 is_single=lambda s: not isinstance(s, (tuple, list)))
+    cache: dict = {}
+    plans = []
+    for system, run_faults, run_stiffness in zip(systems, per_run_faults, per_run_stiffness):
+        run_faults = tuple(run_faults)
+        if run_stiffness is None and isinstance(system, GearSystem):
+            key = (system.pair, run_faults, _revolutions_for(system, run_faults))
+            if key not in cache:
+                cache[key] = _compute_stiffness(system, run_faults)
+            run_stiffness = cache[key]
+        plans.append(_plan(system, duration, run_faults, fs, settle, run_stiffness, None,
+                           anti_alias, None))
+    n_store = np.array([p.n_store for p in plans], dtype=np.int64)
+    n_table = np.array([p.table.shape[1] for p in plans], dtype=np.int64)
+    tables = np.zeros((n, 4, n_table.max()))
+    for i, p in enumerate(plans):
+        tables[i, :, : n_table[i]] = p.table
+    q, v, a, force, loss = _allocate(n, int(n_store.max()))
+    threads = numba.config.NUMBA_NUM_THREADS if workers is None else \
+        int(require_in_range("workers", workers, 1, numba.config.NUMBA_NUM_THREADS))
+    previous = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        status = K.integrate_batch(
+            np.array([p.q0 for p in plans]), np.array([p.v0 for p in plans]), np.zeros(n),
+            np.array([p.dt for p in plans]), np.array([p.n_sub for p in plans], dtype=np.int64),
+            n_store, np.array([p.params for p in plans]), tables, n_table, q, v, a, force, loss)
+    finally:
+        numba.set_num_threads(previous)
+    out = []
+    for i, p in enumerate(plans):
+        _raise_if_diverged(status[i], p)
+        m = p.n_store
+        out.append(_finish(p, q[i, :, :m], v[i, :, :m], a[i, :, :m], force[i, :m], loss[i, :m]))
+    return out
+
+
+def _per_run(name, value, n, is_single):
+    if value is None or is_single(value):
+        return [value if value is not None else () if name == "faults" else None] * n
+    value = list(value)
+    if len(value) != n:
+        raise GearDesignError(f"{name} must be one value or one per system ({n}); got {len(value)}")
+    return value
+
+
+# --------------------------------------------------------------------------------------------
+# result
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Response:
+    """The simulated vibration, sampled at ``fs``; time on the last axis.
+
+    Attributes
+    ----------
+    time : ndarray (n,)
+        Time from the start of the record [s] (the record starts ``start_time`` after t = 0).
+    displacement, velocity, acceleration : ndarray (6, n)
+        Per DOF in the order ``DOF_NAMES`` [m, m/s, m/s^2; rad, rad/s, rad/s^2].
+    mesh_force : ndarray (n,)
+        Normal mesh force F [N], point samples (never filtered, so never tensile).
+    transmission_error : ndarray (n,)
+        Dynamic transmission error y = y_p - y_g + R_p theta_p - R_g theta_g [m]: the mesh
+        compression along the line of action.
+    contact_loss : ndarray (n,) bool
+        True when no mesh force was transmitted (flanks separated, or a zero-stiffness zone) at
+        some time in the sampling interval ending here.
+    fs : float
+        Sampling rate [Hz].
+    system : GearSystem
+    faults : tuple
+    start_time : float
+        Integration time of the first sample [s] (settling time).
+    time_step : float
+        Integration step used [s].
+    """
+
+    time: np.ndarray
+    displacement: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    mesh_force: np.ndarray
+    transmission_error: np.ndarray
+    contact_loss: np.ndarray
+    fs: float
+    system: GearSystem
+    faults: tuple
+    start_time: float
+    time_step: float
+
+    @property
+    def pinion_angle(self) -> np.ndarray:
+        """Nominal pinion angle [rad] at each sample (0 at the start when settle is whole turns)."""
+        return self.system.omega_pinion * (self.start_time + self.time)
+
+    def signal(self, direction_deg: float | None = None, location: str = "pinion",
+               quantity: str = "acceleration") -> np.ndarray:
+        """The sensor signal: a bearing's motion projected on one direction of the x-y plane.
+
+        Parameters
+        ----------
+        direction_deg : float, optional
+            Direction of the sensor axis from the x axis (friction direction) towards the y axis
+            (line of action) [deg]. Default 90: along the line of action, the radial direction
+            in which the mesh force loads the bearing.
+        location : {"pinion", "gear"}
+            Which bearing.
+        quantity : {"acceleration", "velocity", "displacement"}
+            [m/s^2, m/s, m].
+
+        Returns
+        -------
+        ndarray (n,)
+        """
+        location = require_choice("location", location, ("pinion", "gear"))
+        quantity = require_choice("quantity", quantity, ("acceleration", "velocity",
+                                                         "displacement"))
+        angle = math.radians(90.0 if direction_deg is None else
+                             require_real("direction_deg", direction_deg))
+        data = getattr(self, quantity)
+        x, y = (data[0], data[1]) if location == "pinion" else (data[3], data[4])
+        return math.cos(angle) * x + math.sin(angle) * y
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` with dims ("dof", "time") and units in the attributes."""
+        import xarray as xr
+
+        dof = ("dof", list(DOF_NAMES))
+        data = {
+            "displacement": (("dof", "time"), self.displacement),
+            "velocity": (("dof", "time"), self.velocity),
+            "acceleration": (("dof", "time"), self.acceleration),
+            "mesh_force": ("time", self.mesh_force, {"units": "N"}),
+            "transmission_error": ("time", self.transmission_error, {"units": "m"}),
+            "contact_loss": ("time", self.contact_loss),
+        }
+        ds = xr.Dataset(data, coords={"time": ("time", self.time, {"units": "s"}), "dof": dof,
+                                      "dof_unit": ("dof", list(DOF_UNITS))})
+        ds.attrs.update(fs=self.fs, start_time=self.start_time, time_step=self.time_step,
+                        pinion_speed_rpm=self.system.pinion_speed_rpm,
+                        pinion_torque=self.system.pinion_torque,
+                        faults=repr(self.faults))
+        return ds
+
