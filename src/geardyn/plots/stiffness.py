@@ -1,0 +1,129 @@
+"""Figures of the mesh stiffness: total and per-pair TVMS with contact zones and faulted teeth."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["plot_mesh_stiffness"]
+
+_ZONE_COLOURS = {0: "#f4b6b6", 1: "#ffffff", 2: "#dde8f4", 3: "#c3d6ec"}
+
+
+def _pair_runs(ms):
+    """(angle indices, slot indices, label) of each pair's contiguous contact period."""
+    occupied = ms.pinion_tooth >= 0
+    slots, steps = np.nonzero(occupied)
+    keys = ms.pinion_tooth[slots, steps].astype(np.int64) * 1_000_003 + ms.gear_tooth[slots, steps]
+    order = np.lexsort((steps, keys))
+    slots, steps, keys = slots[order], steps[order], keys[order]
+    # a new run where the key changes or the pair leaves and comes back (next revolution)
+    new = np.concatenate([[True], (np.diff(keys) != 0) | (np.diff(steps) > 1)])
+    bounds = np.flatnonzero(np.concatenate([new, [True]]))
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        yield steps[a:b], slots[a:b], (int(ms.pinion_tooth[slots[a], steps[a]]),
+                                      int(ms.gear_tooth[slots[a], steps[a]]))
+
+
+def _zones(ax, angle, pairs, to_x):
+    """Shade the angle ranges by number of pairs carrying load (0 red, 1 white, 2 blue)."""
+    change = np.flatnonzero(np.diff(pairs)) + 1
+    starts = np.concatenate([[0], change])
+    ends = np.concatenate([change, [len(pairs)]])
+    step = angle[1] - angle[0] if len(angle) > 1 else 1.0
+    for a, b in zip(starts, ends):
+        colour = _ZONE_COLOURS.get(int(pairs[a]), "#a9c4e4")
+        if colour != "#ffffff":
+            ax.axvspan(to_x(angle[a] - step / 2), to_x(angle[b - 1] + step / 2), color=colour,
+                       lw=0, zorder=0)
+
+
+def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
+                        angle_unit: str = "deg", title: str | None = None):
+    """Plot a TVMS: total, each tooth pair's curve, single/double contact zones, faulted teeth.
+
+    Parameters
+    ----------
+    ms : MeshStiffness
+        The (possibly faulted) mesh stiffness.
+    healthy : MeshStiffness, optional
+        A healthy reference on the same angle grid, drawn dashed underneath.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on; a new figure otherwise.
+    per_pair : bool
+        Draw each pair's stiffness over its contact period (thin lines).
+    angle_unit : {"deg", "rad", "mesh"}
+        x axis: pinion angle in degrees, radians, or mesh periods (2 pi / z_p).
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    Background: blue where two pairs carry the load (darker for three), white for one, red
+    where none does (a missing tooth). A faulted tooth's contact periods are marked by a bar
+    along the top with its name.
+    """
+    import matplotlib.pyplot as plt
+
+    from geardyn._validate import require_choice
+
+    require_choice("angle_unit", angle_unit, ("deg", "rad", "mesh"))
+    scale = {"deg": 180.0 / np.pi, "rad": 1.0, "mesh": 1.0 / ms.mesh_period_angle}[angle_unit]
+    label = {"deg": "pinion angle [deg]", "rad": "pinion angle [rad]",
+             "mesh": "pinion angle [mesh periods]"}[angle_unit]
+
+    def to_x(a):
+        return np.asarray(a) * scale
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
+    else:
+        fig = ax.figure
+    x = to_x(ms.angle)
+    _zones(ax, ms.angle, ms.pairs_in_contact, to_x)
+    if per_pair:
+        for steps, slots, (p_tooth, _) in _pair_runs(ms):
+            ax.plot(x[steps], ms.pair_stiffness[slots, steps] / 1e8, lw=0.8,
+                    color="#4c72b0" if p_tooth % 2 == 0 else "#55a868", alpha=0.8, zorder=2)
+    if healthy is not None:
+        ax.plot(to_x(healthy.angle), healthy.total / 1e8, color="0.45", ls="--", lw=1.2,
+                label="healthy total", zorder=3)
+    faulty = bool(ms.faults)
+    ax.plot(x, ms.total / 1e8, color="#c44e52" if faulty else "k", lw=1.6,
+            label="faulted total" if faulty else "total", zorder=4)
+
+    # faulted teeth: a bar over each contact period of the tooth, labelled once per period
+    top = max(float(ms.total.max()), float(healthy.total.max()) if healthy is not None else 0.0)
+    marked = set()
+    for n, fault in enumerate(ms.faults):
+        teeth = ms.pinion_tooth if fault.gear == "pinion" else ms.gear_tooth
+        if (fault.gear, fault.tooth) in marked:
+            continue
+        marked.add((fault.gear, fault.tooth))
+        hit = (teeth == fault.tooth).any(axis=0)
+        change = np.flatnonzero(np.diff(np.concatenate([[0], hit.astype(int), [0]])))
+        level = top / 1e8 * (1.04 + 0.05 * (len(marked) - 1))
+        names = ", ".join(type(f).__name__ for f in ms.faults
+                          if (f.gear, f.tooth) == (fault.gear, fault.tooth))
+        for a, b in zip(change[::2], change[1::2]):
+            ax.plot([x[a], x[b - 1]], [level, level], color="#8c1c13", lw=3, solid_capstyle="butt")
+            ax.annotate(f"{fault.gear} tooth {fault.tooth}: {names}", (x[a], level),
+                        xytext=(0, 3), textcoords="offset points", fontsize=8, color="#8c1c13")
+    ax.set_xlim(x[0], x[-1] + (x[1] - x[0] if len(x) > 1 else 0))
+    ax.set_ylim(0, top / 1e8 * (1.12 + 0.05 * max(len(marked) - 1, 0)))
+    ax.set_xlabel(label)
+    ax.set_ylabel("mesh stiffness [1e8 N/m]")
+    from matplotlib.patches import Patch
+
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [Patch(color=_ZONE_COLOURS[2], label="two pairs"),
+                Patch(facecolor="white", edgecolor="0.7", label="one pair")]
+    if (ms.pairs_in_contact == 0).any():
+        handles.append(Patch(color=_ZONE_COLOURS[0], label="no contact"))
+    ax.legend(handles=handles, loc="lower right", fontsize=8, ncol=2, framealpha=0.9)
+    pair = ms.pair
+    ax.set_title(title or f"TVMS {pair.pinion.teeth}/{pair.gear.teeth}, root={ms.root}, "
+                 f"mean {ms.mean:.4g} N/m, eps = {pair.contact_ratio:.3f}", fontsize=10)
+    return fig
