@@ -36,7 +36,7 @@ def _in_range(name, value, low, high, unit, **kwargs):
     try:
         return require_in_range(name, value, low, high, **kwargs)
     except GearDesignError as exc:
-        raise GearDesignError(f"{exc} [{unit}]") from None
+        raise GearDesignError(str(exc).replace("; got", f" {unit}; got", 1)) from None
 
 
 @dataclass(frozen=True)
@@ -223,8 +223,14 @@ class Gear:
         # largest tip round: its centre reaches the rack tooth's centre line (b = pi m / 2)
         rho_max = (math.pi / 4 - self.dedendum_coef * math.tan(alpha)) * math.cos(alpha) / (
             1 - math.sin(alpha))
-        set_("tip_radius_coef", require_in_range(
-            "tip_radius_coef", self.tip_radius_coef, 0.0, max(rho_max, 0.0)))
+        try:
+            set_("tip_radius_coef", require_in_range(
+                "tip_radius_coef", self.tip_radius_coef, 0.0, max(rho_max, 0.0)))
+        except GearDesignError as exc:
+            raise GearDesignError(
+                f"{exc} (the upper bound is the full round tip of a rack with dedendum_coef="
+                f"{self.dedendum_coef:g} and pressure_angle_deg={self.pressure_angle_deg:g})"
+            ) from None
         if not isinstance(self.material, Material):
             raise GearDesignError(
                 f"material must be a geardyn.Material; got {type(self.material).__name__}")
@@ -253,6 +259,14 @@ class Gear:
                 f"{flank.rb:.6g} m); profile_shift >= {self._undercut_free_shift():.4f} avoids it",
                 GearDesignWarning, stacklevel=3)
 
+    def __reduce__(self):
+        # rebuild from the fields: the derived tables are cheap to recompute and this keeps
+        # pickles (Dask, multiprocessing) small; the undercut warning was given once already
+        fields = (self.teeth, self.module, self.face_width, self.pressure_angle_deg,
+                  self.profile_shift, self.addendum_coef, self.dedendum_coef,
+                  self.tip_radius_coef, self.bore_radius, self.material)
+        return _rebuild_gear, fields
+
     def _undercut_free_shift(self) -> float:
         # a + rho sin(alpha) = r sin^2(alpha) solved for x (see fillet.undercut_occurs)
         alpha = math.radians(self.pressure_angle_deg)
@@ -272,7 +286,11 @@ class Gear:
             ra = f.r + (self.addendum_coef + shift) * self.module
             return float(_inv.involute_half_angle(ra, self.teeth, f.rb, shift, f.alpha))
 
-        limit = brentq(tip_half_angle, self.dedendum_coef - self.teeth / 2, self.profile_shift)
+        # the tip half angle falls as the shift grows: step down to bracket the pointed limit
+        low = self.profile_shift
+        while tip_half_angle(low) <= 0 and low > -2:
+            low -= 0.1
+        limit = brentq(tip_half_angle, low, self.profile_shift)
         raise GearDesignError(
             f"profile_shift must be < {limit:.4f} for teeth={self.teeth}, addendum_coef="
             f"{self.addendum_coef:g} (the tip is pointed beyond it); got {self.profile_shift!r}")
@@ -462,6 +480,12 @@ class Gear:
         x_v, y_v = _inv.involute_point(radius, *f.inv_args)
         segment = np.r_[np.full(n_fil, FILLET), np.full(radius.size, INVOLUTE)].astype(np.int8)
         return ToothProfile(np.r_[x_f, x_v], np.r_[y_f, y_v], segment)
+
+
+def _rebuild_gear(*fields) -> Gear:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GearDesignWarning)
+        return Gear(*fields)
 
 
 def _inverse_involute(value: float) -> float:
