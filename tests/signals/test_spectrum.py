@@ -100,7 +100,8 @@ def test_spectrum_is_linear_in_scale(scale, seed):
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"signal": [0.0, np.nan, 1.0]}, r"signal must be finite everywhere; got nan at index 1 \(1 non-finite of 3 samples\)"),
+        ({"signal": [0.0, np.nan, 1.0]},
+         r"signal must be finite everywhere; got nan at index 1 \(1 non-finite of 3 samples\)"),
         ({"signal": np.zeros((2, 8))}, r"signal must be a 1-D array .* got shape \(2, 8\)"),
         ({"signal": [1.0]}, r"signal must have at least 2 samples; got 1"),
         ({"fs": -1.0}, r"fs must be in \(0, inf\); got -1.0"),
@@ -116,7 +117,8 @@ def test_bad_input_names_parameter_range_and_value(kwargs, message):
 
 
 def test_envelope_band_and_order_shaft_checked():
-    with pytest.raises(GearDesignError, match=r"band must satisfy 0 < low_hz < high_hz < fs/2 = 500 Hz"):
+    with pytest.raises(GearDesignError,
+                       match=r"band must satisfy 0 < low_hz < high_hz < fs/2 = 500 Hz"):
         envelope_spectrum(np.ones(100), 1000.0, band=(100.0, 600.0))
     with pytest.raises(GearDesignError, match=r"fs must be > 2 x the highest requested frequency"):
         order_spectrum(np.ones(100), 1000.0, 600.0)

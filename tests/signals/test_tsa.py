@@ -149,3 +149,20 @@ def test_bad_tacho_raises_and_decimation_warns():
         tsa(np.ones(100), FS, tacho=np.r_[np.zeros(50), np.ones(50)], teeth=TEETH)
     with pytest.warns(GearDesignWarning, match=r"points_per_rev=1024 is below the 1706.7"):
         tsa(np.ones(int(FS)), FS, F_SHAFT, points_per_rev=1024, teeth=TEETH)
+
+
+def test_resampling_error_converges_as_the_fourth_power_of_frequency():
+    # Cubic spline interpolation error ~ C h^4 f^(4) (Unser 1999): doubling the frequency
+    # multiplies the error by 2^4 = 16 (asymptotically; 10 % at these ratios f/fs < 0.02).
+    from geardyn.signals.tsa import _spline_coefficients, _spline_evaluate
+
+    t = np.arange(20000) / FS
+    position = np.arange(100, 19800) + 0.37
+
+    def error(frequency_hz):
+        x = np.cos(2 * np.pi * frequency_hz * t)
+        y = _spline_evaluate(_spline_coefficients(x), position)
+        return np.abs(y - np.cos(2 * np.pi * frequency_hz * position / FS)).max()
+
+    assert error(1000.0) / error(500.0) == pytest.approx(16.0, rel=0.1)
+    assert error(500.0) < 1e-7  # and small in absolute terms: (2 pi 500 / FS)^4 / 400

@@ -166,14 +166,17 @@ def _spline_coefficients(x: np.ndarray) -> np.ndarray:
 def _spline_evaluate(coefficients: np.ndarray, position: np.ndarray) -> np.ndarray:
     """Spline value at fractional sample positions (0 = first sample, in [0, n - 1])."""
     u = position + _PAD
-    i = np.floor(u).astype(np.intp)
+    i = u.astype(np.intp)  # floor, since u > 0
     s = u - i
-    s2 = s * s
-    s3 = s2 * s
     r = 1.0 - s
+    s2 = s * s
+    # cubic B-spline weights of c[i-1], c[i], c[i+1], c[i+2]; they sum to 1
+    w0 = r * r * r * (1.0 / 6.0)
+    w1 = (2.0 / 3.0) - s2 * (1.0 - 0.5 * s)
+    w3 = s2 * s * (1.0 / 6.0)
+    w2 = 1.0 - w0 - w1 - w3
     c = coefficients
-    return (r * r * r * c[i - 1] + (3.0 * s3 - 6.0 * s2 + 4.0) * c[i]
-            + (-3.0 * s3 + 3.0 * s2 + 3.0 * s + 1.0) * c[i + 1] + s3 * c[i + 2]) / 6.0
+    return w0 * c[i - 1] + w1 * c[i] + w2 * c[i + 1] + w3 * c[i + 2]
 
 
 def _default_points(samples_per_rev: float, teeth: int) -> int:
@@ -219,7 +222,8 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
     Notes
     -----
     The signal is interpolated (cubic B-spline [3]_; relative error measured 1.1e-5 at
-    2070 Hz and 1.3e-7 at 690 Hz for fs = 51.2 kHz, falling as f^4) at the times of the angles :math:`\theta_{rj} = 2\pi (r + j/N)`: for a
+    2070 Hz and 1.3e-7 at 690 Hz for fs = 51.2 kHz, falling as f^4) at the times of the
+    angles :math:`\theta_{rj} = 2\pi (r + j/N)`: for a
     constant speed :math:`t = (r + j/N)/f_r`; with a tacho, :math:`t(\theta)` is a monotone
     cubic (PCHIP) through the pulse times, so a speed drift within a revolution is followed.
     Then
