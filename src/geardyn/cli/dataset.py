@@ -1,3 +1,69 @@
-"""`geardyn dataset` command (to be written)."""
+"""`geardyn dataset SPEC.toml --out STORE.zarr`: a labelled synthetic dataset in one Zarr store."""
 
-from geardyn.cli._app import app  # noqa: F401
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from geardyn._errors import GearDesignError
+from geardyn.cli._app import QUIET_OPTION, app, make_console
+
+
+def _store_size(path: Path) -> int:
+    return sum(f.stat().st_size for f in path.rglob("*") if f.is_file())
+
+
+@app.command("dataset")
+def dataset(
+    spec: Path = typer.Argument(..., help="Sweep spec (TOML); see docs/datasets.md."),
+    out: Path = typer.Option(..., "--out", "-o", help="Zarr store to write, or to resume."),
+    workers: int = typer.Option(None, "--workers", "-j",
+                                help="Worker processes (default: all cores)."),
+    scheduler: str = typer.Option(None, "--scheduler",
+                                  help="Run on the Dask scheduler at tcp://HOST:PORT."),
+    dask: str = typer.Option(None, "--dask", help="'local': run on a local Dask cluster."),
+    retry_failed: bool = typer.Option(False, "--retry-failed",
+                                      help="Also recompute samples recorded as failed."),
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Simulate every sample of a sweep and write them to one Zarr store.
+
+    The store (xarray.open_zarr) holds the signals as (sample, time) arrays, every parameter of
+    every sample as a coordinate, the indicators, and the spec and geardyn version as attributes.
+    Samples are written as they finish: rerun the same command after a crash or Ctrl-C to resume.
+
+    Examples:
+
+        geardyn dataset examples/datasets/small.toml --out small.zarr
+
+        geardyn dataset big.toml --out big.zarr --scheduler tcp://10.0.0.5:8786
+    """
+    from geardyn.datasets import load_spec, make_dataset
+
+    if scheduler is not None and dask is not None:
+        raise GearDesignError(f"--scheduler and --dask are exclusive; got --scheduler "
+                              f"{scheduler!r} and --dask {dask!r}")
+    if dask is not None and dask != "local":
+        raise GearDesignError(f"--dask must be 'local'; got {dask!r} (use --scheduler "
+                              "tcp://HOST:PORT for a running cluster)")
+    console = make_console(quiet)
+    sweep = load_spec(spec)  # refused here, before any store or worker exists
+    console.print(f"{sweep.name}: spec {spec} (hash {sweep.hash[:12]}) -> {out}")
+    try:
+        summary = make_dataset(sweep, out, workers=workers,
+                               scheduler="local" if dask == "local" else scheduler,
+                               retry_failed=retry_failed, progress=not console.quiet,
+                               console=console)
+    except KeyboardInterrupt:
+        console.print(f"interrupted: the finished samples are in {out}; rerun the same command "
+                      "to resume")
+        raise
+    console.print(
+        f"{summary.done} of {summary.samples} samples done, {summary.failed} failed "
+        f"({summary.computed} computed now from {summary.simulations} simulations in "
+        f"{summary.wall_time:.1f} s, {summary.throughput:.1f} signal-s/s); "
+        f"store {out} {_store_size(Path(out)) / 1e6:.1f} MB"
+    )
+    if summary.failed:
+        console.print(f"failed samples: see the 'error' variable of {out} (status == 2)")

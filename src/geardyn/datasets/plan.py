@@ -156,7 +156,9 @@ def plan_sweep(spec: SweepSpec) -> Plan:
         kind = name.split("_", 1)[0]
         field_check = FAULT_TYPES[kind][1].get(name.split("_", 1)[1]) if kind in fault_columns else None
         if isinstance(column[0], str) or (field_check is not None and field_check[0] == "str"):
-            coords[name] = np.array(["" if v is None else str(v) for v in column], dtype=object)
+            # Fixed-width unicode: xarray's where/groupby work on it (numpy's StringDType, which
+            # zarr returns for variable-length strings, does not promote with NaN).
+            coords[name] = np.array(["" if v is None else str(v) for v in column], dtype=str)
         elif field_check is not None and field_check[0] == "int" or name in (
                 "case_index", "combination", "replicate"):
             coords[name] = np.array([-1 if v is None else int(v) for v in column], dtype=np.int64)

@@ -10,12 +10,14 @@ from __future__ import annotations
 import dataclasses
 import os
 import signal
+import threading
 import time
+import warnings
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from geardyn._errors import GearDesignError
+from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import require_int
 from geardyn.datasets.plan import Plan, Task, plan_sweep
 from geardyn.datasets.sample import run_task, simulate_task
@@ -72,9 +74,20 @@ def _pending_tasks(plan: Plan, status, retry_failed: bool) -> list[Task]:
     return out
 
 
-def _ignore_sigint() -> None:
-    # Workers leave Ctrl-C to the parent, which stops them; otherwise each prints a traceback.
+def _worker_init() -> None:
+    """Set up a pool worker: Ctrl-C is the parent's business, and the parent's death ends it."""
+    # The parent stops the workers on Ctrl-C; otherwise each would print a traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # After a kill -9 of the parent nobody would stop a worker that is blocked on its queue:
+    # watch for re-parenting and exit, so that no orphan keeps computing.
+    parent = os.getppid()
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="geardyn-parent-watch").start()
 
 
 def _serial(fn, spec, tasks) -> Iterator[list]:
@@ -88,7 +101,7 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
 
     # spawn: a clean interpreter per worker (fork would copy the parent's threads and locks).
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_ignore_sigint)
+                               initializer=_worker_init)
     queue, running = iter(tasks), set()
     try:
         while True:
@@ -236,6 +249,7 @@ def make_dataset(
         results = _process_pool(fn, spec, tasks, min(workers or os.cpu_count() or 1, len(tasks)))
 
     computed = simulations = 0
+    seen_warnings: set[str] = set()
     bar = _progress(console, total, total - pending) if progress else None
     try:
         if bar is not None:
@@ -243,6 +257,11 @@ def make_dataset(
             job = bar.add_task("samples", total=total, completed=total - pending)
         for task_results in results:
             writer.write(task_results)
+            for message in (m for r in task_results for m in r.warnings):
+                if message not in seen_warnings:
+                    seen_warnings.add(message)
+                    warnings.warn(f"in a dataset worker: {message}", GearDesignWarning,
+                                  stacklevel=2)
             computed += len(task_results)
             simulations += 1
             if bar is not None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -42,6 +43,7 @@ class SampleResult:
     signals: dict = field(default_factory=dict)
     indicators: dict = field(default_factory=dict)
     error: str = ""
+    warnings: tuple[str, ...] = ()
 
 
 def noise_rng(spec: SweepSpec, index: int) -> np.random.Generator:
@@ -82,24 +84,36 @@ def run_task(task_function, spec: SweepSpec, task: Task) -> list[SampleResult]:
     """Run one task in a worker; any exception is returned as the error of each of its samples."""
     from geardyn.datasets.store import n_time
 
-    try:
-        results = task_function(spec, task)
-    except Exception as exc:  # noqa: BLE001 - a failed sample is data, not a crash of the run
-        message = " ".join(f"{type(exc).__name__}: {exc}".split())
-        return [SampleResult(index, error=message) for index, _, _ in task.samples]
-    return _checked(spec, task, list(results), n_time(spec))
+    # Warnings (e.g. a fit range exceeded) go back to the parent, which shows each once,
+    # instead of every worker printing them over the progress bar.
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            results = _checked(spec, task, list(task_function(spec, task)), n_time(spec))
+        except Exception as exc:  # noqa: BLE001 - a failed sample is data, not a crash of the run
+            message = " ".join(f"{type(exc).__name__}: {exc}".split())
+            results = [SampleResult(index, error=message) for index, _, _ in task.samples]
+    messages = tuple(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught))
+    if messages and results:
+        results[0] = dataclasses.replace(results[0], warnings=messages)
+    return results
 
 
 # --- geardyn's own task function ----------------------------------------------------------
 
 
-@lru_cache(maxsize=4)
-def _base(spec_hash: str, spec: SweepSpec):
-    """The base system and stiffness options of a spec (built once per worker)."""
-    from geardyn.config import parse_simulation_config
+_BASES: dict[str, tuple] = {}
 
-    config = parse_simulation_config(dict(spec.base), source=spec.source)
-    return config.build_system(), dict(config.stiffness)
+
+def _base(spec: SweepSpec):
+    """The base system and stiffness options of a spec (built once per worker and spec)."""
+    if spec.hash not in _BASES:
+        from geardyn.config import parse_simulation_config
+
+        config = parse_simulation_config(dict(spec.base), source=spec.source)
+        _BASES.clear()  # a worker serves one sweep at a time
+        _BASES[spec.hash] = (config.build_system(), dict(config.stiffness))
+    return _BASES[spec.hash]
 
 
 def _build_faults(faults: tuple[dict, ...]) -> tuple:
@@ -130,10 +144,10 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
     sensor signal only, and the indicators are computed on that noisy signal, as on a
     measurement. Mesh force and transmission error are stored noise-free.
     """
-    from geardyn import simulate
+    from geardyn.dynamics import simulate  # geardyn.simulate resolves to the module (see report)
     from geardyn.signals import add_noise, indicators
 
-    system, options = _base(spec.hash, spec)
+    system, options = _base(spec)
     if task.operating:
         system = dataclasses.replace(system, **task.operating)
     faults = _build_faults(task.faults)
@@ -157,11 +171,14 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
         measured = clean["acceleration"]
         if math.isfinite(snr_db):
             measured = add_noise(measured, snr_db, noise_rng(spec, index))
+        # Indicators from the stored (dtype-rounded) signal: recomputing them from the store
+        # gives the stored values exactly.
+        measured = measured.astype(spec.dtype)
         signals = {name: measured if name == "acceleration" else clean[name]
                    for name in spec.signals}
         values = {}
         if spec.indicators:
-            table = indicators(measured, spec.fs, shaft_frequency_hz=shaft_hz, teeth=teeth)
+            table = indicators(measured, spec.fs, shaft_hz, teeth=teeth).as_dict()
             values = {name: float(table[name]) for name in spec.indicators}
         results.append(SampleResult(index, signals, values))
     return results

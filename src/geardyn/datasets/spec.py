@@ -47,10 +47,11 @@ __all__ = [
 #: mesh force and the transmission error are model quantities, not measurements.
 SIGNALS = {"acceleration": "m/s^2", "mesh_force": "N", "transmission_error": "m"}
 
-#: Condition indicators a dataset can store (``geardyn.signals.indicators``), computed on the
-#: noisy sensor signal.
+#: Condition indicators a dataset can store: ``geardyn.signals.indicators(...).as_dict()`` of the
+#: noisy sensor signal, all computed on its time-synchronous average over the pinion revolution
+#: (``ser_hN``: sideband energy ratio around the N-th mesh harmonic, sidebands 1..6).
 INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "fm0", "fm4", "na4", "m6a", "m8a",
-              "energy_ratio", "sideband_energy_ratio")
+              "energy_ratio", "ser_h1", "ser_h2", "ser_h3")
 
 #: Swept operating axes: (check as in geardyn.config, unit). Not given = the base system's value;
 #: snr_db not given = no noise (``inf``).
@@ -224,7 +225,7 @@ class SweepSpec:
     fs: float = 51200.0
     settle: float | None = None
     signals: tuple[str, ...] = ("acceleration",)
-    indicators: tuple[str, ...] = ("rms", "peak", "crest_factor", "kurtosis", "fm0", "fm4")
+    indicators: tuple[str, ...] = INDICATORS
     dtype: str = "float32"
     seed: int = 0
     name: str = "geardyn dataset"

@@ -33,9 +33,12 @@ from geardyn._errors import GearDesignError
 from geardyn.datasets.plan import Plan
 from geardyn.datasets.spec import AXES, SIGNALS, SweepSpec
 
-__all__ = ["PENDING", "DONE", "FAILED", "StoreWriter", "create_or_resume", "read_status"]
+__all__ = ["PENDING", "DONE", "FAILED", "ERROR_WIDTH", "StoreWriter", "create_or_resume",
+           "read_status"]
 
 PENDING, DONE, FAILED = 0, 1, 2
+#: Characters kept of a failure message (strings are fixed-width: see _quiet_zarr).
+ERROR_WIDTH = 240
 #: Samples per chunk of the per-sample scalars (indicators, status, error): rewritten whole from
 #: memory by the single writer, so their size only trades file count against rewrite cost.
 SCALAR_CHUNK = 256
@@ -66,8 +69,9 @@ def _template(plan: Plan):
         data[name] = ("sample", da.full(n, np.nan, chunks=SCALAR_CHUNK), {"long_name": name})
     data["status"] = ("sample", da.zeros(n, dtype=np.int8, chunks=SCALAR_CHUNK),
                       {"flag_values": [PENDING, DONE, FAILED], "flag_meanings": "pending done failed"})
-    data["error"] = ("sample", np.full(n, "", dtype=object),  # written now: "" = no error
-                     {"long_name": "failure message of a failed sample"})
+    data["error"] = ("sample", np.full(n, "", dtype=f"<U{ERROR_WIDTH}"),  # "" = no error
+                     {"long_name": f"failure message of a failed sample (first {ERROR_WIDTH} "
+                                   "characters)"})
     coords = {"sample": np.arange(n), "time": ("time", np.arange(nt) / spec.fs, {"units": "s"})}
     for name, column in plan.coords.items():
         coords[name] = ("sample", column, {"units": _UNITS[name]} if name in _UNITS else {})
@@ -87,10 +91,27 @@ def _template(plan: Plan):
     return ds, encoding
 
 
+class _quiet_zarr(warnings.catch_warnings):
+    """Silence zarr's notes on fixed-width strings and consolidated metadata.
+
+    Labels and errors are fixed-width unicode, which zarr 3 stores with a data type not yet in
+    the v3 spec (zarr-python and xarray read it); variable-length strings come back as numpy's
+    StringDType, which breaks ``Dataset.where``. Consolidated metadata (not in the v3 spec
+    either) lets ``xarray.open_zarr`` open the store in one read.
+    """
+
+    def __enter__(self):
+        super().__enter__()
+        warnings.filterwarnings("ignore", message="Consolidated metadata", category=UserWarning)
+        warnings.filterwarnings("ignore", message=".*does not have a Zarr V3 specification")
+        return self
+
+
 def _open_group(path: Path, mode: str):
     import zarr
 
-    return zarr.open_group(str(path), mode=mode)
+    with _quiet_zarr():
+        return zarr.open_group(str(path), mode=mode)
 
 
 def create_or_resume(plan: Plan, path: str | Path) -> Path:
@@ -124,9 +145,7 @@ def create_or_resume(plan: Plan, path: str | Path) -> Path:
     tmp = path.with_name(f".{path.name}.creating-{os.getpid()}")
     shutil.rmtree(tmp, ignore_errors=True)
     ds, encoding = _template(plan)
-    with warnings.catch_warnings():
-        # zarr 3 notes that consolidated metadata is not in the v3 spec; xarray relies on it.
-        warnings.filterwarnings("ignore", message="Consolidated metadata", category=UserWarning)
+    with _quiet_zarr():
         ds.to_zarr(str(tmp), mode="w-", compute=False, encoding=encoding, consolidated=True)
     os.replace(tmp, path)
     return path
@@ -175,7 +194,7 @@ class StoreWriter:
         self.spec = spec
         self.group = _open_group(Path(path), "r+")
         self.status = np.asarray(self.group["status"][:])
-        self.error = np.asarray(self.group["error"][:], dtype=object)
+        self.error = np.asarray(self.group["error"][:])
         self.indicators = {k: np.asarray(self.group[k][:]) for k in spec.indicators}
         self.nt = n_time(spec)
 
@@ -192,7 +211,7 @@ class StoreWriter:
             for name in self.spec.indicators:
                 self.indicators[name][r.index] = r.indicators.get(name, np.nan) if not r.error \
                     else np.nan
-            self.error[r.index] = r.error
+            self.error[r.index] = r.error[:ERROR_WIDTH]
         blocks = sorted({r.index // SCALAR_CHUNK for r in results})
         for name in (*self.spec.indicators, "error"):
             source = self.error if name == "error" else self.indicators[name]

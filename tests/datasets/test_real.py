@@ -1,0 +1,167 @@
+"""End-to-end datasets with the real simulation: labels reproduce the signals, the CLI resumes
+after kill -9 to the same store as an uninterrupted run, and bad specs are refused up front.
+
+The truth for "labels match the parameters" is an independent call of geardyn.simulate with a
+system and faults rebuilt from the stored coordinates alone; for the noise, geardyn.signals.
+add_noise with the documented per-sample seed SeedSequence([seed, sample index]).
+"""
+
+import dataclasses
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import geardyn
+from geardyn.datasets import DONE, PENDING, load_spec, make_dataset, parse_spec, plan_sweep, read_status
+from geardyn.dynamics import simulate
+from geardyn.signals import add_noise, indicators
+
+from test_store import assert_same_store
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
+
+TINY = {
+    "dataset": {"seed": 5, "duration": 0.1, "signals": ["acceleration", "mesh_force"],
+                "indicators": ["rms", "kurtosis", "fm4"]},
+    "axes": {"pinion_torque": [15.0, 25.0], "snr_db": [20.0, math.inf]},
+    "cases": [{"label": "healthy"},
+              {"label": "crack", "faults": [{"type": "crack", "depth": 1.0e-3}]},
+              {"label": "missing", "faults": [{"type": "missing", "tooth": 3}]}],
+}
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    path = tmp_path_factory.mktemp("real") / "tiny.zarr"
+    summary = make_dataset(parse_spec(TINY), path, workers=1, progress=False)
+    return path, summary
+
+
+def test_real_labels_reproduce_signals(tiny):
+    path, summary = tiny
+    assert (summary.samples, summary.done, summary.simulations) == (12, 12, 6)
+    ds = xr.open_zarr(path).load()
+    base = geardyn.reference_system()
+    for i in range(ds.sizes["sample"]):
+        s = ds.isel(sample=i)
+        system = dataclasses.replace(base, pinion_torque=float(s.pinion_torque),
+                                     pinion_speed_rpm=float(s.pinion_speed_rpm),
+                                     friction_coefficient=float(s.friction_coefficient))
+        faults = ()
+        if str(s.fault_types.values) == "crack":
+            faults = (geardyn.RootCrack(gear=str(s.crack_gear.values), tooth=int(s.crack_tooth),
+                                        depth=float(s.crack_depth),
+                                        angle_deg=float(s.crack_angle_deg),
+                                        start=float(s.crack_start)),)
+        elif str(s.fault_types.values) == "missing":
+            faults = (geardyn.MissingTooth(gear=str(s.missing_gear.values),
+                                           tooth=int(s.missing_tooth)),)
+        response = simulate(system, 0.1, faults=faults, fs=51200.0)
+        clean = response.signal()
+        expected = clean if math.isinf(s.snr_db) else add_noise(
+            clean, float(s.snr_db), np.random.default_rng(np.random.SeedSequence([5, i])))
+        np.testing.assert_array_equal(s.acceleration.values, expected.astype(np.float32))
+        np.testing.assert_array_equal(s.mesh_force.values, response.mesh_force.astype(np.float32))
+        table = indicators(expected.astype(np.float32), 51200.0, 30.0, teeth=23).as_dict()
+        for name in ("rms", "kurtosis", "fm4"):
+            assert float(s[name]) == pytest.approx(table[name], rel=1e-12), (i, name)
+    # Seed paper, missing-tooth case: large shocks once per revolution, so the noise-free
+    # kurtosis of the missing-tooth TSA exceeds the healthy one.
+    quiet = ds.where(np.isinf(ds.snr_db), drop=True)  # where: works on the string labels too
+    k = quiet.kurtosis.groupby(quiet.case).mean()
+    assert float(k.sel(case="missing")) > 2 * float(k.sel(case="healthy"))
+
+
+KILL_SPEC = """
+[dataset]
+seed = 3
+duration = 0.1
+settle = 0.05
+samples_per_combination = 2
+indicators = ["rms", "fm4"]
+[axes]
+pinion_speed_rpm = [1500.0, 1800.0]
+pinion_torque = [10.0, 20.0, 30.0]
+snr_db = [10.0]
+[[cases]]
+label = "healthy"
+[[cases]]
+label = "crack"
+[[cases.faults]]
+type = "crack"
+depth = 1.0e-3
+"""
+
+
+def _cli(*args, **kwargs):
+    code = "import sys; from geardyn.cli import main; sys.exit(main(sys.argv[1:]))"
+    return subprocess.Popen([sys.executable, "-c", code, *map(str, args)], cwd=ROOT,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, **kwargs)
+
+
+def test_cli_killed_with_sigkill_resumes_to_identical_store(tmp_path):
+    spec_file = tmp_path / "kill.toml"
+    spec_file.write_text(KILL_SPEC)
+    total = plan_sweep(load_spec(spec_file)).n_samples  # 2 cases x 6 points x 2 = 24
+    store = tmp_path / "killed.zarr"
+    proc = _cli("dataset", spec_file, "--out", store, "--workers", "2", "--quiet")
+    done_at_kill, deadline = 0, time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if store.exists():
+            done_at_kill = int((read_status(store) == DONE).sum())
+            if done_at_kill >= 2:
+                break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)  # the parent and its workers, as kill -9 of the job
+    proc.communicate()
+    assert proc.returncode == -signal.SIGKILL, "the run must be killed mid-run"
+    after_kill = read_status(store)
+    assert 2 <= (after_kill == DONE).sum() < total
+    rerun = _cli("dataset", spec_file, "--out", store, "--workers", "2")
+    out, err = rerun.communicate(timeout=300)
+    assert rerun.returncode == 0, err
+    pending = int((after_kill == PENDING).sum())
+    assert f"({pending} computed now" in out  # finished samples were not recomputed
+    final = read_status(store)
+    assert np.all(final != PENDING) and np.array_equal(final[after_kill != PENDING],
+                                                        after_kill[after_kill != PENDING])
+    reference = tmp_path / "reference.zarr"
+    make_dataset(load_spec(spec_file), reference, workers=1, progress=False)
+    assert_same_store(reference, store)  # every sample once, identical to an uninterrupted run
+
+
+def test_cli_refuses_bad_spec_before_any_work(tmp_path, capsys):
+    from geardyn.cli import main
+
+    spec_file = tmp_path / "bad.toml"
+    spec_file.write_text(KILL_SPEC.replace('type = "crack"', 'type = "crak"'))
+    store = tmp_path / "never.zarr"
+    assert main(["dataset", str(spec_file), "--out", str(store)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "geardyn: error: bad.toml: cases[1].faults[0].type must be one of 'crack', 'pit', "
+        "'missing'; got 'crak' (did you mean 'crack'?)")
+    assert not store.exists()
+    assert main(["dataset", str(spec_file), "--out", str(store), "--dask", "remote"]) == 2
+    assert "--dask must be 'local'; got 'remote'" in capsys.readouterr().err
+    assert main(["dataset", str(spec_file), "--out", str(store), "--dask", "local",
+                 "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    assert "--scheduler and --dask are exclusive" in capsys.readouterr().err
+    assert not store.exists()
+
+
+@pytest.mark.parametrize("name, samples, simulations", [("small", 40, 10),
+                                                        ("realistic", 1944, 324)])
+def test_examples_parse_with_documented_sizes(name, samples, simulations):
+    """The sizes stated in each example's header comment."""
+    plan = plan_sweep(load_spec(ROOT / "examples" / "datasets" / f"{name}.toml"))
+    assert (plan.n_samples, len(plan.tasks)) == (samples, simulations)
