@@ -3,6 +3,8 @@ decomposition into regular / residual / difference, speed drift followed with a 
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from geardyn import GearDesignError, GearDesignWarning
 from geardyn.signals import decompose, pulse_times, tsa
@@ -133,6 +135,9 @@ def test_tacho_pulse_signal_edges_are_found_to_a_sample():
         ({"shaft_frequency_hz": None}, r"give exactly one of shaft_frequency_hz and tacho"),
         ({"tacho": [0.0, 0.1]}, r"give exactly one of shaft_frequency_hz and tacho"),
         ({"teeth": 0}, r"teeth must be an integer in \[1, inf\]; got 0"),
+        ({"signal": np.r_[np.ones(100), np.nan, np.ones(60000)]},
+         r"signal must be finite everywhere; got nan at index 100"),
+        ({"signal": np.ones((2, 60000))}, r"signal must be a 1-D array"),
     ],
 )
 def test_bad_input_raises_clear_errors(kwargs, message):
@@ -140,6 +145,17 @@ def test_bad_input_raises_clear_errors(kwargs, message):
             "teeth": TEETH} | kwargs
     with pytest.raises(GearDesignError, match=message):
         tsa(args.pop("signal"), args.pop("fs"), **args)
+
+
+@settings(max_examples=10, deadline=None)
+@given(a=st.floats(-10, 10), b=st.floats(-10, 10), seed=st.integers(0, 2**16))
+def test_tsa_is_linear(a, b, seed):
+    # Resampling and averaging are linear maps: TSA(a x + b y) = a TSA(x) + b TSA(y).
+    rng = np.random.default_rng(seed)
+    x, y = rng.standard_normal((2, 8000))
+    def avg(s):
+        return tsa(s, FS, F_SHAFT, teeth=TEETH).average
+    np.testing.assert_allclose(avg(a * x + b * y), a * avg(x) + b * avg(y), atol=1e-10)
 
 
 def test_bad_tacho_raises_and_decimation_warns():
