@@ -200,6 +200,19 @@ def test_crack_past_centre_line_thins_the_whole_tooth(pinion):
     np.testing.assert_allclose(area[0], (pinion.half_thickness(y) - 0.3e-3) * 20e-3, rtol=1e-12)
 
 
+def test_pit_inside_a_deeper_crack_removes_nothing_more(pinion):
+    # the crack already keeps only h_q < h_x - h_s on the loaded side: the pit's material is
+    # gone, so the sections equal those of the crack alone (while the Hertz width still drops)
+    x_c, _ = pinion.fillet_point(0.5)
+    crack = RootCrack(depth=(x_c + 0.5e-3) / np.sin(np.radians(45)))  # tip 0.5 mm past centre
+    pit = SurfacePit(center_radius=24.5e-3, length=0.4e-3, depth=0.3e-3)
+    y = np.linspace(*pit_y_range(pinion, pit), 7)
+    both, alone = tooth_sections(pinion, (crack, pit), y), tooth_sections(pinion, (crack,), y)
+    np.testing.assert_allclose(both[0], alone[0], rtol=1e-14)
+    np.testing.assert_allclose(both[1], alone[1], rtol=1e-12)
+    assert contact_width(pinion, (crack, pit), 24.5e-3) == pytest.approx(10e-3)
+
+
 def test_sections_raise_when_the_tooth_is_cut_through(pinion):
     with pytest.raises(GearDesignError, match=r"cut the tooth through at y = .* reduce the crack"):
         tooth_sections(pinion, (RootCrack(depth=4e-3),), _beam_y(pinion, 50))

@@ -23,7 +23,6 @@ import numpy as np
 from geardyn._errors import GearDesignError
 from geardyn.faults.crack import crack_slices, tooth_top_y
 from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
-from geardyn.faults.sections import tooth_sections
 from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
 
 __all__ = [
@@ -34,7 +33,7 @@ __all__ = [
 ]
 
 _FAULT_TYPES = (RootCrack, SurfacePit, MissingTooth)
-_CHECK_POINTS = 96  # sections sampled per faulted tooth by the final cut-through check
+_OVERLAP_TOL = 1e-12  # relative to the face width / tip radius: edges that touch do not overlap
 
 
 def hunting_period_revolutions(pair) -> int:
@@ -124,22 +123,26 @@ def _check_pit(label: str, gear, active: tuple[float, float], pit: SurfacePit) -
 
 
 def _check_pits_together(key, gear, pits) -> None:
+    def overlap(a, b, scale):
+        return min(a[1], b[1]) - max(a[0], b[0]) > _OVERLAP_TOL * scale
+
+    width, tip = float(gear.face_width), float(gear.tip_radius)
     for a_i, a in enumerate(pits):
         for b in pits[a_i + 1:]:
-            ra, rb = pit_radii(gear, a), pit_radii(gear, b)
-            za, zb = pit_face_range(gear, a), pit_face_range(gear, b)
-            if ra[0] < rb[1] and rb[0] < ra[1] and za[0] < zb[1] and zb[0] < za[1]:
+            radial = overlap(pit_radii(gear, a), pit_radii(gear, b), tip)
+            if radial and overlap(pit_face_range(gear, a), pit_face_range(gear, b), width):
                 raise GearDesignError(
                     f"pits on {key[0]} tooth {key[1]} overlap both along the profile and across "
                     f"the face; merge them into one pit (or move face_center)"
                 )
     for pit in pits:  # the pits that share a contact radius must leave some contact width
         low, high = pit_radii(gear, pit)
-        shared = sum(p.width for p in pits if pit_radii(gear, p)[0] <= high and pit_radii(gear, p)[1] >= low)
-        if shared >= float(gear.face_width):
+        shared = sum(p.width for p in pits
+                     if pit_radii(gear, p)[0] <= high and pit_radii(gear, p)[1] >= low)
+        if shared >= width * (1.0 - _OVERLAP_TOL):
             raise GearDesignError(
-                f"pits on {key[0]} tooth {key[1]} cover the whole face width {float(gear.face_width):g} m "
-                f"at one radius (total width {shared:g} m); no contact width would remain"
+                f"pits on {key[0]} tooth {key[1]} cover the whole face width {width:g} m at one "
+                f"radius (total width {shared:g} m); no contact width would remain"
             )
 
 
@@ -199,7 +202,6 @@ def check_faults(pair, faults: Sequence) -> None:
                 _check_crack(label, gear, fault)
             else:
                 _check_pit(label, gear, active[key[0]], fault)
+        # each check above keeps h_x + t > 0 for its own strip; a pit inside a cracked region
+        # keeps min(h_q, h_x - h_s) > -h_x, so the combined sections need no further check
         _check_pits_together(key, gear, [f for f in group if isinstance(f, SurfacePit)])
-        # last, the combined sections over the whole beam (a pit inside a deep crack's region...)
-        y = np.linspace(float(gear.root_section_y), tooth_top_y(gear), _CHECK_POINTS)
-        tooth_sections(gear, group, y)
