@@ -40,14 +40,16 @@ def test_a_valid_scenario_passes(pair):
                                 r"\(the pinion has 23 teeth\); got 23"),
         ([SurfacePit(), MissingTooth(gear="gear", tooth=84)],
          r"faults\[1\]\.tooth must be an integer in \[0, 83\] \(the gear has 84 teeth\); got 84"),
-        ([RootCrack(), RootCrack(depth=2e-3)], r"at most one RootCrack; got several on pinion tooth 0"),
+        ([RootCrack(), RootCrack(depth=2e-3)],
+         r"at most one RootCrack; got several on pinion tooth 0"),
         ([MissingTooth(), RootCrack()], r"pinion tooth 0 is missing \(MissingTooth\); it cannot"),
         ([SurfacePit(), SurfacePit()], r"the same fault is listed twice on pinion tooth 0"),
         (["crack:pinion:0"], r"faults\[0\] must be a RootCrack, SurfacePit or MissingTooth; "
                              r"got 'crack:pinion:0' \(use geardyn.faults.parse_fault"),
         ("crack:pinion:0", r"faults must be a list or tuple of fault specs"),
         ([RootCrack(face_length=25e-3)], r"face_length must be in \(0, 0.02\] \(the face width\)"),
-        ([RootCrack(depth=15e-3, angle_deg=0.0)], r"crack tip must stay outside the rim radius 0.01 m"),
+        ([RootCrack(depth=15e-3, angle_deg=0.0)],
+         r"crack tip must stay outside the rim radius 0.01 m"),
         ([SurfacePit(width=20e-3)], r"width must be in \(0, 0.02\) .*got 0.02"),
         ([SurfacePit(face_center=3e-3)], r"face_center must be in \[0.005, 0.015\].*got 0.003"),
         ([SurfacePit(center_radius=24.9e-3)], r"must lie on the active flank, radii "
@@ -101,5 +103,6 @@ def test_hunting_period_and_fault_period():
 
 def test_faults_by_tooth_groups_per_gear_and_tooth():
     groups = faults_by_tooth([RootCrack(), SurfacePit(gear="gear"), SurfacePit()])
-    assert groups == {("pinion", 0): (RootCrack(), SurfacePit()), ("gear", 0): (SurfacePit(gear="gear"),)}
+    assert groups == {("pinion", 0): (RootCrack(), SurfacePit()),
+                      ("gear", 0): (SurfacePit(gear="gear"),)}
     assert np.all([isinstance(v, tuple) for v in groups.values()])

@@ -111,7 +111,8 @@ def test_pit_loses_the_seed_delta_i(pinion):
     np.testing.assert_allclose(inertia[0], i0 - di, rtol=1e-11)
     # outside the pit the section is intact
     out = tooth_sections(pinion, (pit,), np.array([low - 1e-5, high + 1e-5]))
-    np.testing.assert_allclose(out[0][0], 2 * pinion.half_thickness([low - 1e-5, high + 1e-5]) * 20e-3)
+    outside = np.array([low - 1e-5, high + 1e-5])
+    np.testing.assert_allclose(out[0][0], 2 * pinion.half_thickness(outside) * 20e-3, rtol=1e-14)
 
 
 def _numerical_section(h, tops, widths, n=200_000):
@@ -119,7 +120,8 @@ def _numerical_section(h, tops, widths, n=200_000):
     edges = np.linspace(-h, h, n + 1)
     x, dx = 0.5 * (edges[1:] + edges[:-1]), 2 * h / n
     # material fraction of each cell, so that a strip's end inside a cell is counted exactly
-    width_at_x = sum(w * np.clip((t - edges[:-1]) / dx, 0, 1) for w, t in zip(widths, tops))
+    width_at_x = sum(w * np.clip((t - edges[:-1]) / dx, 0, 1)
+                     for w, t in zip(widths, tops, strict=True))
     area = np.sum(width_at_x) * dx
     centre = np.sum(width_at_x * x) * dx / area
     return area, np.sum(width_at_x * (x - centre) ** 2) * dx

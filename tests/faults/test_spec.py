@@ -53,7 +53,8 @@ def test_specs_are_frozen_and_hashable():
 
 
 def test_parse_examples_of_the_cli():
-    assert parse_fault("crack:pinion:0:depth=1e-3,angle_deg=45") == RootCrack(depth=1e-3, angle_deg=45)
+    crack = RootCrack(depth=1e-3, angle_deg=45)
+    assert parse_fault("crack:pinion:0:depth=1e-3,angle_deg=45") == crack
     assert parse_fault("pit:gear:5:length=2e-3") == SurfacePit(gear="gear", tooth=5, length=2e-3)
     assert parse_fault(" missing:pinion:3 ") == MissingTooth(tooth=3)
     assert parse_fault("pit:pinion:1:center_radius=none") == SurfacePit(tooth=1)

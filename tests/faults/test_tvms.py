@@ -22,7 +22,8 @@ def healthy(pair):
 def _contact_position(record, tooth):
     """Contact position from T1 [m] of the pair with that pinion tooth, NaN when not in mesh."""
     mine = record.pinion_tooth == tooth
-    return np.where(mine, record.pair_position, 0.0).sum(axis=0) / np.where(mine.any(axis=0), 1, np.nan)
+    position = np.where(mine, record.pair_position, 0.0).sum(axis=0)
+    return position / np.where(mine.any(axis=0), 1.0, np.nan)
 
 
 def _pair_of(record, tooth):

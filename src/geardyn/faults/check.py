@@ -71,7 +71,8 @@ def _check_crack(label: str, gear, crack: RootCrack) -> None:
     width = float(gear.face_width)
     if crack.face_length is not None and crack.face_length > width:
         raise GearDesignError(
-            f"{label}: face_length must be in (0, {width:g}] (the face width); got {crack.face_length!r}"
+            f"{label}: face_length must be in (0, {width:g}] (the face width); "
+            f"got {crack.face_length!r}"
         )
     cs = crack_slices(gear, crack)
     h_tip = float(gear.half_thickness(tooth_top_y(gear)))
@@ -88,7 +89,8 @@ def _check_crack(label: str, gear, crack: RootCrack) -> None:
     tip_radius = np.hypot(cs.tip_x, cs.tip_y)
     if float(np.min(tip_radius)) <= float(gear.rim_radius):
         raise GearDesignError(
-            f"{label}: the crack tip must stay outside the rim radius {float(gear.rim_radius):.4g} m; "
+            f"{label}: the crack tip must stay outside the rim radius "
+            f"{float(gear.rim_radius):.4g} m; "
             f"got a tip at radius {float(np.min(tip_radius)):.4g} m (depth {worst!r})"
         )
 
@@ -191,7 +193,8 @@ def check_faults(pair, faults: Sequence) -> None:
         if any(isinstance(f, MissingTooth) for f in group):
             if len(group) > 1:
                 raise GearDesignError(
-                    f"{where} is missing (MissingTooth); it cannot carry other faults too: {group!r}"
+                    f"{where} is missing (MissingTooth); it cannot carry other faults too: "
+                    f"{group!r}"
                 )
             continue
         if sum(isinstance(f, RootCrack) for f in group) > 1:

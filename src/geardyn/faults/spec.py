@@ -95,7 +95,8 @@ class RootCrack:
             value = require_positive("depth_end", self.depth_end, allow_zero=True)
             object.__setattr__(self, "depth_end", value)
         if self.face_length is not None:
-            object.__setattr__(self, "face_length", require_positive("face_length", self.face_length))
+            value = require_positive("face_length", self.face_length)
+            object.__setattr__(self, "face_length", value)
         object.__setattr__(self, "slices", require_int("slices", self.slices, 1, 1000))
 
     @property
@@ -199,7 +200,9 @@ def parse_fault(text: str) -> Fault:
         Naming the bad part (kind, gear, tooth, key or value), with a typo hint where one fits.
     """
     if not isinstance(text, str):
-        raise GearDesignError(f"fault must be a string 'kind:gear:tooth[:key=value,...]'; got {text!r}")
+        raise GearDesignError(
+            f"fault must be a string 'kind:gear:tooth[:key=value,...]'; got {text!r}"
+        )
     parts = text.strip().split(":")
     if len(parts) not in (3, 4):
         raise GearDesignError(
@@ -211,7 +214,9 @@ def parse_fault(text: str) -> Fault:
     try:
         tooth = int(parts[2])
     except ValueError:
-        raise GearDesignError(f"tooth must be an integer in [0, inf); got {parts[2]!r} in {text!r}") from None
+        raise GearDesignError(
+            f"tooth must be an integer in [0, inf); got {parts[2]!r} in {text!r}"
+        ) from None
     kwargs: dict[str, object] = {"gear": parts[1].strip(), "tooth": tooth}
     allowed = [f.name for f in dataclasses.fields(cls) if f.name not in ("gear", "tooth")]
     if len(parts) == 4 and parts[3].strip():
@@ -246,7 +251,9 @@ def format_fault(fault: Fault) -> str:
     """
     kinds = {cls: kind for kind, cls in FAULT_KINDS.items()}
     if type(fault) not in kinds:
-        raise GearDesignError(f"fault must be a RootCrack, SurfacePit or MissingTooth; got {fault!r}")
+        raise GearDesignError(
+            f"fault must be a RootCrack, SurfacePit or MissingTooth; got {fault!r}"
+        )
     options = []
     for f in dataclasses.fields(fault):
         value = getattr(fault, f.name)
