@@ -42,7 +42,8 @@ def main() -> None:
     args = parser.parse_args()
     warnings.simplefilter("ignore", GearDesignWarning)  # pinion theta_f = 0.131 > 0.12: known
 
-    pair = GearPair(Gear(23, 2e-3, 20e-3, bore_radius=10e-3), Gear(84, 2e-3, 20e-3, bore_radius=20e-3))
+    pair = GearPair(Gear(23, 2e-3, 20e-3, bore_radius=10e-3),
+                    Gear(84, 2e-3, 20e-3, bore_radius=20e-3))
     ppm = args.points_per_mesh
 
     def cold():
@@ -80,9 +81,12 @@ def main() -> None:
     n_contacts = int(occupied.sum())
     print(f"reference pair 23/84, {ppm} points per mesh period: {n_angles} angles, "
           f"{len(s)} distinct contact positions, {n_contacts} pair contacts per revolution")
-    print(f"fast, cold (grids + moments rebuilt): best {1e3 * t_cold:.3f} ms, median {1e3 * t_cold_med:.3f} ms")
-    print(f"fast, warm (healthy teeth cached):    best {1e3 * t_warm:.3f} ms, median {1e3 * t_warm_med:.3f} ms")
-    print(f"baseline quad at every distinct position{' (1/8 sampled, scaled)' if args.quick else ''}: "
+    print(f"fast, cold (grids + moments rebuilt): best {1e3 * t_cold:.3f} ms, "
+          f"median {1e3 * t_cold_med:.3f} ms")
+    print(f"fast, warm (healthy teeth cached):    best {1e3 * t_warm:.3f} ms, "
+          f"median {1e3 * t_warm_med:.3f} ms")
+    sampled = " (1/8 sampled, scaled)" if args.quick else ""
+    print(f"baseline quad at every distinct position{sampled}: "
           f"{t_base:.2f} s ({1e3 * t_base / len(s):.1f} ms per position, both teeth)")
     print(f"ratio baseline / fast cold: {t_base / t_cold:.0f}x   (warm: {t_base / t_warm:.0f}x)")
     print(f"ratio naive baseline (quad at all {n_contacts} pair contacts) / fast cold: "

@@ -36,8 +36,8 @@ def test_foundation_coefficients_reference_gear():
     # + 0.0542 + 6.8045 = 6.914608 (hand evaluation of Sainsot's table 1).
     l_star, m_star, p_star, q_star = foundation_coefficients(0.05, 2.0)
     assert l_star == pytest.approx(6.914608, rel=1e-6)
-    # P* = -50.952e-5/0.0025 + 0.1855*4 + 0.0538e-4*40 + 0.0533*20 + 0.2895*2 + 0.9236 = -0.203808 + 0.742
-    # + 0.0002152 + 1.066 + 0.579 + 0.9236 = 3.107007
+    # P* = -50.952e-5/0.0025 + 0.1855*4 + 0.0538e-4*40 + 0.0533*20 + 0.2895*2 + 0.9236
+    # = -0.203808 + 0.742 + 0.0002152 + 1.066 + 0.579 + 0.9236 = 3.107007
     assert p_star == pytest.approx(3.107007, rel=1e-6)
 
 

@@ -74,17 +74,69 @@ def test_simplified_model_clamps_at_base_circle_when_root_is_above_it():
 
 
 def test_contact_radius_outside_involute_is_rejected():
-    with pytest.raises(GearDesignError, match=r"contact_radius must be in \[0.0217\d*, 0.025\] m"):
+    message = r"contact_radius must be in \[0.0217\d*, 0.025\] m"
+    with pytest.raises(GearDesignError, match=message):
         tooth_compliance(PINION, [0.022, 0.026])
 
 
 def test_unknown_root_model_is_rejected_with_hint():
-    with pytest.raises(GearDesignError, match=r"root must be one of .*got 'trochoide'.*did you mean 'trochoid'"):
+    hint = r"root must be one of .*got 'trochoide'.*did you mean 'trochoid'"
+    with pytest.raises(GearDesignError, match=hint):
         tooth_compliance(PINION, 0.023, root="trochoide")
 
 
 def test_faults_need_the_real_root():
     from geardyn.faults import RootCrack
 
-    with pytest.raises(GearDesignError, match=r"root must be 'trochoid' with faults; got 'simplified'"):
+    message = r"root must be 'trochoid' with faults; got 'simplified'"
+    with pytest.raises(GearDesignError, match=message):
         tooth_compliance(PINION, 0.023, root="simplified", faults=(RootCrack(),))
+
+
+@pytest.mark.parametrize("kind", ["crack", "pit", "crack+pit"])
+def test_faulted_tooth_converged_with_breaks_on_nodes(kind):
+    # The faults' section_breaks are grid nodes, so the jumps in A and I do not spoil the
+    # Gauss rule: refining still changes the beam compliance by < 1e-8 (measured 9e-10).
+    from geardyn.faults import RootCrack, SurfacePit
+
+    faults = {"crack": (RootCrack("pinion", 0),), "pit": (SurfacePit("pinion", 0),),
+              "crack+pit": (RootCrack("pinion", 0, depth=0.8e-3, start=0.2),
+                            SurfacePit("pinion", 0))}[kind]
+    radii = np.linspace(PINION.form_radius, PINION.tip_radius, 41)
+    coarse = tooth_compliance(PINION, radii, faults=faults)
+    fine = tooth_compliance(PINION, radii, faults=faults, gauss_points=12, fillet_segments=12,
+                            involute_segments=32)
+    np.testing.assert_allclose(coarse.beam, fine.beam, rtol=1e-8)
+
+
+def test_pitted_tooth_matches_adaptive_quadrature_of_its_sections():
+    # Independent construction: quad in y of the seed's integrands with the faults stage's
+    # sections A(y), I(y), split at its section_breaks (one slice: a pit does not slice).
+    from scipy.integrate import quad
+
+    from geardyn.faults import SurfacePit, section_breaks, tooth_sections
+    from geardyn.stiffness.potential_energy import effective_moduli
+
+    faults = (SurfacePit("pinion", 0),)
+    radius = PINION.pitch_radius  # inside the pit (centred on the pitch point)
+    fast = tooth_compliance(PINION, radius, faults=faults)
+    e, g = effective_moduli(PINION.material)
+    y0, d, h, a = PINION.root_section_y, float(fast.d), float(fast.h), float(fast.load_angle)
+    y_load = y0 + d
+    nodes = sorted({y0, y_load, float(PINION.form_point[1]),
+                    *[b for b in section_breaks(PINION, faults) if y0 < b < y_load]})
+
+    def section(y):
+        area, inertia, widths = tooth_sections(PINION, faults, np.array([y]))
+        assert len(widths) == 1
+        return float(area[0, 0]), float(inertia[0, 0])
+
+    def integral(f):
+        return sum(quad(f, lo, hi, epsabs=0, epsrel=1e-11, limit=200)[0]
+                   for lo, hi in zip(nodes[:-1], nodes[1:], strict=True))
+
+    bending = integral(lambda y: ((y_load - y) * np.cos(a) - h * np.sin(a)) ** 2
+                       / (e * section(y)[1]))
+    shear = integral(lambda y: 1.2 * np.cos(a) ** 2 / (g * section(y)[0]))
+    assert float(fast.bending) == pytest.approx(bending, rel=1e-7)
+    assert float(fast.shear) == pytest.approx(shear, rel=1e-7)

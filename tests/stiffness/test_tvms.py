@@ -28,7 +28,8 @@ def test_roll_angle_kinematics_reference_pair(reference_pair):
     s = ms.pair_position[np.isfinite(ms.pair_position)]
     step = reference_pair.pinion.base_radius * (2 * math.pi / 23) / 400
     assert s.min() == pytest.approx(reference_pair.contact_start_position, rel=1e-12)
-    assert reference_pair.contact_end_position - step <= s.max() <= reference_pair.contact_end_position
+    end = reference_pair.contact_end_position
+    assert end - step <= s.max() <= end
     radius = pinion_contact_radius(reference_pair, s.min())
     assert radius == pytest.approx(reference_pair.pinion_active_radii[0], rel=1e-9)
 
@@ -148,9 +149,11 @@ def test_crack_softens_only_pairs_with_the_cracked_tooth(reference_pair):
 
 
 def test_bad_options_are_rejected(reference_pair):
-    with pytest.raises(GearDesignError, match=r"points_per_mesh must be an integer in \[4, 1000000\]; got 2"):
+    message = r"points_per_mesh must be an integer in \[4, 1000000\]; got 2"
+    with pytest.raises(GearDesignError, match=message):
         mesh_stiffness(reference_pair, points_per_mesh=2)
-    with pytest.raises(GearDesignError, match=r"elasticity must be one of 'plane_strain', 'plane_stress'; got 'strain'"):
+    message = r"elasticity must be one of 'plane_strain', 'plane_stress'; got 'strain'"
+    with pytest.raises(GearDesignError, match=message):
         mesh_stiffness(reference_pair, elasticity="strain")
 
 

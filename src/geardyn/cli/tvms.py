@@ -31,14 +31,23 @@ def _summary(console, ms, healthy, iso) -> None:
 
 @app.command()
 def tvms(
-    config: Path | None = typer.Option(None, "--config", "-c", help="TOML config: its gears, faults and [stiffness] table (default: the reference rig)."),
-    fault: list[str] = typer.Option([], "--fault", "-f", help="A fault 'kind:gear:tooth[:key=value,...]', e.g. crack:pinion:0:depth=1e-3 (repeatable)."),
+    config: Path | None = typer.Option(
+        None, "--config", "-c",
+        help="TOML config: its gears, faults and [stiffness] table (default: the reference rig)."),
+    fault: list[str] = typer.Option(
+        [], "--fault", "-f",
+        help="A fault 'kind:gear:tooth[:key=value,...]', e.g. crack:pinion:0:depth=1e-3 "
+        "(repeatable)."),
     out: Path = typer.Option(Path("."), "--out", "-o", help="Folder to write into (created)."),
     name: str = typer.Option("tvms", "--name", help="Stem of the files written."),
-    points_per_mesh: int | None = typer.Option(None, "--points-per-mesh", "-n", help="Angle steps per mesh period (default 200)."),
+    points_per_mesh: int | None = typer.Option(
+        None, "--points-per-mesh", "-n", help="Angle steps per mesh period (default 200)."),
     revolutions: int = typer.Option(1, "--revolutions", "-r", help="Pinion revolutions."),
-    root: str | None = typer.Option(None, "--root", help="'trochoid' (the real fillet, default) or 'simplified' (tooth from the base circle)."),
-    elasticity: str = typer.Option("plane_strain", "--elasticity", help="'plane_strain' (default) or 'plane_stress'."),
+    root: str | None = typer.Option(
+        None, "--root",
+        help="'trochoid' (the real fillet, default) or 'simplified' (tooth from the base circle)."),
+    elasticity: str = typer.Option(
+        "plane_strain", "--elasticity", help="'plane_strain' (default) or 'plane_stress'."),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the PNG figure."),
     quiet: bool = QUIET_OPTION,
 ) -> None:

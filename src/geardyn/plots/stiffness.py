@@ -19,7 +19,7 @@ def _pair_runs(ms):
     # a new run where the key changes or the pair leaves and comes back (next revolution)
     new = np.concatenate([[True], (np.diff(keys) != 0) | (np.diff(steps) > 1)])
     bounds = np.flatnonzero(np.concatenate([new, [True]]))
-    for a, b in zip(bounds[:-1], bounds[1:]):
+    for a, b in zip(bounds[:-1], bounds[1:], strict=True):
         yield steps[a:b], slots[a:b], (int(ms.pinion_tooth[slots[a], steps[a]]),
                                       int(ms.gear_tooth[slots[a], steps[a]]))
 
@@ -30,7 +30,7 @@ def _zones(ax, angle, pairs, to_x):
     starts = np.concatenate([[0], change])
     ends = np.concatenate([change, [len(pairs)]])
     step = angle[1] - angle[0] if len(angle) > 1 else 1.0
-    for a, b in zip(starts, ends):
+    for a, b in zip(starts, ends, strict=True):
         colour = _ZONE_COLOURS.get(int(pairs[a]), "#a9c4e4")
         if colour != "#ffffff":
             ax.axvspan(to_x(angle[a] - step / 2), to_x(angle[b - 1] + step / 2), color=colour,
@@ -97,7 +97,7 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
     # faulted teeth: a bar over each contact period of the tooth, labelled once per period
     top = max(float(ms.total.max()), float(healthy.total.max()) if healthy is not None else 0.0)
     marked = set()
-    for n, fault in enumerate(ms.faults):
+    for fault in ms.faults:
         teeth = ms.pinion_tooth if fault.gear == "pinion" else ms.gear_tooth
         if (fault.gear, fault.tooth) in marked:
             continue
@@ -107,7 +107,7 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
         level = top / 1e8 * (1.04 + 0.05 * (len(marked) - 1))
         names = ", ".join(type(f).__name__ for f in ms.faults
                           if (f.gear, f.tooth) == (fault.gear, fault.tooth))
-        for a, b in zip(change[::2], change[1::2]):
+        for a, b in zip(change[::2], change[1::2], strict=True):
             ax.plot([x[a], x[b - 1]], [level, level], color="#8c1c13", lw=3, solid_capstyle="butt")
             ax.annotate(f"{fault.gear} tooth {fault.tooth}: {names}", (x[a], level),
                         xytext=(0, 3), textcoords="offset points", fontsize=8, color="#8c1c13")

@@ -22,11 +22,12 @@ _COEFFICIENTS = np.array(
     ]
 )
 
-#: Ranges over which the fit was made: ``{"rim_ratio": (1.4, 7.0), "root_half_angle": (0.01, 0.12)}``.
+#: Ranges over which the fit was made (h_fi = r_f / r_int and theta_f [rad]).
 FIT_RANGE = {"rim_ratio": (1.4, 7.0), "root_half_angle": (0.01, 0.12)}
 
 
-def foundation_coefficients(root_half_angle: float, rim_ratio: float) -> tuple[float, float, float, float]:
+def foundation_coefficients(root_half_angle: float,
+                            rim_ratio: float) -> tuple[float, float, float, float]:
     r"""Coefficients L*, M*, P*, Q* of the fillet-foundation fit.
 
     Parameters

@@ -6,7 +6,6 @@ c_gamma_alpha of a spur pair; the pure functions below give each factor.
 
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass
 
@@ -26,7 +25,8 @@ _REFERENCE_MODULUS = 206e9  # [Pa] steel, for which the table was established
 _GPA_UM = 1e9  # 1 N / (mm um) = 1e9 N / m^2
 
 
-def single_pair_flexibility(teeth_1: float, teeth_2: float, shift_1: float, shift_2: float) -> float:
+def single_pair_flexibility(teeth_1: float, teeth_2: float, shift_1: float,
+                            shift_2: float) -> float:
     r"""Minimum flexibility q' of a single tooth pair, ISO 6336-1 method B [mm um / N].
 
     Parameters

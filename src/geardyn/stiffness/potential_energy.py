@@ -26,8 +26,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from geardyn._validate import require_choice, require_finite_array, require_int
 from geardyn._errors import GearDesignError
+from geardyn._validate import require_choice, require_finite_array, require_int
 from geardyn.stiffness.foundation import foundation_compliance
 
 __all__ = [
@@ -197,6 +197,27 @@ def _inv(alpha):
 
 
 @dataclass(frozen=True)
+class _Involute:
+    """The flank's involute, parametrised by the pressure angle alpha at the radius."""
+
+    base_radius: float
+    alpha_tip: float  # pressure angle at the tip circle [rad]
+    psi_tip: float    # half angle of the tooth at the tip [rad]
+
+    def psi(self, alpha):
+        """Half angle of the tooth at pressure angle alpha [rad]: psi_tip + inv a_tip - inv a."""
+        return self.psi_tip + _inv(self.alpha_tip) - _inv(alpha)
+
+    def point(self, alpha):
+        """(x, y, dy/dalpha) of the flank point at pressure angle alpha [m, m, m/rad]."""
+        radius = self.base_radius / np.cos(alpha)
+        psi = self.psi(alpha)
+        # dR/dalpha = R tan(alpha) and dpsi/dR = -tan(alpha) / R
+        dy = radius * np.tan(alpha) * (np.cos(psi) + np.sin(psi) * np.tan(alpha))
+        return radius * np.sin(psi), radius * np.cos(psi), dy
+
+
+@dataclass(frozen=True)
 class _ToothGrid:
     """Where the beam of one tooth lies: segments, nodes, and the involute's parametrisation."""
 
@@ -204,26 +225,11 @@ class _ToothGrid:
     y: np.ndarray          # (n_seg, n_gauss) [m]
     jacobian: np.ndarray   # (n_seg, n_gauss) dy/dxi [m]
     half_thickness: np.ndarray  # (n_seg, n_gauss) x [m] of the healthy tooth
+    involute: _Involute
     involute_bounds: np.ndarray  # pressure angles at the ends of the involute segments [rad]
     first_involute: int    # index of the first involute segment
-    psi_tip: float         # half angle at the tip [rad]
-    alpha_tip: float       # pressure angle at the tip [rad]
-    base_radius: float
     clamp_radius: float    # radius of the foundation's root circle (r_f, or min(r_f, r_b))
     clamp_half_angle: float  # its theta_f [rad]
-
-    def psi(self, alpha):
-        """Half angle of the tooth on the involute at pressure angle alpha [rad]."""
-        return self.psi_tip + _inv(self.alpha_tip) - _inv(alpha)
-
-    def involute_point(self, alpha):
-        """(x, y, dy/dalpha) of the flank point at pressure angle alpha."""
-        radius = self.base_radius / np.cos(alpha)
-        psi = self.psi(alpha)
-        x, y = radius * np.sin(psi), radius * np.cos(psi)
-        # dR/dalpha = R tan(alpha), dpsi/dR = -tan(alpha)/R
-        dy = radius * np.tan(alpha) * (np.cos(psi) + np.sin(psi) * np.tan(alpha))
-        return x, y, dy
 
     def locate(self, alpha):
         """Segment index and local xi of flank points given by their pressure angle."""
@@ -274,16 +280,17 @@ def _tooth_grid(gear, root, fault_breaks=(), n_gauss=GAUSS_POINTS,
                 fillet_segments=FILLET_SEGMENTS, involute_segments=INVOLUTE_SEGMENTS):
     r_b, r_a, r_f = gear.base_radius, gear.tip_radius, gear.root_radius
     alpha_tip = float(np.arccos(r_b / r_a))
-    psi_tip = float(gear.half_angle(r_a))
-    probe = _ToothGrid(0.0, None, None, None, None, 0, psi_tip, alpha_tip, r_b, 0.0, 0.0)
-    psi_base = float(probe.psi(0.0))
+    involute = _Involute(float(r_b), alpha_tip, float(gear.half_angle(r_a)))
+    psi_base = float(involute.psi(0.0))
 
     if root == "trochoid":
         y_root = float(gear.root_section_y)
         r_form = float(gear.form_radius)
         alpha_start = float(np.arccos(min(r_b / r_form, 1.0)))
-        y_form = float(probe.involute_point(alpha_start)[1])
-        low_breaks = y_root + (y_form - y_root) * (np.arange(fillet_segments + 1) / fillet_segments) ** 2
+        y_form = float(involute.point(alpha_start)[1])
+        # graded towards the root, where the fillet turns fastest
+        grading = (np.arange(fillet_segments + 1) / fillet_segments) ** 2
+        low_breaks = y_root + (y_form - y_root) * grading
         clamp_radius, clamp_angle = r_f, float(gear.root_half_angle)
         low_thickness = gear.half_thickness
         sqrt_first = True
@@ -301,11 +308,12 @@ def _tooth_grid(gear, root, fault_breaks=(), n_gauss=GAUSS_POINTS,
     y_inv_start = low_breaks[-1]
     low_extra = [v for v in fault_breaks if v < y_inv_start]
     high_extra = [v for v in fault_breaks if v > y_inv_start]
-    low_breaks = _refine(np.asarray(low_breaks, float), low_extra) if len(low_breaks) > 1 else low_breaks
+    if len(low_breaks) > 1:
+        low_breaks = _refine(np.asarray(low_breaks, float), low_extra)
     alpha_bounds = np.linspace(alpha_start, alpha_tip, involute_segments + 1)
     extra_alpha = []
     for y_break in high_extra:
-        f = lambda a, yb=y_break: probe.involute_point(a)[1] - yb  # noqa: E731
+        f = lambda a, yb=y_break: involute.point(a)[1] - yb  # noqa: E731
         if f(alpha_start) < 0 < f(alpha_tip):
             extra_alpha.append(brentq(f, alpha_start, alpha_tip, xtol=1e-15, rtol=1e-14))
     alpha_bounds = _refine(alpha_bounds, extra_alpha)
@@ -318,17 +326,15 @@ def _tooth_grid(gear, root, fault_breaks=(), n_gauss=GAUSS_POINTS,
     xi, _, _ = _gauss_rule(n_gauss)
     a, b = alpha_bounds[:-1, None], alpha_bounds[1:, None]
     alpha_nodes = a + (b - a) * (xi + 1.0) / 2.0
-    x_inv, y_inv, dy_da = probe.involute_point(alpha_nodes)
+    x_inv, y_inv, dy_da = involute.point(alpha_nodes)
     return _ToothGrid(
         y_root=float(y_root),
         y=np.vstack([y_low, y_inv]),
         jacobian=np.vstack([jac_low, dy_da * (b - a) / 2.0]),
         half_thickness=np.vstack([x_low, x_inv]),
+        involute=involute,
         involute_bounds=alpha_bounds,
         first_involute=y_low.shape[0],
-        psi_tip=psi_tip,
-        alpha_tip=alpha_tip,
-        base_radius=r_b,
         clamp_radius=float(clamp_radius),
         clamp_half_angle=float(clamp_angle),
     )
@@ -409,8 +415,8 @@ class ToothCompliance:
 
 def _compliance_from(gear, grid, integrals, contact_radius, elasticity):
     e_eff, g_mod = effective_moduli(gear.material, elasticity)
-    alpha_r = np.arccos(np.clip(grid.base_radius / contact_radius, -1.0, 1.0))
-    psi = grid.psi(alpha_r)
+    alpha_r = np.arccos(np.clip(grid.involute.base_radius / contact_radius, -1.0, 1.0))
+    psi = grid.involute.psi(alpha_r)
     h = contact_radius * np.sin(psi)
     d = contact_radius * np.cos(psi) - grid.y_root
     load_angle = alpha_r - psi
@@ -505,17 +511,44 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
     if faults:
         if root != "trochoid":
             raise GearDesignError(
-                f"faults are modelled on the real tooth: root must be 'trochoid' with faults; got {root!r}"
+                "faults are modelled on the real tooth: root must be 'trochoid' with faults; "
+                f"got {root!r}"
             )
         grid, integrals = _faulted_tooth(gear, tuple(faults), root, grid_size)
     else:
         grid, integrals = _healthy_tooth(gear, root, *grid_size)
     result = _compliance_from(gear, grid, integrals, flat, elasticity)
-    return ToothCompliance(*(np.asarray(getattr(result, f)).reshape(shape) for f in
-                             ("bending", "shear", "axial", "foundation", "load_angle", "d", "h", "u_f")))
+    fields = ("bending", "shear", "axial", "foundation", "load_angle", "d", "h", "u_f")
+    return ToothCompliance(*(np.asarray(getattr(result, f)).reshape(shape) for f in fields))
 
 
-def tooth_compliance_quad(gear, contact_radius, *, elasticity: str = "plane_strain") -> ToothCompliance:
+def _quad_beam(gear, radius, e_eff, g_mod):
+    """(bending, shear, axial, load angle, d, h) at one radius by adaptive quadrature in y."""
+    from scipy.integrate import quad
+
+    width, y0 = gear.face_width, float(gear.root_section_y)
+    psi = float(gear.half_angle(radius))
+    alpha = float(np.arccos(gear.base_radius / radius)) - psi
+    h, y_load = radius * np.sin(psi), radius * np.cos(psi)
+    breaks = [y0, min(float(gear.form_point[1]), y_load), y_load]  # fillet | involute
+    cos_a, sin_a = np.cos(alpha), np.sin(alpha)
+
+    def thickness(y):
+        return 2.0 * float(gear.half_thickness(y))
+
+    def integral(f):
+        return sum(quad(f, lo, hi, epsabs=0.0, epsrel=1e-11, limit=200)[0]
+                   for lo, hi in zip(breaks[:-1], breaks[1:], strict=True) if hi > lo)
+
+    bending = integral(lambda y: ((y_load - y) * cos_a - h * sin_a) ** 2
+                       / (e_eff * thickness(y) ** 3 * width / 12.0))
+    n_area = integral(lambda y: 1.0 / (thickness(y) * width))
+    return (bending, SHEAR_FACTOR * cos_a**2 * n_area / g_mod, sin_a**2 * n_area / e_eff,
+            alpha, y_load - y0, h)
+
+
+def tooth_compliance_quad(gear, contact_radius, *,
+                          elasticity: str = "plane_strain") -> ToothCompliance:
     """Straightforward reference: every beam integral by ``scipy.integrate.quad`` in y.
 
     Integrates REFERENCES section 3 term by term at each contact radius with
@@ -524,41 +557,14 @@ def tooth_compliance_quad(gear, contact_radius, *, elasticity: str = "plane_stra
     :func:`tooth_compliance` (``root="trochoid"``, healthy tooth) and the baseline of
     ``benchmarks/bench_tvms.py``.
     """
-    from scipy.integrate import quad
-
     e_eff, g_mod = effective_moduli(gear.material, elasticity)
-    width = gear.face_width
-    y0 = float(gear.root_section_y)
-    y_form = float(gear.form_point[1])
-    radii = np.atleast_1d(np.asarray(contact_radius, float))
-    out = {name: np.empty(radii.shape) for name in ToothCompliance.__dataclass_fields__}
-    for i, radius in enumerate(radii):
-        psi = float(gear.half_angle(radius))
-        alpha = float(np.arccos(gear.base_radius / radius)) - psi
-        h, y_load = radius * np.sin(psi), radius * np.cos(psi)
-        d = y_load - y0
-        breaks = [y0, min(y_form, y_load), y_load]
-
-        def integral(f):
-            return sum(quad(f, a, b, epsabs=0.0, epsrel=1e-11, limit=200)[0]
-                       for a, b in zip(breaks[:-1], breaks[1:]) if b > a)
-
-        def inertia(y):
-            return (2.0 * float(gear.half_thickness(y))) ** 3 * width / 12.0
-
-        def area(y):
-            return 2.0 * float(gear.half_thickness(y)) * width
-
-        cos_a, sin_a = np.cos(alpha), np.sin(alpha)
-        out["bending"][i] = integral(
-            lambda y: ((d - (y - y0)) * cos_a - h * sin_a) ** 2 / (e_eff * inertia(y)))
-        out["shear"][i] = integral(lambda y: SHEAR_FACTOR * cos_a**2 / (g_mod * area(y)))
-        out["axial"][i] = integral(lambda y: sin_a**2 / (e_eff * area(y)))
-        out["load_angle"][i], out["d"][i], out["h"][i] = alpha, d, h
-        out["u_f"][i] = y_load - h * np.tan(alpha) - gear.root_radius
+    radii = np.atleast_1d(np.asarray(contact_radius, float)).ravel()
+    rows = np.array([_quad_beam(gear, float(r), e_eff, g_mod) for r in radii])
+    bending, shear, axial, alpha, d, h = rows.T
+    u_f = d + gear.root_section_y - h * np.tan(alpha) - gear.root_radius
     r_f, theta_f = float(gear.root_radius), float(gear.root_half_angle)
-    out["foundation"] = np.asarray(foundation_compliance(
-        out["load_angle"], out["u_f"], 2 * r_f * theta_f, width, e_eff, theta_f,
-        r_f / gear.rim_radius))
+    foundation = np.asarray(foundation_compliance(
+        alpha, u_f, 2 * r_f * theta_f, gear.face_width, e_eff, theta_f, r_f / gear.rim_radius))
     shape = np.shape(contact_radius)
-    return ToothCompliance(**{k: v.reshape(shape) for k, v in out.items()})
+    return ToothCompliance(*(v.reshape(shape) for v in
+                             (bending, shear, axial, foundation, alpha, d, h, u_f)))

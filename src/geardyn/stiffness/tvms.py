@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from geardyn._errors import GearDesignError
 from geardyn._validate import require_choice
 from geardyn.geometry.contact import gear_contact_radius, mesh_grid, pinion_contact_radius
 from geardyn.stiffness.hertz import hertz_stiffness
@@ -111,7 +112,8 @@ class MeshStiffness:
 
 def _hertz(pair, width):
     p, g = pair.pinion.material, pair.gear.material
-    return hertz_stiffness(width, p.youngs_modulus, p.poisson_ratio, g.youngs_modulus, g.poisson_ratio)
+    return hertz_stiffness(width, p.youngs_modulus, p.poisson_ratio,
+                           g.youngs_modulus, g.poisson_ratio)
 
 
 def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str = "plane_strain"):
@@ -136,14 +138,16 @@ def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str
               \left(\frac{1}{k_b} + \frac{1}{k_s} + \frac{1}{k_a} + \frac{1}{k_f}\right)
     """
     s = np.asarray(position, dtype=float)
-    c_p = tooth_compliance(pair.pinion, pinion_contact_radius(pair, s), root=root, elasticity=elasticity)
-    c_g = tooth_compliance(pair.gear, gear_contact_radius(pair, s), root=root, elasticity=elasticity)
+    options = {"root": root, "elasticity": elasticity}
+    c_p = tooth_compliance(pair.pinion, pinion_contact_radius(pair, s), **options)
+    c_g = tooth_compliance(pair.gear, gear_contact_radius(pair, s), **options)
     width = min(pair.pinion.face_width, pair.gear.face_width)
     return 1.0 / (1.0 / _hertz(pair, width) + c_p.total + c_g.total)
 
 
 def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_POINTS_PER_MESH,
-                   faults=(), root: str = "trochoid", elasticity: str = "plane_strain") -> MeshStiffness:
+                   faults=(), root: str = "trochoid",
+                   elasticity: str = "plane_strain") -> MeshStiffness:
     r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
 
     Parameters
@@ -197,7 +201,8 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     gear_tooth = np.where(occupied, k % z_g, -1)
 
     if faults:
-        stiffness = _apply_faults(pair, faults, grid, stiffness, healthy, (r_pinion, r_gear),
+        stiffness = _apply_faults(pair, faults, occupied, j, {"pinion": pinion_tooth,
+                                  "gear": gear_tooth}, stiffness, healthy, (r_pinion, r_gear),
                                   width, root, elasticity)
 
     return MeshStiffness(
@@ -209,49 +214,37 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     )
 
 
-def _apply_faults(pair, faults, grid, stiffness, healthy, radii, width, root, elasticity):
+def _apply_faults(pair, faults, occupied, j, teeth, stiffness, healthy, radii, width, root,
+                  elasticity):
     """Recompute the pairs that have a faulted tooth (each faulted tooth integrated once)."""
     from geardyn import faults as fault_models
 
     if root != "trochoid":
-        from geardyn._errors import GearDesignError
-
         raise GearDesignError(f"faults are modelled on the real tooth: root must be 'trochoid' "
                               f"when faults are given; got {root!r}")
     fault_models.check_faults(pair, faults)
     gears = {"pinion": pair.pinion, "gear": pair.gear}
     radius = {"pinion": radii[0], "gear": radii[1]}
-    # per faulted tooth: compliance and contact width along the positions, or None if missing
-    faulted = {}
+    # compliance of each side's tooth in every slot, starting from the healthy one
+    compliance = {side: np.where(occupied, healthy[side][j], 0.0) for side in gears}
+    contact = np.full(stiffness.shape, float(width))
+    affected = np.zeros(stiffness.shape, dtype=bool)
+    missing = np.zeros(stiffness.shape, dtype=bool)
     for (side, tooth), group in fault_models.faults_by_tooth(faults).items():
+        hit = occupied & (teeth[side] == tooth)
         if any(isinstance(f, fault_models.MissingTooth) for f in group):
-            faulted[(side, tooth)] = None
+            missing |= hit
             continue
         gear = gears[side]
-        compliance = tooth_compliance(gear, radius[side], root=root, elasticity=elasticity,
-                                      faults=group).total
-        contact = np.asarray(fault_models.contact_width(gear, group, radius[side]), float)
-        faulted[(side, tooth)] = (compliance, contact)
-
+        tooth_c = tooth_compliance(gear, radius[side], root=root, elasticity=elasticity,
+                                   faults=group).total
+        tooth_w = np.asarray(fault_models.contact_width(gear, group, radius[side]), float)
+        compliance[side][hit] = tooth_c[j[hit]]
+        # the narrower flank's contact width: pits' positions across the face are not related
+        contact[hit] = np.minimum(contact[hit], tooth_w[j[hit]])
+        affected |= hit
     stiffness = stiffness.copy()
-    occupied = grid.position_index >= 0
-    j = np.where(occupied, grid.position_index, 0)
-    for k in np.unique(grid.pair_index[occupied]):
-        keys = (("pinion", int(k % pair.pinion.teeth)), ("gear", int(k % pair.gear.teeth)))
-        if not any(key in faulted for key in keys):
-            continue
-        where = occupied & (grid.pair_index == k)
-        if any(key in faulted and faulted[key] is None for key in keys):
-            stiffness[where] = 0.0
-            continue
-        compliance = np.zeros_like(healthy["pinion"])
-        contact = np.full_like(compliance, width)
-        for key in keys:
-            if key in faulted:
-                compliance = compliance + faulted[key][0]
-                contact = np.minimum(contact, faulted[key][1])
-            else:
-                compliance = compliance + healthy[key[0]]
-        k_pair = 1.0 / (1.0 / _hertz(pair, contact) + compliance)
-        stiffness[where] = k_pair[j[where]]
+    stiffness[affected] = 1.0 / (1.0 / _hertz(pair, contact[affected])
+                                 + compliance["pinion"][affected] + compliance["gear"][affected])
+    stiffness[missing] = 0.0
     return stiffness
