@@ -346,7 +346,7 @@ class SimulationConfig:
         for name in ("system", "operation", "stiffness"):
             table = getattr(self, name)
             if table:
-                out[name] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in table.items()}
+                out[name] = {k: _plain(v) for k, v in table.items()}
         if self.faults:
             out["faults"] = [dict(f) for f in self.faults]
         out["simulation"] = {k: v for k, v in dataclasses.asdict(self.simulation).items()
@@ -490,6 +490,11 @@ def _reference():
     from geardyn import reference_system
 
     return reference_system()
+
+
+def _plain(value: Any) -> Any:
+    """Tuples (as the specs store sequences) back to the lists that TOML parsing gives."""
+    return [_plain(v) for v in value] if isinstance(value, (list, tuple)) else value
 
 
 def _toml_value(value: Any) -> str:

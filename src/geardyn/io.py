@@ -246,11 +246,8 @@ def _read_csv(path: Path, fs: float | None, column: str | None) -> SignalRecord:
     if not header:
         raise GearDesignError(f"{path.name} is empty")
     header = [h.strip() for h in header]
-    try:
-        float(header[0])
+    if _is_number(header[0]):
         raise GearDesignError(f"{path.name}: the first row must name the columns (e.g. time,signal)")
-    except ValueError:
-        pass
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     except ValueError as exc:
@@ -281,6 +278,14 @@ def _read_csv(path: Path, fs: float | None, column: str | None) -> SignalRecord:
     values = require_finite_array(f"{path.name} column {name!r}", data[:, header.index(name)])
     companions = {h: data[:, header.index(h)] for h in signal_cols if h != name}
     return SignalRecord(values, float(fs), name, "", attrs, companions)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _fs_from_time(time: np.ndarray, source: str) -> float:

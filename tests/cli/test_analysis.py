@@ -1,0 +1,88 @@
+"""analyze_signal on synthetic signals whose answers are known in closed form.
+
+A carrier of mesh harmonics A_h cos(2 pi h f_m t), amplitude-modulated by (1 + m cos(2 pi f_p t)),
+has lines A_h at h f_m and m A_h / 2 at h f_m +- f_p (trigonometric identity), so the sideband
+energy around harmonic h is 2 (m A_h / 2)^2.
+"""
+
+import numpy as np
+import pytest
+
+from geardyn import GearDesignError
+from geardyn.study import HARMONICS, analyze_signal
+
+FS = 51200.0
+FP = 30.0
+Z = 23
+FM = Z * FP
+AMPS = np.array([1.0, 0.5, 1 / 3, 0.25, 0.2])
+
+
+def _mesh(t, m=0.0):
+    carrier = sum(a * np.cos(2 * np.pi * h * FM * t) for h, a in zip(HARMONICS, AMPS, strict=True))
+    return carrier * (1 + m * np.cos(2 * np.pi * FP * t))
+
+
+def _pulses(t, angle_deg, width=2e-4, height=5.0):
+    """A short Gaussian pulse once per shaft revolution at a given shaft angle (angle 0 at t=0)."""
+    phase = (t * FP - angle_deg / 360.0 + 0.5) % 1.0 - 0.5  # revolutions from the pulse
+    return height * np.exp(-0.5 * (phase / FP / width) ** 2)
+
+
+def test_am_carrier_lines_and_sideband_energy():
+    t = np.arange(int(FS)) / FS  # 1 s: 30 whole revolutions, every line on a bin
+    m = 0.3
+    a = analyze_signal(_mesh(t, m), FS, FP, Z)
+    np.testing.assert_allclose(a.harmonic_amplitude, AMPS, rtol=1e-3)  # flat-top on bin
+    expected = 2 * (m * AMPS / 2) ** 2
+    np.testing.assert_allclose(a.sideband_energy, expected, rtol=2e-3)
+    np.testing.assert_allclose(a.sync_sideband_energy, expected, rtol=2e-3)  # synchronous: kept
+    np.testing.assert_allclose(a.sidebands.ser, m, rtol=2e-3)  # SER of an AM carrier = m
+    # Hann lines on bins occupy +-1 bin: the harmonics hold 1 / (1 + m^2 / 2) of the power
+    assert a.mesh_power_fraction == pytest.approx(1 / (1 + m**2 / 2), rel=1e-6)
+    # comb: sidebands m A_h / 2 >= 0.1 A_1 only for h = 1 (0.15), not h = 2 (0.075)
+    assert a.comb_lines == 2
+    assert a.mesh_hz == FM and a.fs == FS
+
+
+def test_unmodulated_carrier_has_no_sidebands_and_no_dominant_event():
+    t = np.arange(int(0.5 * FS)) / FS
+    a = analyze_signal(_mesh(t), FS, FP, Z)
+    # only the TSA's cubic-spline resampling error is left: ~(2 pi f / fs)^4 / 384 = 1e-7 in
+    # amplitude at 5 f_m, so ~1e-14 in energy
+    assert a.total_sideband_energy < 1e-10 * np.sum(AMPS**2)
+    assert a.mesh_power_fraction == pytest.approx(1.0, abs=1e-9)
+    # every mesh period looks alike: the largest |x| recurs a quarter revolution away
+    assert a.dominance == pytest.approx(1.0, rel=1e-3)
+
+
+@pytest.mark.parametrize("time_start", [0.0, 0.0123])
+def test_once_per_revolution_pulse_is_located_and_dominant(time_start):
+    angle = 200.0
+    t = time_start + np.arange(int(0.6 * FS)) / FS
+    x = 0.2 * _mesh(t) + _pulses(t, angle)
+    a = analyze_signal(x, FS, FP, Z, time_start=time_start)
+    # the TSA residual peaks at the pulse's shaft angle (0.21 deg per TSA point)
+    assert np.degrees(a.residual_peak_angle) == pytest.approx(angle, abs=0.5)
+    assert a.periodic_fraction == 1.0
+    # pulse peak 5 +- the carrier there (|0.2 x| <= 0.2 sum A_h = 0.457), against the carrier's
+    # own max 0.457 elsewhere: between (5 - 0.457) / 0.457 = 9.9 and (5 + 0.457) / 0.457 = 11.9
+    carrier_max = 0.2 * AMPS.sum()
+    assert (5 - carrier_max) / carrier_max <= a.dominance <= (5 + carrier_max) / carrier_max
+    assert a.residual_kurtosis > 10  # one narrow pulse per revolution: strongly peaked
+    # the pulse train is pinion-synchronous: its sidebands survive the TSA
+    assert a.total_sideband_energy > 1e-3
+
+
+def test_too_short_a_signal_is_bad_input():
+    t = np.arange(int(0.05 * FS)) / FS  # 1.5 revolutions
+    with pytest.raises(GearDesignError, match="at least 2 shaft revolutions"):
+        analyze_signal(_mesh(t), FS, FP, Z)
+
+
+def test_bad_parameters_are_named():
+    x = np.zeros(1000)
+    with pytest.raises(GearDesignError, match=r"shaft_hz must be in \(0, inf\); got -30"):
+        analyze_signal(x, FS, -30.0, Z)
+    with pytest.raises(GearDesignError, match=r"teeth must be an integer"):
+        analyze_signal(x, FS, FP, 2.5)

@@ -1,0 +1,137 @@
+"""The seed study on a short run (0.3 s per case): the claims and the severity orderings.
+
+Truths used, none produced by the code under test: f_m = 23 x 30 Hz; the contact ratio of the
+pair fixes where pinion tooth 0 meshes (0 to eps x 360/23 deg) and where a missing tooth leaves
+no pair in contact ((eps - 1) x 360/23 to 360/23 deg); ISO 6336-1 method B gives
+c_gamma_alpha b = 4.19e8 N/m for the reference pair (REFERENCES section 5, +-15 %).
+
+Where the seed's ordering does not hold in geardyn's model, the test is a strict xfail that
+states the measured numbers: it fails (XPASS) the day the model makes the claim hold.
+"""
+
+import numpy as np
+import pytest
+
+from geardyn.study import CLAIM_THRESHOLDS, SEED_CASES, run_study
+
+DURATION = 0.3
+
+
+@pytest.fixture(scope="module")
+def study():
+    return run_study(DURATION)
+
+
+def _sbe(study, name):
+    return study.cases[name].analysis.total_sideband_energy
+
+
+def _na4(study, name):
+    return study.cases[name].analysis.residual_kurtosis
+
+
+def test_study_runs_the_four_seed_cases(study):
+    assert list(study.cases) == list(SEED_CASES) == ["healthy", "crack", "pit", "missing"]
+    for case in study.cases.values():
+        assert case.signal.size == round(DURATION * 51200)
+        assert np.all(np.isfinite(case.signal))
+        assert case.analysis.mesh_hz == pytest.approx(690.0, rel=1e-12)
+        assert case.analysis.shaft_hz == pytest.approx(30.0, rel=1e-12)
+
+
+def test_every_claim_has_numbers_and_a_verdict(study):
+    assert len(study.claims) == 9
+    for claim in study.claims:
+        assert claim.verdict in ("holds", "does not hold")
+        assert any(ch.isdigit() for ch in claim.measured)
+
+
+def test_healthy_mean_tvms_agrees_with_iso_6336(study):
+    k = study.cases["healthy"].stiffness
+    assert k.mean == pytest.approx(4.19e8, rel=0.15)
+
+
+def test_healthy_spectrum_is_dominated_by_mesh_harmonics(study):
+    a = study.cases["healthy"].analysis
+    assert a.mesh_power_fraction >= CLAIM_THRESHOLDS["healthy_mesh_power_fraction"]
+    band = a.spectrum.frequency_hz > 15.0
+    f_top = a.spectrum.frequency_hz[band][np.argmax(a.spectrum.amplitude[band])]
+    k = round(f_top / 690.0)
+    assert k >= 1 and abs(f_top - k * 690.0) <= 2 * a.spectrum.resolution_hz
+    assert study.claims[0].holds
+
+
+def test_missing_tooth_tvms_is_zero_where_no_other_pair_meshes(study):
+    case = study.cases["missing"]
+    pair = case.system.pair
+    mesh = 2 * np.pi / pair.pinion.teeth
+    k = case.stiffness
+    alone = (k.angle > (pair.contact_ratio - 1) * mesh + 1e-3 * mesh) & (k.angle < mesh - 1e-3 * mesh)
+    assert alone.sum() > 10
+    np.testing.assert_array_equal(k.total[alone], 0.0)
+    healthy = study.cases["healthy"].stiffness
+    assert np.all(healthy.total[alone] > 0.5 * healthy.mean)
+
+
+def test_fault_signatures_sit_at_the_faulted_tooth(study):
+    pair = study.cases["crack"].system.pair
+    mesh_deg = 360.0 / pair.pinion.teeth
+    window = pair.contact_ratio * mesh_deg  # pinion tooth 0 in mesh: 0 .. 26.8 deg
+    for name in ("crack", "pit"):
+        angle = np.degrees(study.cases[name].analysis.residual_peak_angle)
+        assert 0.0 <= angle <= window + mesh_deg, name
+    # the missing tooth: the shock comes when contact resumes, after the no-contact zone
+    angle = np.degrees(study.cases["missing"].analysis.residual_peak_angle)
+    assert (pair.contact_ratio - 1) * mesh_deg <= angle <= window + 2 * mesh_deg
+
+
+def test_missing_tooth_shocks_once_per_revolution(study):
+    a, h = study.cases["missing"].analysis, study.cases["healthy"].analysis
+    assert a.peak > CLAIM_THRESHOLDS["missing_shock_ratio"] * h.peak
+    assert a.periodic_fraction == 1.0
+    assert a.dominance > 10 * h.dominance
+    assert h.dominance == pytest.approx(1.0, rel=0.2)  # every mesh alike when healthy
+
+
+# --- orderings: missing > crack > pit > healthy ------------------------------------------------
+
+
+def test_every_fault_raises_the_synchronous_sideband_energy(study):
+    healthy = _sbe(study, "healthy")
+    for name in ("crack", "pit", "missing"):
+        assert _sbe(study, name) > 2.0 * healthy, name  # > +3 dB
+
+
+def test_missing_tooth_has_by_far_the_most_sideband_energy(study):
+    for name in ("crack", "pit"):
+        assert _sbe(study, name) * 100 < _sbe(study, "missing"), name  # > +20 dB
+
+
+@pytest.mark.xfail(strict=True, reason="measured: the seed's pit has +0.3 dB the crack's "
+                   "synchronous sideband energy (0.3 s run); its stiffness drop is deeper but "
+                   "shorter than the 1 mm crack's, so the seed's 'much weaker' does not hold here")
+def test_crack_has_more_sideband_energy_than_pit(study):
+    assert _sbe(study, "crack") > _sbe(study, "pit")
+
+
+def test_crack_and_pit_raise_the_residual_kurtosis(study):
+    healthy = _na4(study, "healthy")
+    for name in ("crack", "pit"):
+        assert _na4(study, name) > 1.2 * healthy, name
+
+
+@pytest.mark.xfail(strict=True, reason="measured NA4: missing 33.8 < crack 50.3 < pit 63.0 "
+                   "(0.3 s run): the missing tooth's shock rings for ~50 deg, a long event, "
+                   "so the residual is less peaked than for the short crack and pit events")
+def test_residual_kurtosis_ordering_missing_crack_pit(study):
+    assert _na4(study, "missing") > _na4(study, "crack") > _na4(study, "pit")
+
+
+def test_ordering_claims_report_what_was_measured(study):
+    sbe_claim, na4_claim = study.claims[-2:]
+    order = ("missing", "crack", "pit", "healthy")
+    sbe = [_sbe(study, k) for k in order]
+    na4 = [_na4(study, k) for k in order]
+    assert sbe_claim.holds == all(a > b for a, b in zip(sbe, sbe[1:]))
+    assert na4_claim.holds == all(a > b for a, b in zip(na4, na4[1:]))
+    assert f"crack {na4[1]:.2f}" in na4_claim.measured
