@@ -90,7 +90,7 @@ def rhs(t, q, v, params, table, n_table, a):
 
         F = k(phi) y + c_m y'            for y > 0 (drive flank), never tensile,
         F = k(phi) (y + b) + c_m y'      for y < -b (back flank, only when a backlash b > 0),
-        F = 0                            otherwise (teeth separated),
+        F = 0                            otherwise (teeth separated, or k = 0: no pair),
 
     with phi = omega_p t the nominal pinion angle. Signs follow from the mesh potential
     k y^2 / 2, so F pushes the pinion back (-y) and the gear forward (+y):
@@ -126,7 +126,9 @@ def rhs(t, q, v, params, table, n_table, a):
     # (missing-tooth) zone, or damping that would pull separating teeth together
     force = 0.0
     state = CONTACT_LOST
-    if y > 0.0:
+    if k_mesh <= 0.0:
+        pass  # no tooth pair on the line of action: neither spring nor damper acts
+    elif y > 0.0:
         force = max(k_mesh * y + c_mesh * dy, 0.0)
         if force > 0.0:
             state = CONTACT_DRIVE

@@ -223,7 +223,7 @@ class GearSystem:
         inv_m = np.diag(1.0 / np.diag(mass))
         state = np.block([[np.zeros((6, 6)), np.eye(6)], [-inv_m @ stiffness, -inv_m @ damping]])
         eig = np.linalg.eigvals(state)
-        elastic = eig[np.abs(eig) > 1e-6 * np.abs(eig).max()]  # the rigid mode's double zero
+        elastic = eig[np.argsort(np.abs(eig))[2:]]  # drop the rigid rotation's double zero
         return np.sort(-elastic.real)
 
 
@@ -246,7 +246,11 @@ def reference_system(**overrides) -> GearSystem:
     - Bearing damping from a 5 % modal ratio on each support, c = 2 (0.05) sqrt(k m):
       469 N s/m (pinion), 1378 N s/m (gear).
     - Friction coefficient 0.05 (lubricated, ground steel teeth: 0.03-0.1).
-    - Mesh damping ratio 0.07 (REFERENCES section 6), no backlash.
+    - Mesh damping ratio 0.07 (REFERENCES section 6).
+    - Backlash 0.1 mm along the line of action, a usual normal backlash for m = 2 mm at this
+      centre distance (0.05-0.2 mm). It only matters when the teeth separate: after the
+      missing-tooth impact the pinion rebounds onto its back flanks instead of flying freely
+      through the gear teeth.
 
     Parameters
     ----------
@@ -272,7 +276,7 @@ def reference_system(**overrides) -> GearSystem:
         bearing_stiffness=bearing_stiffness,
         bearing_damping=((c_p, c_p), (c_g, c_g)),
         mesh_damping_ratio=0.07, friction_coefficient=0.05,
-        pinion_torque=20.0, pinion_speed_rpm=1800.0, backlash=0.0,
+        pinion_torque=20.0, pinion_speed_rpm=1800.0, backlash=0.1e-3,
     )
     values.update(overrides)
     return GearSystem(**values)

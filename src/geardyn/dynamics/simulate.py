@@ -277,8 +277,10 @@ def _raise_if_diverged(status, plan: _Plan):
         t = sample * plan.n_sub * plan.dt
         raise SimulationDivergedError(
             f"the integration diverged in {DOF_NAMES[dof]} at t = {t:.6g} s (stored sample "
-            f"{sample}, step {plan.dt:.4g} s): the state left the finite range (|q| < 1 m or rad); "
-            "check the time step and the system parameters")
+            f"{sample}, step {plan.dt:.4g} s): the state left the finite range (|q| < 1 m or rad). "
+            "Check the time step and the system parameters; if the teeth separated (missing "
+            "tooth, deep crack), give GearSystem.backlash so that the back flanks stop the "
+            "rebound")
 
 
 def _allocate(n_runs, n_store):
