@@ -225,3 +225,26 @@ def test_missing_tooth_leaves_sections_alone(pinion):
     area, inertia, width = tooth_sections(pinion, (MissingTooth(),), y)
     np.testing.assert_allclose(area[0], 2 * pinion.half_thickness(y) * 20e-3, rtol=1e-14)
     assert section_breaks(pinion, (MissingTooth(),)) == ()
+
+
+def test_undercut_tooth_weakens_up_to_the_first_crossing():
+    # z = 15 is undercut: the half-thickness has a waist above the fillet, so h_x = h_q may have
+    # several roots. "From the crack tip upward while h_x > h_q" (seed) ends at the first one
+    import warnings
+
+    from geardyn.geometry.spec import Gear
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        gear = Gear(15, 2e-3, 20e-3)
+    assert gear.undercut
+    x_c, y_c = gear.fillet_point(0.5)
+    # h_q = 1.66 mm lies between the waist (~1.643 mm) and the bulge below the form point
+    # (~1.686 mm) of this tooth: three roots of h_x = h_q above the origin
+    cs = crack_slices(gear, RootCrack(depth=x_c - 1.66e-3, angle_deg=90.0, start=0.5))
+    top = cs.region_top_y[0]
+    assert gear.half_thickness(top) == pytest.approx(1.66e-3, abs=1e-13)
+    below = np.linspace(y_c, top, 2001)[:-1]
+    assert np.all(gear.half_thickness(below) > 1.66e-3)
+    above = np.linspace(top, gear.form_point[1], 2001)[1:]
+    assert np.any(gear.half_thickness(above) > 1.66e-3)  # the later roots exist, and are not used

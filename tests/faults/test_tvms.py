@@ -161,3 +161,17 @@ def test_sliced_linear_crack_converges_to_the_face_average(pinion):
 
     assert np.all(error(4) / error(8) == pytest.approx(4.0, rel=0.05))
     assert np.all(error(20) < 1e-5)
+
+
+def test_crack_past_the_centre_line_still_gives_a_smaller_positive_stiffness(pair, healthy):
+    # issue 4: a tip beyond the centre line (h_q < 0) keeps h_x + h_q > 0 up to the tip until
+    # q = (h_c + h_tip) / sin(alpha_c); the stiffness keeps falling with depth, stays positive
+    x_c, _ = pair.pinion.fillet_point(0.5)
+    at_centre_line = x_c / math.sin(math.radians(45))
+    limit = (x_c + pair.pinion.tip_point[0]) / math.sin(math.radians(45))
+    records = [mesh_stiffness(pair, points_per_mesh=60, faults=[RootCrack(depth=q)])
+               for q in (0.9 * at_centre_line, at_centre_line + 0.5 * (limit - at_centre_line),
+                         0.98 * limit)]
+    single = [_pair_of(r, 0).max() for r in records]
+    assert single[0] > single[1] > single[2] > 0
+    assert np.all(records[2].total > 0)

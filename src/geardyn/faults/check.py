@@ -21,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from geardyn._errors import GearDesignError
-from geardyn.faults.crack import crack_slices, tooth_top_y
+from geardyn.faults.crack import crack_slices
 from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
 from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
 
@@ -75,7 +75,7 @@ def _check_crack(label: str, gear, crack: RootCrack) -> None:
             f"got {crack.face_length!r}"
         )
     cs = crack_slices(gear, crack)
-    h_tip = float(gear.half_thickness(tooth_top_y(gear)))
+    h_tip = float(gear.tip_point[0])  # half-thickness at the tooth tip corner
     alpha = math.radians(crack.angle_deg)
     worst = float(np.max(cs.depth))
     # the seed's section keeps h_x + h_q; with h_q < 0 it is thinnest at the tooth tip
