@@ -42,8 +42,8 @@ def rack_penetration(px, py, phi, teeth, module, shift, alpha, ha0, rho):
     v_ref = shift * module  # rack reference line
     # corner of the eroded rack tooth = tip-round centre: offset lines meet
     v_c = v_ref - ha0 * module + rho
-    u_c = (math.pi * module / 4 * math.cos(alpha) + rho - (v_c - v_ref) * math.sin(alpha)) / math.cos(
-        alpha)
+    u_c = (math.pi * module / 4 * math.cos(alpha) + rho
+           - (v_c - v_ref) * math.sin(alpha)) / math.cos(alpha)
     du, dv = u - u_c, v - v_c
     n1 = du * math.cos(alpha) + dv * math.sin(alpha)  # into the rack across the flank
     n2 = dv  # into the rack across the tip line

@@ -105,8 +105,8 @@ def test_larger_centre_distance_opens_backlash_and_lowers_contact_ratio(referenc
         0.107 * math.cos(ALPHA) / 0.1075, rel=1e-14)
     rw1 = pair.pinion.base_radius / math.cos(pair.working_pressure_angle)
     rw2 = pair.gear.base_radius / math.cos(pair.working_pressure_angle)
-    backlash = 2 * math.pi * rw1 / 23 - pair.pinion.tooth_thickness(rw1) - pair.gear.tooth_thickness(
-        rw2)
+    backlash = (2 * math.pi * rw1 / 23 - pair.pinion.tooth_thickness(rw1)
+                - pair.gear.tooth_thickness(rw2))
     # textbook, first order in the opening da = 0.5 mm: circumferential backlash 2 da tan(alpha);
     # the exact value lies between the forms with alpha_0 and with alpha_w (0.364 .. 0.378 mm)
     assert 2 * 0.5e-3 * math.tan(ALPHA) < backlash < 2 * 0.5e-3 * math.tan(

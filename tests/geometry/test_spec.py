@@ -4,7 +4,6 @@ import math
 import pickle
 import warnings
 
-import numpy as np
 import pytest
 
 from geardyn import GearDesignError, GearDesignWarning

@@ -26,8 +26,10 @@ def _gear_rows(gear):
         ("form radius (fillet/involute)", "mm", f"{gear.form_radius * mm:.4f}"),
         ("tip radius", "mm", f"{gear.tip_radius * mm:.4f}"),
         ("undercut", "-", "yes" if gear.undercut else "no"),
-        ("tooth thickness on pitch circle", "mm", f"{gear.tooth_thickness(gear.pitch_radius) * mm:.4f}"),
-        ("tooth thickness on tip circle", "mm", f"{gear.tooth_thickness(gear.tip_radius) * mm:.4f}"),
+        ("tooth thickness on pitch circle", "mm",
+         f"{gear.tooth_thickness(gear.pitch_radius) * mm:.4f}"),
+        ("tooth thickness on tip circle", "mm",
+         f"{gear.tooth_thickness(gear.tip_radius) * mm:.4f}"),
         ("root half angle theta_f", "deg", f"{math.degrees(gear.root_half_angle):.4f}"),
         ("root section y", "mm", f"{gear.root_section_y * mm:.4f}"),
         ("fillet arc length", "mm", f"{gear.fillet_length * mm:.4f}"),
@@ -56,21 +58,26 @@ def _pair_rows(pair):
 
 @app.command("geometry")
 def geometry(
-    teeth: int = typer.Option(23, "--teeth", "-z", help="Teeth of the pinion (or of the gear with --gear)."),
-    gear_teeth: int = typer.Option(84, "--gear-teeth", help="Teeth of the mating gear (pair only)."),
+    teeth: int = typer.Option(
+        23, "--teeth", "-z", help="Teeth of the pinion (or of the gear with --gear)."),
+    gear_teeth: int = typer.Option(84, "--gear-teeth", help="Teeth of the mating gear (pair)."),
     module_mm: float = typer.Option(2.0, "--module-mm", "-m", help="Module [mm]."),
     face_width_mm: float = typer.Option(20.0, "--face-width-mm", help="Face width [mm]."),
-    pressure_angle_deg: float = typer.Option(20.0, "--pressure-angle-deg", help="Pressure angle [deg]."),
-    shift: float = typer.Option(0.0, "--shift", "-x", help="Profile shift coefficient of the pinion."),
-    gear_shift: float = typer.Option(0.0, "--gear-shift", help="Profile shift coefficient of the gear."),
-    tip_radius_coef: float = typer.Option(0.38, "--tip-radius-coef", help="Cutter tip radius / module."),
+    pressure_angle_deg: float = typer.Option(
+        20.0, "--pressure-angle-deg", help="Pressure angle [deg]."),
+    shift: float = typer.Option(0.0, "--shift", "-x", help="Profile shift coefficient (pinion)."),
+    gear_shift: float = typer.Option(
+        0.0, "--gear-shift", help="Profile shift coefficient of the gear."),
+    tip_radius_coef: float = typer.Option(
+        0.38, "--tip-radius-coef", help="Cutter tip radius / module."),
     addendum_coef: float = typer.Option(1.0, "--addendum-coef", help="Addendum coefficient h_a*."),
-    dedendum_coef: float = typer.Option(1.25, "--dedendum-coef", help="Dedendum coefficient h_a* + c*."),
+    dedendum_coef: float = typer.Option(
+        1.25, "--dedendum-coef", help="Dedendum coefficient h_a* + c*."),
     center_distance_mm: float | None = typer.Option(
         None, "--center-distance-mm", help="Centre distance [mm] (default: tight mesh)."),
     pair: bool = typer.Option(True, "--pair/--gear", help="A meshing pair (default) or one gear."),
-    out: Path = typer.Option(Path("tooth.png"), "--out", "-o", help="PNG of the tooth (teeth)."),
-    csv: Path | None = typer.Option(
+    out: Path = typer.Option(Path("tooth.png"), "--out", "-o", help="PNG of the tooth (teeth)."),  # noqa: B008
+    csv: Path | None = typer.Option(  # noqa: B008
         None, "--csv", help="Also write the flank profile; a pair writes STEM_pinion.csv and "
         "STEM_gear.csv."),
     points: int = typer.Option(400, "--points", help="Points along one flank (plot and CSV)."),

@@ -51,6 +51,7 @@ __all__ = [
     "rack_tip_center",
     "trochoid_point",
     "trochoid_derivative",
+    "trochoid_cot_with_derivative",
     "undercut_occurs",
     "form_gamma",
     "FilletArcLength",
@@ -116,9 +117,13 @@ def trochoid_derivative(gamma, pitch_radius, a, b, rho):
     With ``A = a/sin(gamma) + rho``, ``A' = -a cos(gamma)/sin^2(gamma)`` and
     ``phi' = -a / (r sin^2 gamma)``:
 
-    .. math:: X' = r\cos\varphi\,\varphi' - A'\cos(\gamma-\varphi) + A\sin(\gamma-\varphi)(1-\varphi')
+    .. math::
 
-    .. math:: Y' = -r\sin\varphi\,\varphi' - A'\sin(\gamma-\varphi) - A\cos(\gamma-\varphi)(1-\varphi')
+        X' = r\cos\varphi\,\varphi' - A'\cos(\gamma-\varphi)
+             + A\sin(\gamma-\varphi)(1-\varphi')
+
+        Y' = -r\sin\varphi\,\varphi' - A'\sin(\gamma-\varphi)
+             - A\cos(\gamma-\varphi)(1-\varphi')
     """
     return _trochoid_with_derivative(gamma, pitch_radius, a, b, rho)[2:]
 
@@ -138,6 +143,37 @@ def _trochoid_with_derivative(gamma, pitch_radius, a, b, rho):
     y = pitch_radius * cos_p - arm * s
     dx = pitch_radius * cos_p * dphi - darm * c + arm * s * (1 - dphi)
     dy = -pitch_radius * sin_p * dphi - darm * s - arm * c * (1 - dphi)
+    return x, y, dx, dy
+
+
+def trochoid_cot_with_derivative(t, pitch_radius, a, b, rho):
+    r"""(x, y, dx/dt, dy/dt) of the fillet in the parameter ``t = cot(gamma)`` [-].
+
+    Same curve as :func:`trochoid_point`, parametrised so that only the two trigonometric
+    functions of phi are needed (sin and cos of gamma follow from ``1/sqrt(1 + t^2)``); used by
+    the y -> x inversion, where it halves the cost. ``t`` runs from 0 (root circle) to
+    ``cot(gamma_G)`` (form point) and y increases with it.
+
+    Notes
+    -----
+    ``phi = (a t + b)/r``, ``A = a sqrt(1 + t^2) + rho``; ``d gamma/dt = -sin^2(gamma)``,
+    ``d phi/dt = a/r``, ``dA/dt = a cos(gamma)``.
+    """
+    t = np.asarray(t, dtype=float)
+    sin_g = 1.0 / np.sqrt(1.0 + t * t)
+    cos_g = t * sin_g
+    phi = (a * t + b) / pitch_radius
+    sin_p, cos_p = np.sin(phi), np.cos(phi)
+    arm = a / sin_g + rho
+    s = sin_g * cos_p - cos_g * sin_p  # sin(gamma - phi)
+    c = cos_g * cos_p + sin_g * sin_p  # cos(gamma - phi)
+    dphi = a / pitch_radius
+    rate = -sin_g * sin_g - dphi  # d(gamma - phi)/dt
+    darm = a * cos_g
+    x = pitch_radius * sin_p - arm * c
+    y = pitch_radius * cos_p - arm * s
+    dx = pitch_radius * cos_p * dphi - darm * c + arm * s * rate
+    dy = -pitch_radius * sin_p * dphi - darm * s - arm * c * rate
     return x, y, dx, dy
 
 

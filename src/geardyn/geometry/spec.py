@@ -20,7 +20,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from geardyn._errors import GearDesignError, GearDesignWarning
-from geardyn._validate import require_finite_array, require_in_range, require_int, require_positive
+from geardyn._validate import require_finite_array, require_in_range, require_int
 from geardyn.geometry import fillet as _fil
 from geardyn.geometry import involute as _inv
 from geardyn.geometry._inverse import UniformInverse
@@ -142,7 +142,8 @@ class _Flank:
                 f"profile_shift={gear.profile_shift!r} with teeth={gear.teeth}: the undercut "
                 "fillet is not single-valued along the tooth centre line; raise profile_shift")
         self.fillet_x_of_y = UniformInverse(
-            lambda g: _fil._trochoid_with_derivative(g, *self.fil_args), np.pi / 2, self.gamma_g)
+            lambda t: _fil.trochoid_cot_with_derivative(t, *self.fil_args), 0.0,
+            1.0 / math.tan(self.gamma_g))
         self.involute_x_of_y = UniformInverse(
             lambda r: _inv._involute_with_derivative(r, *self.inv_args), self.r_form, self.ra)
         self.arc = _fil.FilletArcLength(self.gamma_g, *self.fil_args)
@@ -276,9 +277,10 @@ class Gear:
     def _check_tip(self):
         f = self._flank
         if f.ra <= f.rb:
+            limit = f.rb / self.module - self.teeth / 2 - self.addendum_coef
             raise GearDesignError(
-                f"profile_shift must be > {f.rb / self.module - self.teeth / 2 - self.addendum_coef:.4f}"
-                f" for the tip circle to lie outside the base circle; got {self.profile_shift!r}")
+                f"profile_shift must be > {limit:.4f} for the tip circle to lie outside the base "
+                f"circle; got {self.profile_shift!r}")
         if _inv.involute_half_angle(f.ra, *f.inv_args) > 0:
             return
 
@@ -365,7 +367,7 @@ class Gear:
 
     @property
     def rim_radius(self) -> float:
-        """Bore radius used by the stiffness: ``bore_radius``, or ``root_radius / 2`` if None [m]."""
+        """Bore radius used by the stiffness [m]: ``bore_radius``; ``root_radius / 2`` if None."""
         return self._flank.rf / 2 if self.bore_radius is None else self.bore_radius
 
     # ---- functions of the flank --------------------------------------------------------------
