@@ -140,3 +140,19 @@ def test_pitted_tooth_matches_adaptive_quadrature_of_its_sections():
     shear = integral(lambda y: 1.2 * np.cos(a) ** 2 / (g * section(y)[0]))
     assert float(fast.bending) == pytest.approx(bending, rel=1e-7)
     assert float(fast.shear) == pytest.approx(shear, rel=1e-7)
+
+
+def test_partial_face_crack_is_healthy_and_cracked_beams_in_parallel():
+    # Slices across the face are beams in parallel (Chen & Shao 2011): a crack over half the
+    # face gives k = 0.5 k_cracked + 0.5 k_healthy exactly, k_cracked the beam cracked over the
+    # whole face (stiffness of a slice is proportional to its width). The energy shares of the
+    # terms add up to the beam compliance.
+    from geardyn.faults import RootCrack
+
+    radii = np.linspace(PINION.form_radius, PINION.tip_radius, 9)
+    half = tooth_compliance(PINION, radii, faults=(RootCrack("pinion", 0, face_length=10e-3),))
+    full = tooth_compliance(PINION, radii, faults=(RootCrack("pinion", 0),))
+    healthy = tooth_compliance(PINION, radii)
+    expected = 1.0 / (0.5 / full.beam + 0.5 / healthy.beam)
+    np.testing.assert_allclose(half.beam, expected, rtol=1e-10)
+    np.testing.assert_allclose(half.foundation, healthy.foundation, rtol=1e-14)  # body intact

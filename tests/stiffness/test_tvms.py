@@ -200,3 +200,15 @@ def test_tvms_is_positive_and_finite_over_the_design_space(pair, root):
     assert np.all(ms.pairs_in_contact >= 1)
     # bounded by Hertz alone: no pair stiffer than its contact
     assert ms.pair_stiffness.max() < math.pi * 206e9 * pair.pinion.face_width / (4 * 0.91)
+
+
+def test_reference_pinion_extrapolates_the_foundation_fit_with_one_warning(reference_pair):
+    # The reference pinion has theta_f = b / r = 0.131 rad (REFERENCES 2-3), above the fitted
+    # 0.12: a whole TVMS (172 positions per tooth) gives exactly one warning, the gear none.
+    assert reference_pair.pinion.root_half_angle == pytest.approx(0.1310, abs=1e-4)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mesh_stiffness(reference_pair, points_per_mesh=100)
+    ours = [w for w in caught if issubclass(w.category, GearDesignWarning)]
+    assert len(ours) == 1
+    assert "root_half_angle = 0.131" in str(ours[0].message)
