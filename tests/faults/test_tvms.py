@@ -175,3 +175,45 @@ def test_crack_past_the_centre_line_still_gives_a_smaller_positive_stiffness(pai
     single = [_pair_of(r, 0).max() for r in records]
     assert single[0] > single[1] > single[2] > 0
     assert np.all(records[2].total > 0)
+
+
+@pytest.mark.parametrize("faults", [
+    (RootCrack(),),
+    (RootCrack(depth=1.8e-3, angle_deg=60.0, start=0.9), SurfacePit(center_radius=22.6e-3)),
+    (RootCrack(depth=1.2e-3, depth_end=0.3e-3, slices=3),),
+])
+def test_faulted_beam_compliance_against_adaptive_quadrature(pinion, faults):
+    # REFERENCES section 3 integrals over the faulted sections, integrated here by adaptive
+    # quad (split at section_breaks and the form point) with plane-strain E' = E/(1 - nu^2),
+    # G = E/(2 (1 + nu)); slices in parallel add stiffnesses. Load geometry d, h, alpha_1 is
+    # the healthy tooth's (unchanged by faults)
+    from scipy.integrate import quad
+
+    from geardyn.faults import section_breaks, tooth_sections
+
+    e_eff, g_mod = E / (1 - NU**2), E / (2 * (1 + NU))
+    radii = np.array([21.9e-3, 22.6e-3, 24.6e-3])
+    fast = tooth_compliance(pinion, radii, faults=faults)
+    y0 = pinion.root_section_y
+    for i, radius in enumerate(radii):
+        d, h, alpha = fast.d[i], fast.h[i], fast.load_angle[i]
+        y_load = y0 + d
+        cuts = sorted({y0, y_load, *[b for b in (*section_breaks(pinion, faults),
+                                                  pinion.form_point[1]) if y0 < b < y_load]})
+
+        def section(y, part):
+            area, inertia, _ = tooth_sections(pinion, faults, np.array([y]))
+            return (area if part == "A" else inertia)[:, 0]
+
+        n_slices = section(y0, "A").size
+        stiffness = 0.0
+        for j in range(n_slices):
+            def integral(f):
+                return sum(quad(f, a, b, epsrel=1e-10, limit=200)[0]
+                           for a, b in zip(cuts[:-1], cuts[1:], strict=True))
+            bend = integral(lambda y: ((y_load - y) * np.cos(alpha) - h * np.sin(alpha)) ** 2
+                            / (e_eff * section(y, "I")[j]))
+            shear = integral(lambda y: 1.2 * np.cos(alpha) ** 2 / (g_mod * section(y, "A")[j]))
+            axial = integral(lambda y: np.sin(alpha) ** 2 / (e_eff * section(y, "A")[j]))
+            stiffness += 1 / (bend + shear + axial)
+        assert fast.beam[i] == pytest.approx(1 / stiffness, rel=1e-6)

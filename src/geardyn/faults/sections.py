@@ -126,8 +126,8 @@ def tooth_sections(gear, faults, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     inertia : ndarray, shape (n_slices, *y.shape)
         Second moment of area of each slice about its own centroid [m^4].
     slice_width : ndarray, shape (n_slices,)
-        Slice widths [m]; they sum to the face width. One slice unless a crack's depth varies
-        across the face.
+        Slice widths [m]; they sum to the face width. One slice unless the tooth's crack has
+        ``depth_end`` or ``face_length`` (``RootCrack.is_sliced``).
 
     Raises
     ------
