@@ -177,43 +177,44 @@ def test_crack_past_the_centre_line_still_gives_a_smaller_positive_stiffness(pai
     assert np.all(records[2].total > 0)
 
 
+def _quad_beam_compliance(gear, faults, d, h, alpha):
+    """1 / sum_i k_i with each slice's three integrals by adaptive quad (REFERENCES section 3)."""
+    from scipy.integrate import quad
+
+    from geardyn.faults import section_breaks, tooth_sections
+
+    e_eff, g_mod = E / (1 - NU**2), E / (2 * (1 + NU))  # plane strain, as the stiffness stage
+    y0 = gear.root_section_y
+    y_load = y0 + d
+    inner = [b for b in (*section_breaks(gear, faults), gear.form_point[1]) if y0 < b < y_load]
+    cuts = sorted({y0, y_load, *inner})
+
+    def section(y, j):
+        area, inertia, _ = tooth_sections(gear, faults, np.array([y]))
+        return area[j, 0], inertia[j, 0]
+
+    def integral(f):
+        return sum(quad(f, a, b, epsrel=1e-10, limit=200)[0]
+                   for a, b in zip(cuts[:-1], cuts[1:], strict=True))
+
+    stiffness = 0.0
+    for j in range(tooth_sections(gear, faults, np.array([y0]))[2].size):
+        bend = integral(lambda y, j=j: ((y_load - y) * np.cos(alpha) - h * np.sin(alpha)) ** 2
+                        / (e_eff * section(y, j)[1]))
+        shear = integral(lambda y, j=j: 1.2 * np.cos(alpha) ** 2 / (g_mod * section(y, j)[0]))
+        axial = integral(lambda y, j=j: np.sin(alpha) ** 2 / (e_eff * section(y, j)[0]))
+        stiffness += 1 / (bend + shear + axial)
+    return 1 / stiffness
+
+
 @pytest.mark.parametrize("faults", [
     (RootCrack(),),
     (RootCrack(depth=1.8e-3, angle_deg=60.0, start=0.9), SurfacePit(center_radius=22.6e-3)),
     (RootCrack(depth=1.2e-3, depth_end=0.3e-3, slices=3),),
 ])
 def test_faulted_beam_compliance_against_adaptive_quadrature(pinion, faults):
-    # REFERENCES section 3 integrals over the faulted sections, integrated here by adaptive
-    # quad (split at section_breaks and the form point) with plane-strain E' = E/(1 - nu^2),
-    # G = E/(2 (1 + nu)); slices in parallel add stiffnesses. Load geometry d, h, alpha_1 is
-    # the healthy tooth's (unchanged by faults)
-    from scipy.integrate import quad
-
-    from geardyn.faults import section_breaks, tooth_sections
-
-    e_eff, g_mod = E / (1 - NU**2), E / (2 * (1 + NU))
-    radii = np.array([21.9e-3, 22.6e-3, 24.6e-3])
-    fast = tooth_compliance(pinion, radii, faults=faults)
-    y0 = pinion.root_section_y
-    for i, radius in enumerate(radii):
-        d, h, alpha = fast.d[i], fast.h[i], fast.load_angle[i]
-        y_load = y0 + d
-        cuts = sorted({y0, y_load, *[b for b in (*section_breaks(pinion, faults),
-                                                  pinion.form_point[1]) if y0 < b < y_load]})
-
-        def section(y, part):
-            area, inertia, _ = tooth_sections(pinion, faults, np.array([y]))
-            return (area if part == "A" else inertia)[:, 0]
-
-        n_slices = section(y0, "A").size
-        stiffness = 0.0
-        for j in range(n_slices):
-            def integral(f):
-                return sum(quad(f, a, b, epsrel=1e-10, limit=200)[0]
-                           for a, b in zip(cuts[:-1], cuts[1:], strict=True))
-            bend = integral(lambda y: ((y_load - y) * np.cos(alpha) - h * np.sin(alpha)) ** 2
-                            / (e_eff * section(y, "I")[j]))
-            shear = integral(lambda y: 1.2 * np.cos(alpha) ** 2 / (g_mod * section(y, "A")[j]))
-            axial = integral(lambda y: np.sin(alpha) ** 2 / (e_eff * section(y, "A")[j]))
-            stiffness += 1 / (bend + shear + axial)
-        assert fast.beam[i] == pytest.approx(1 / stiffness, rel=1e-6)
+    # the stiffness stage's Gauss grid over the fault sections against adaptive quad split at
+    # section_breaks; load geometry d, h, alpha_1 is the healthy tooth's (faults leave it alone)
+    fast = tooth_compliance(pinion, np.array([21.9e-3, 22.6e-3, 24.6e-3]), faults=faults)
+    for d, h, alpha, beam in zip(fast.d, fast.h, fast.load_angle, fast.beam, strict=True):
+        assert beam == pytest.approx(_quad_beam_compliance(pinion, faults, d, h, alpha), rel=1e-6)
