@@ -9,7 +9,11 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from geardyn._errors import GearDesignError, GearDesignWarning
-from geardyn.geometry.contact import contact_positions, pinion_contact_radius
+from geardyn.geometry.contact import (
+    contact_positions,
+    gear_contact_radius,
+    pinion_contact_radius,
+)
 from geardyn.geometry.spec import Gear, GearPair
 from geardyn.stiffness import iso6336
 from geardyn.stiffness.tvms import mesh_stiffness, pair_stiffness_at
@@ -32,6 +36,9 @@ def test_roll_angle_kinematics_reference_pair(reference_pair):
     assert end - step <= s.max() <= end
     radius = pinion_contact_radius(reference_pair, s.min())
     assert radius == pytest.approx(reference_pair.pinion_active_radii[0], rel=1e-9)
+    # ... where the gear's tip touches: sqrt(r_bg^2 + (T1T2 - s_start)^2) = r_a2 = 86 mm
+    tip = gear_contact_radius(reference_pair, reference_pair.contact_start_position)
+    assert tip == pytest.approx(86e-3, rel=1e-12)
 
 
 def test_grid_positions_equal_the_roll_angle_relation(reference_pair):

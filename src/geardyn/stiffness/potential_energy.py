@@ -188,7 +188,7 @@ def effective_moduli(material, elasticity: str = "plane_strain") -> tuple[float,
     require_choice("elasticity", elasticity, ELASTICITY)
     e, nu = material.youngs_modulus, material.poisson_ratio
     e_eff = e / (1.0 - nu**2) if elasticity == "plane_strain" else e
-    return e_eff, e / (2.0 * (1.0 + nu))
+    return e_eff, float(material.shear_modulus)
 
 
 # --------------------------------------------------------------------------- tooth grid
