@@ -20,8 +20,10 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
-from geardyn import GearDesignWarning
+from geardyn import GearDesignError, GearDesignWarning
 from geardyn.geometry import FILLET, INVOLUTE, Gear
 
 MODULE = 2e-3
@@ -144,3 +146,22 @@ def test_undercut_real_flank_lies_inside_both_curves():
     # strictly inside except at the crossing itself (last point, equal to rounding)
     assert np.all(polar[:-1] < involute[:-1])
     assert polar[-1] == pytest.approx(involute[-1], abs=1e-12)
+
+
+
+@settings(max_examples=12, deadline=None, derandomize=True)
+@given(teeth=st.integers(8, 200), shift=st.floats(-0.5, 0.8), rho=st.floats(0.0, 0.4),
+       angle=st.sampled_from([14.5, 17.5, 20.0, 22.5]))
+def test_random_designs_match_numerical_generation(teeth, shift, rho, angle):
+    # any valid design, undercut or not, sharp (rho = 0) or rounded cutter tip
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GearDesignWarning)
+            gear = Gear(teeth, MODULE, 20e-3, pressure_angle_deg=angle, profile_shift=shift,
+                        tip_radius_coef=rho)
+    except GearDesignError:
+        assume(False)  # pointed tip, too deep an undercut...: rejected, not generated
+    profile = gear.tooth_profile(points=80)
+    deviation = generated_distance(gear, profile.x, profile.y)
+    assert np.max(np.abs(deviation)) < 1e-9  # far inside the 1 um
+    assert gear.root_radius < gear.form_radius < gear.tip_radius
