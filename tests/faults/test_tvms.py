@@ -43,13 +43,14 @@ def test_crack_acts_exactly_over_the_cracked_tooth_pass(pair, healthy):
 
 
 @settings(max_examples=12, deadline=None)
-@given(q=st.lists(st.floats(0.1e-3, 2.4e-3), min_size=2, max_size=2, unique=True),
+@given(q=st.floats(0.1e-3, 2.0e-3), gap=st.floats(0.05e-3, 0.5e-3),
        angle_deg=st.floats(20.0, 70.0), start=st.floats(0.0, 1.0))
-def test_a_deeper_crack_never_stiffens(pair, q, angle_deg, start):
+def test_a_deeper_crack_never_stiffens(pair, q, gap, angle_deg, start):
     # seed model: h_q decreases with q and the weakened region grows, so every section loses
+    # (2.5 mm stays below the cut-through depth (h_c + h_tip)/sin(alpha_c) >= 2.6 mm here)
     shallow, deep = (mesh_stiffness(pair, points_per_mesh=40,
                                     faults=[RootCrack(depth=d, angle_deg=angle_deg, start=start)])
-                     for d in sorted(q))
+                     for d in (q, q + gap))
     assert np.all(deep.total <= shallow.total * (1 + 1e-13))
     assert deep.total.min() < shallow.total.min()
 
@@ -218,3 +219,12 @@ def test_faulted_beam_compliance_against_adaptive_quadrature(pinion, faults):
     fast = tooth_compliance(pinion, np.array([21.9e-3, 22.6e-3, 24.6e-3]), faults=faults)
     for d, h, alpha, beam in zip(fast.d, fast.h, fast.load_angle, fast.beam, strict=True):
         assert beam == pytest.approx(_quad_beam_compliance(pinion, faults, d, h, alpha), rel=1e-6)
+
+
+def test_mesh_stiffness_checks_the_faults(pair):
+    # mesh_stiffness runs check_faults: a bad tooth index is reported before any integration
+    import geardyn
+
+    with pytest.raises(geardyn.GearDesignError, match=r"faults\[1\]\.tooth must be an integer "
+                                                      r"in \[0, 83\] \(the gear has 84 teeth\)"):
+        mesh_stiffness(pair, faults=[RootCrack(), MissingTooth(gear="gear", tooth=84)])
