@@ -56,3 +56,19 @@ def test_plot_marks_faulted_teeth_and_zones(reference_pair):
     assert start == pytest.approx(4.0, abs=1 / 50)
     assert end - start == pytest.approx(reference_pair.contact_ratio, abs=2 / 50)
     plt.close(fig)
+
+
+def test_plot_tooth_compliance_draws_the_computed_terms():
+    import matplotlib.pyplot as plt
+
+    from geardyn.geometry.spec import Gear
+    from geardyn.plots.stiffness import plot_tooth_compliance
+    from geardyn.stiffness.potential_energy import tooth_compliance
+
+    gear = Gear(84, 2e-3, 20e-3, bore_radius=20e-3)
+    fig = plot_tooth_compliance(gear, points=30)
+    lines = {line.get_label(): line for line in fig.axes[0].lines}
+    assert len(lines) == 10  # five terms x two root models
+    tip = float(tooth_compliance(gear, gear.tip_radius, root="simplified").total)
+    assert lines["total (simplified)"].get_ydata()[-1] == pytest.approx(tip * 1e9, rel=1e-12)
+    plt.close(fig)

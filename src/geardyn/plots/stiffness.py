@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_mesh_stiffness"]
+__all__ = ["plot_mesh_stiffness", "plot_tooth_compliance"]
 
 _ZONE_COLOURS = {0: "#f4b6b6", 1: "#ffffff", 2: "#dde8f4", 3: "#c3d6ec"}
 
@@ -126,4 +126,47 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
     pair = ms.pair
     ax.set_title(title or f"TVMS {pair.pinion.teeth}/{pair.gear.teeth}, root={ms.root}, "
                  f"mean {ms.mean:.4g} N/m, eps = {pair.contact_ratio:.3f}", fontsize=10)
+    return fig
+
+
+def plot_tooth_compliance(gear, *, roots=("trochoid", "simplified"), points: int = 120,
+                          elasticity: str = "plane_strain", ax=None):
+    """Plot the compliance terms of one tooth along its involute, for each root model.
+
+    Parameters
+    ----------
+    gear : Gear
+    roots : sequence of {"trochoid", "simplified"}
+        Root models to draw (solid, then dashed).
+    points : int
+        Contact radii from the form radius to the tip.
+    elasticity : {"plane_strain", "plane_stress"}
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Bending, shear, axial, foundation and total [m/N] against the contact radius [mm].
+    """
+    import matplotlib.pyplot as plt
+
+    from geardyn.stiffness.potential_energy import tooth_compliance
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
+    else:
+        fig = ax.figure
+    radius = np.linspace(gear.form_radius, gear.tip_radius, points)
+    colours = {"bending": "#4c72b0", "shear": "#55a868", "axial": "#8172b2",
+               "foundation": "#c44e52", "total": "k"}
+    for style, root in zip(("-", "--", ":"), roots, strict=False):
+        c = tooth_compliance(gear, radius, root=root, elasticity=elasticity)
+        for term, colour in colours.items():
+            ax.plot(radius * 1e3, getattr(c, term) * 1e9, style, color=colour, lw=1.3,
+                    label=f"{term} ({root})")
+    ax.set_xlabel("contact radius [mm]")
+    ax.set_ylabel("compliance [1e-9 m/N]")
+    ax.set_title(f"Tooth compliance, z = {gear.teeth}, m = {gear.module * 1e3:g} mm, "
+                 f"{elasticity.replace('_', ' ')}", fontsize=10)
+    ax.legend(fontsize=7, ncol=2)
     return fig
