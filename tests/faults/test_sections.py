@@ -248,3 +248,15 @@ def test_undercut_tooth_weakens_up_to_the_first_crossing():
     assert np.all(gear.half_thickness(below) > 1.66e-3)
     above = np.linspace(top, gear.form_point[1], 2001)[1:]
     assert np.any(gear.half_thickness(above) > 1.66e-3)  # the later roots exist, and are not used
+
+
+def test_uniform_partial_crack_is_two_slices(pinion):
+    # face_length without depth_end: a uniform crack over 8 mm and 12 mm of intact face; the
+    # cracked slice is the full-face crack scaled by 8/20 (sections are linear in width)
+    y = _beam_y(pinion, 40)
+    area, inertia, width = tooth_sections(pinion, (RootCrack(face_length=8e-3),), y)
+    full = tooth_sections(pinion, (RootCrack(),), y)
+    np.testing.assert_allclose(width, [8e-3, 12e-3], rtol=1e-14)
+    np.testing.assert_allclose(area[0], full[0][0] * 0.4, rtol=1e-13)
+    np.testing.assert_allclose(inertia[0], full[1][0] * 0.4, rtol=1e-13)
+    np.testing.assert_allclose(area[1], 2 * pinion.half_thickness(y) * 12e-3, rtol=1e-13)

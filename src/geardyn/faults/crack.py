@@ -68,16 +68,14 @@ def tooth_top_y(gear) -> float:
 def _slice_depths(crack: RootCrack, face_width: float) -> tuple[np.ndarray, np.ndarray]:
     """Slice boundaries [m] and the crack depth at each slice centre [m]."""
     cracked = face_width if crack.face_length is None else min(crack.face_length, face_width)
-    if not crack.is_sliced:
-        return np.array([0.0, face_width]), np.array([crack.depth])
-    end = crack.depth if crack.depth_end is None else crack.depth_end
-    edges = np.linspace(0.0, cracked, crack.slices + 1)
-    centres = 0.5 * (edges[1:] + edges[:-1])
-    # depth linear from `depth` at z = 0 to `depth_end` at z = cracked length
-    depth = crack.depth + (end - crack.depth) * centres / cracked
+    if crack.depth_end is None:  # uniform depth: one slice over the cracked length is exact
+        edges, depth = np.array([0.0, cracked]), np.array([crack.depth])
+    else:  # depth linear from `depth` at z = 0 to `depth_end` at z = cracked length
+        edges = np.linspace(0.0, cracked, crack.slices + 1)
+        centres = 0.5 * (edges[1:] + edges[:-1])
+        depth = crack.depth + (crack.depth_end - crack.depth) * centres / cracked
     if cracked < face_width:  # one intact slice for the rest of the face
-        edges = np.append(edges, face_width)
-        depth = np.append(depth, 0.0)
+        edges, depth = np.append(edges, face_width), np.append(depth, 0.0)
     return edges, depth
 
 

@@ -70,9 +70,9 @@ class RootCrack:
         Length of the crack along the face width [m], from the face z = 0; None = the whole
         face width. The rest of the face is intact.
     slices : int
-        Number of face-width slices over the cracked length when ``depth_end`` or
-        ``face_length`` is given (the sliced tooth is that many beams in parallel, each with
-        the depth at its centre); unused otherwise, where one slice is exact.
+        Number of face-width slices over the cracked length when ``depth_end`` is given (the
+        sliced tooth is that many beams in parallel, each with the depth at its centre);
+        unused otherwise, where one slice of uniform depth is exact.
     """
 
     gear: str = "pinion"
@@ -103,7 +103,8 @@ class RootCrack:
     def is_sliced(self) -> bool:
         """True when the face width is sliced: ``depth_end`` or ``face_length`` is given.
 
-        A crack with neither is uniform across the face and one slice is exact.
+        A crack with neither is uniform across the face and one slice is exact; with
+        ``face_length`` only, one cracked and one intact slice.
         """
         return self.depth_end is not None or self.face_length is not None
 
