@@ -74,7 +74,7 @@ class Material:
 STEEL = Material(206e9, 0.3, 7850.0)  #: the usual gear steel (REFERENCES section 1)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ToothProfile:
     """One flank of a tooth in tooth coordinates, root circle to tip, ordered by increasing y.
 
