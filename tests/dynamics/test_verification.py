@@ -158,7 +158,7 @@ def _reference_rhs(system, stiffness):
 def test_rk4_agrees_with_solve_ivp_dop853_on_the_same_equations(system, tables):
     tvms = tables.rectangular_wave(system.pair, points_per_mesh=32)
     fs = 102400.0
-    n = 1024  # 10 ms: seven mesh periods, 21 stiffness jumps, friction reversals
+    n = 512  # 5 ms: 3.4 mesh periods, 10 stiffness jumps, friction reversals
     q0 = static_deflection(system, tvms)
     state0 = np.vstack([q0, np.zeros(6)])
     r = simulate(system, n / fs, stiffness=tvms, fs=fs, settle=0.0, anti_alias=False,

@@ -237,13 +237,13 @@ def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table,
                     out_q, out_v, out_a, out_force, out_loss):
     """``integrate`` over many parameter sets in parallel threads (first axis = run).
 
-    ``t0``, ``dt``, ``n_sub`` and ``n_table`` are per run; every run stores ``n_store`` samples.
-    Returns the (n_runs, 3) status array.
+    ``t0``, ``dt``, ``n_sub``, ``n_store`` and ``n_table`` are per run (outputs are sized for
+    the largest ``n_store``). Returns the (n_runs, 3) status array.
     """
     n_runs = q0.shape[0]
     status = np.zeros((n_runs, 3), dtype=np.int64)
     for run in prange(n_runs):
-        status[run] = integrate(q0[run], v0[run], t0[run], dt[run], n_sub[run], n_store,
+        status[run] = integrate(q0[run], v0[run], t0[run], dt[run], n_sub[run], n_store[run],
                                 params[run], tables[run], n_table[run], out_q[run],
                                 out_v[run], out_a[run], out_force[run], out_loss[run])
     return status

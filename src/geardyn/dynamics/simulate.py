@@ -203,6 +203,7 @@ class _Plan:
     table: np.ndarray
     q0: np.ndarray
     v0: np.ndarray
+    t0: float         # integration start [s]; the record starts at start_time
     dt: float
     n_sub: int
     n_skip: int       # stored samples before the record's filter window
@@ -255,9 +256,13 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     fir = _fir(fs, oversample) if anti_alias else None
     half = 0 if fir is None else fir.size // 2
     n_out = max(1, round(duration * fs))
-    n_skip = max(round(settle / store_interval), half) - half
+    # the record's first sample falls exactly at t = settle: the run starts at t0 in
+    # (-store_interval, 0] (or earlier, to give the filter its history)
+    n_lead = max(math.ceil(settle / store_interval * (1.0 - 1e-12)), half)
+    n_skip = n_lead - half
     n_store = n_skip + oversample * (n_out - 1) + 1 + 2 * half
-    start_time = (n_skip + half) * store_interval
+    start_time = settle
+    t0 = settle - n_lead * store_interval
 
     if initial_state is None:
         q0, v0 = _static_state(system, table[:, 0]), np.zeros(6)
@@ -267,14 +272,14 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
             raise GearDesignError(f"initial_state must be (2, 6) [displacement; velocity]; got "
                                   f"shape {state.shape}")
         q0, v0 = state[0].copy(), state[1].copy()
-    return _Plan(system, faults, params, table, q0, v0, dt, n_sub, n_skip, n_store, n_out,
+    return _Plan(system, faults, params, table, q0, v0, t0, dt, n_sub, n_skip, n_store, n_out,
                  oversample, fir, fs, start_time)
 
 
 def _raise_if_diverged(status, plan: _Plan):
     if status[0] != 0:
         sample, dof = int(status[1]), int(status[2])
-        t = sample * plan.n_sub * plan.dt
+        t = plan.t0 + sample * plan.n_sub * plan.dt
         raise SimulationDivergedError(
             f"the integration diverged in {DOF_NAMES[dof]} at t = {t:.6g} s (stored sample "
             f"{sample}, step {plan.dt:.4g} s): the state left the finite range (|q| < 1 m or rad). "
@@ -348,8 +353,9 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
         Low-pass (DAQ-like FIR) before decimating to fs (default). False returns point samples
         of the integrated state, stored directly at fs.
     initial_state : array (2, 6), optional
-        Displacement and velocity at t = 0 (start of the settling time); default: the static
-        deflection at rest (``static_deflection``), which shortens the transient.
+        Displacement and velocity at the start of the run (t = 0, or up to one stored sample
+        and the filter's half length earlier); default: the static deflection at rest
+        (``static_deflection``), which shortens the transient.
 
     Returns
     -------
@@ -363,7 +369,7 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
     plan = _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
                  initial_state)
     q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
-    status = K.integrate(plan.q0, plan.v0, 0.0, plan.dt, plan.n_sub, plan.n_store, plan.params,
+    status = K.integrate(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
                          plan.table, plan.table.shape[1], q, v, a, force, loss)
     _raise_if_diverged(status, plan)
     return _finish(plan, q, v, a, force, loss)
@@ -426,7 +432,8 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
     numba.set_num_threads(threads)
     try:
         status = K.integrate_batch(
-            np.array([p.q0 for p in plans]), np.array([p.v0 for p in plans]), np.zeros(n),
+            np.array([p.q0 for p in plans]), np.array([p.v0 for p in plans]),
+            np.array([p.t0 for p in plans]),
             np.array([p.dt for p in plans]), np.array([p.n_sub for p in plans], dtype=np.int64),
             n_store, np.array([p.params for p in plans]), tables, n_table, q, v, a, force, loss)
     finally:

@@ -1,0 +1,73 @@
+"""The numba kernels, compiled and as plain Python (``.py_func``), on the same short run."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.simulate import _allocate, _plan
+
+
+@pytest.fixture
+def short_plan(system, tables):
+    tvms = tables.rectangular_wave(system.pair, points_per_mesh=16)
+    return _plan(system, 0.002, (), 51200.0, 0.0, tvms, None, False, None)
+
+
+def _run(integrate, plan):
+    q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
+    status = integrate(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
+                       plan.table, plan.table.shape[1], q, v, a, force, loss)
+    return status, q, v, a, force, loss
+
+
+def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
+    status_c, *compiled = _run(K.integrate, short_plan)
+    # the pure-Python path: every kernel it calls replaced by its Python source too
+    monkeypatch.setattr(K, "rhs", K.rhs.py_func)
+    monkeypatch.setattr(K, "table_position", K.table_position.py_func)
+    status_p, *python = _run(K.integrate.py_func, short_plan)
+    assert list(status_c) == list(status_p) == [0, 0, 0]
+    for c, p in zip(compiled, python):
+        # same operations in the same order: agreement to a few ulps
+        assert np.allclose(c, p, rtol=1e-12, atol=0.0)
+    assert np.abs(compiled[2]).max() > 0.0  # a real run, not a trivial rest state
+
+
+def test_static_state_is_an_equilibrium_of_the_right_hand_side(short_plan):
+    a = np.empty(6)
+    force, state = K.rhs(0.0, short_plan.q0, np.zeros(6), short_plan.params, short_plan.table,
+                         short_plan.table.shape[1], a)
+    assert state == K.CONTACT_DRIVE
+    # accelerations vanish at the static deflection, against F / m_p ~ 4e3 m/s^2 scale
+    scale = force / short_plan.params[K.P_M_P]
+    assert np.max(np.abs(a)) < 1e-9 * scale
+
+
+@pytest.mark.parametrize("kernel", [K.table_position, K.table_position.py_func])
+def test_table_position_is_periodic_and_linear(kernel):
+    n, period = 8, 2 * math.pi
+    # column j at angle j period / n; angles a period apart give the same position
+    for angle, expected in [(0.0, (0, 0.0)), (period / n * 2.5, (2, 0.5)),
+                            (period * 3 + period / n * 7.25, (7, 0.25)),
+                            (-period / n * 0.5, (7, 0.5))]:
+        i, frac = kernel(n, period, angle)
+        assert i == expected[0] and frac == pytest.approx(expected[1], abs=1e-9)
+    # just below a whole period the position is the last column, fraction <= 1
+    i, frac = kernel(n, period, np.nextafter(period, 0.0))
+    assert i == n - 1 and 0.0 <= frac <= 1.0
+
+
+@pytest.mark.parametrize("kernel", [K.fir_decimate, K.fir_decimate.py_func])
+def test_fir_decimate_equals_a_plain_convolution(kernel):
+    rng = np.random.default_rng(5)
+    x = rng.standard_normal((3, 401))
+    taps = np.hanning(21)
+    taps[1::2] = 0.0  # half-band-like zeros are skipped by the kernel
+    taps[10] = 1.0
+    expected = np.array([np.convolve(row, taps[::-1], mode="valid")[::2] for row in x])
+    out = kernel(x, taps, 2, np.empty((3, expected.shape[1])))
+    assert np.allclose(out, expected, rtol=1e-12, atol=1e-12)
