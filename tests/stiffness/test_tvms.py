@@ -219,3 +219,20 @@ def test_reference_pinion_extrapolates_the_foundation_fit_with_one_warning(refer
     ours = [w for w in caught if issubclass(w.category, GearDesignWarning)]
     assert len(ours) == 1
     assert "root_half_angle = 0.131" in str(ours[0].message)
+
+
+def test_kinematics_at_an_opened_centre_distance():
+    # a = 108.3 mm instead of 107: the working pressure angle grows (cos a_w = a0 cos a0 / a),
+    # the contact ratio drops; the roll-angle relation still gives mean pairs = eps, and the
+    # line of action T1T2 = a sin(a_w) puts the first contact on the gear tip circle.
+    pinion = Gear(23, 2e-3, 20e-3, bore_radius=10e-3)
+    gear = Gear(84, 2e-3, 20e-3, bore_radius=20e-3)
+    pair = GearPair(pinion, gear, center_distance=108.3e-3)
+    alpha_w = math.acos(107e-3 * math.cos(math.radians(20)) / 108.3e-3)
+    assert pair.line_of_action_length == pytest.approx(108.3e-3 * math.sin(alpha_w), rel=1e-12)
+    ms = mesh_stiffness(pair, points_per_mesh=400)
+    assert ms.pairs_in_contact.mean() == pytest.approx(pair.contact_ratio, abs=1 / 400)
+    assert pair.contact_ratio < 1.2  # from 1.712: single contact most of the time
+    assert set(np.unique(ms.pairs_in_contact)) == {1, 2}
+    tip = gear_contact_radius(pair, pair.contact_start_position)
+    assert tip == pytest.approx(gear.tip_radius, rel=1e-12)
