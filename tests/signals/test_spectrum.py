@@ -120,6 +120,9 @@ def test_envelope_band_and_order_shaft_checked():
     with pytest.raises(GearDesignError,
                        match=r"band must satisfy 0 < low_hz < high_hz < fs/2 = 500 Hz"):
         envelope_spectrum(np.ones(100), 1000.0, band=(100.0, 600.0))
+    with pytest.raises(GearDesignError, match=r"signal must have more than 27 samples for a "
+                                              r"band-pass of filter_order=4; got 20"):
+        envelope_spectrum(np.ones(20), 1000.0, band=(100.0, 200.0))
     with pytest.raises(GearDesignError, match=r"fs must be > 2 x the highest requested frequency"):
         order_spectrum(np.ones(100), 1000.0, 600.0)
     with pytest.raises(GearDesignError, match=r"frequency_hz must be in \[0, fs/2 = 500\] Hz"):

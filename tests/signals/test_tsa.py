@@ -87,6 +87,29 @@ def test_decomposition_is_exact_on_known_orders():
     assert len(result.mesh_orders) == 862 // 23  # all mesh harmonics below order N/2 = 862
 
 
+def test_tsa_equals_the_dft_of_whole_revolutions_and_cancels_fractional_orders():
+    # Independent construction: 51200 samples at 30 Hz are exactly 30 revolutions, so the
+    # rectangular DFT of the record holds every shaft order k on bin 30 k, exactly. Add lines
+    # at orders k + 1/3 (non-synchronous): averaging R = 27 (a multiple of 3) revolutions
+    # cancels them exactly, R = 29 leaves ~ line / 29 spread over the neighbouring orders.
+    rng = np.random.default_rng(4)
+    t = np.arange(int(FS)) / FS
+    orders = np.arange(1, 200)
+    amplitude = rng.uniform(0.1, 1.0, orders.size)
+    phase = rng.uniform(0, 2 * np.pi, orders.size)
+    periodic = (amplitude[:, None] * np.cos(2 * np.pi * F_SHAFT * orders[:, None] * t
+                                            + phase[:, None])).sum(axis=0)
+    stray = 0.5 * np.cos(2 * np.pi * F_SHAFT * (22 + 1 / 3) * t)
+    exact = np.abs(np.fft.rfft(periodic))[30 * orders] * 2 / t.size
+    np.testing.assert_allclose(exact, amplitude, rtol=1e-9)  # the construction itself
+    r27 = tsa(periodic + stray, FS, F_SHAFT, revolutions=27, teeth=TEETH).order_amplitudes()
+    # spline attenuation: 1.1e-5 at order 69 (2070 Hz, measured above), growing as f^4
+    allowed = 1.5e-5 * (orders / 69.0) ** 4 + 1e-6
+    assert np.all(np.abs(r27[orders] / exact - 1) <= allowed)
+    r29 = tsa(periodic + stray, FS, F_SHAFT, revolutions=29, teeth=TEETH).order_amplitudes()
+    assert np.abs(r29[[22, 23]] - exact[[21, 22]]).max() > 0.005  # leakage of 0.5 / 29
+
+
 def _ramp(duration=1.0, f0=28.0, f1=32.0):
     # shaft speed rising linearly f0 -> f1: revolutions n(t) = f0 t + (f1 - f0) t^2 / (2 T)
     t = np.arange(int(duration * FS)) / FS

@@ -306,6 +306,12 @@ def envelope_spectrum(signal, fs, band, window: str = "hann", *, filter_order: i
         )
     order = require_int("filter_order", filter_order, low=1, high=10)
     sos = _sps.butter(order, (low, high), btype="bandpass", fs=fs, output="sos")
+    padlen = 3 * (2 * sos.shape[0] + 1)  # sosfiltfilt's default edge padding
+    if x.size <= padlen:
+        raise GearDesignError(
+            f"signal must have more than {padlen} samples for a band-pass of filter_order="
+            f"{order}; got {x.size}"
+        )
     banded = _sps.sosfiltfilt(sos, x)
     envelope = np.abs(_sps.hilbert(banded))
     spec = spectrum(envelope - envelope.mean(), fs, window, nfft=nfft, db=db,
