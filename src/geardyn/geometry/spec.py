@@ -23,13 +23,9 @@ from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import require_finite_array, require_in_range, require_int
 from geardyn.geometry import fillet as _fil
 from geardyn.geometry import involute as _inv
-from geardyn.geometry._inverse import UniformInverse
+from geardyn.geometry._flank import FILLET, INVOLUTE, Flank, ToothProfile
 
 __all__ = ["Material", "STEEL", "Gear", "GearPair", "ToothProfile", "FILLET", "INVOLUTE"]
-
-FILLET = 0  #: ``ToothProfile.segment`` value of fillet (trochoid) points
-INVOLUTE = 1  #: ``ToothProfile.segment`` value of involute points
-
 
 def _in_range(name, value, low, high, unit, **kwargs):
     """``require_in_range`` with the unit appended to the message."""
@@ -72,81 +68,6 @@ class Material:
 
 
 STEEL = Material(206e9, 0.3, 7850.0)  #: the usual gear steel (REFERENCES section 1)
-
-
-@dataclass(frozen=True, eq=False)
-class ToothProfile:
-    """One flank of a tooth in tooth coordinates, root circle to tip, ordered by increasing y.
-
-    Attributes
-    ----------
-    x : ndarray
-        Distance from the tooth centre line [m].
-    y : ndarray
-        Coordinate along the centre line from the gear centre [m].
-    segment : ndarray of int8
-        ``FILLET`` (0) or ``INVOLUTE`` (1) for each point. The form point is the last fillet point.
-    """
-
-    x: np.ndarray
-    y: np.ndarray
-    segment: np.ndarray
-
-    segment_names = ("fillet", "involute")
-
-    @property
-    def radius(self) -> np.ndarray:
-        """Distance from the gear centre [m]."""
-        return np.hypot(self.x, self.y)
-
-    def to_csv(self, path) -> None:
-        """Write ``x_m, y_m, radius_m, segment`` columns (one row per point) to ``path``."""
-        names = np.array(self.segment_names)[self.segment]
-        with open(path, "w", encoding="utf-8") as handle:
-            handle.write("x_m,y_m,radius_m,segment\n")
-            for x, y, r, s in zip(self.x, self.y, self.radius, names, strict=True):
-                handle.write(f"{x:.12e},{y:.12e},{r:.12e},{s}\n")
-
-
-class _Flank:
-    """Derived geometry of one gear, computed once at construction (private)."""
-
-    def __init__(self, gear: Gear):
-        z, m = gear.teeth, gear.module
-        alpha = math.radians(gear.pressure_angle_deg)
-        self.alpha = alpha
-        self.r = z * m / 2
-        self.rb = self.r * math.cos(alpha)
-        self.ra = self.r + (gear.addendum_coef + gear.profile_shift) * m
-        self.rf = self.r - (gear.dedendum_coef - gear.profile_shift) * m
-        self.a, self.b, self.rho = _fil.rack_tip_center(
-            m, alpha, gear.profile_shift, gear.dedendum_coef, gear.tip_radius_coef)
-        self.inv_args = (z, self.rb, gear.profile_shift, alpha)
-        self.fil_args = (self.r, self.a, self.b, self.rho)
-
-    def finish(self, gear: Gear):
-        """The parts that need a valid (non-pointed) tooth: form point, tables, arc length."""
-        self.undercut = _fil.undercut_occurs(self.r, self.alpha, self.a, self.rho)
-        self.gamma_g = _fil.form_gamma(gear.teeth, self.r, self.rb, gear.profile_shift,
-                                       self.alpha, self.a, self.b, self.rho)
-        xg, yg = _fil.trochoid_point(self.gamma_g, *self.fil_args)
-        self.r_form = float(np.hypot(xg, yg))
-        self.theta_f = self.b / self.r
-        self.y_root = self.rf * math.cos(self.theta_f)
-        self.y_form = float(yg)
-        self.y_tip = float(_inv.involute_point(self.ra, *self.inv_args)[1])
-        # y -> x inversions (y increases along both segments: gamma decreasing, R increasing)
-        gamma = np.linspace(np.pi / 2, self.gamma_g, 513)
-        if np.any(np.diff(_fil.trochoid_point(gamma, *self.fil_args)[1]) <= 0):
-            raise GearDesignError(
-                f"profile_shift={gear.profile_shift!r} with teeth={gear.teeth}: the undercut "
-                "fillet is not single-valued along the tooth centre line; raise profile_shift")
-        self.fillet_x_of_y = UniformInverse(
-            lambda t: _fil.trochoid_cot_with_derivative(t, *self.fil_args), 0.0,
-            1.0 / math.tan(self.gamma_g))
-        self.involute_x_of_y = UniformInverse(
-            lambda r: _inv._involute_with_derivative(r, *self.inv_args), self.r_form, self.ra)
-        self.arc = _fil.FilletArcLength(self.gamma_g, *self.fil_args)
 
 
 @dataclass(frozen=True)
@@ -206,7 +127,7 @@ class Gear:
     tip_radius_coef: float = 0.38
     bore_radius: float | None = None
     material: Material = STEEL
-    _flank: _Flank = field(init=False, repr=False, compare=False)
+    _flank: Flank = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731
@@ -240,7 +161,7 @@ class Gear:
             raise GearDesignError(
                 f"profile_shift must be > {shift_low:g} for teeth={self.teeth} (root radius > 0); "
                 f"got {self.profile_shift!r}")
-        flank = _Flank(self)
+        flank = Flank(self)
         set_("_flank", flank)
         self._check_tip()
         flank.finish(self)
