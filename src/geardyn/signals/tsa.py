@@ -232,9 +232,10 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
 
     Any order-k component is kept exactly (the orders land on the integer bins of the
     average's DFT, whatever N), non-synchronous content falls as :math:`1/\sqrt{R}` (noise)
-    or faster (other shafts' lines). Regular, residual and difference signals are formed by
-    zeroing DFT bins of x: y keeps orders :math:`hz`; r drops order 0 and orders :math:`hz`;
-    d also drops orders :math:`hz \pm 1` (REFERENCES section 9).
+    or :math:`1/R` (lines of other shafts; exactly 0 for orders k + p/q when q divides R).
+    Regular, residual and difference signals are formed by zeroing DFT bins of x: y keeps
+    orders :math:`hz`; r drops order 0 and orders :math:`hz`; d also drops orders
+    :math:`hz \pm 1` (REFERENCES section 9).
 
     References
     ----------
@@ -308,9 +309,10 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
     else:
         times = PchipInterpolator(np.arange(pulses.size), pulses)(turns)
         f_mean = revolutions / (pulses[revolutions] - pulses[0])
-    # Only the span that is used gets a spline (a 1 s record but 3 revolutions asked for).
-    first = max(0, int(np.floor(times[0] * fs)) - 4)
-    last = min(x.size, int(np.ceil(times[-1] * fs)) + 5)
+    # Only the span that is used gets a spline (a 1 s record but 3 revolutions asked for),
+    # with 16 real samples of margin where there are: the edge transient is then 0.27^16.
+    first = max(0, int(np.floor(times[0] * fs)) - 16)
+    last = min(x.size, int(np.ceil(times[-1] * fs)) + 17)
     position = np.clip(times * fs - first, 0.0, last - first - 1.0)  # rounding at the ends
     values = _spline_evaluate(_spline_coefficients(x[first:last]), position)
     average = values.reshape(revolutions, n_points).mean(axis=0)
