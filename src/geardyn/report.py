@@ -332,18 +332,34 @@ def write_report(path: Path, *, title: str, intro: str, claims=None,
         parts.append("<h2>The seed's claims, checked</h2>")
         parts.append(_html_table(["case", "claim", "measured", "verdict"], claims_rows(claims),
                                  ["holds" if c.holds else "fails" for c in claims]))
-    for heading, table_html in tables:
-        parts.append(f"<h2>{html.escape(heading)}</h2>{table_html}")
     for heading, png, caption in figures:
         data = base64.b64encode(png).decode("ascii")
         parts.append(f"<h2>{html.escape(heading)}</h2><img alt='{html.escape(heading)}' "
                      f"src='data:image/png;base64,{data}'><p class='note'>{html.escape(caption)}</p>")
+    for heading, table_html in tables:
+        parts.append(f"<h2>{html.escape(heading)}</h2>{table_html}")
     if files:
         parts.append("<h2>Files</h2><ul>" + "".join(f"<li><code>{html.escape(f)}</code></li>"
                                                    for f in files) + "</ul>")
     parts.append("</body></html>")
     path.write_text("\n".join(parts), encoding="utf-8")
     return path
+
+
+def _sideband_rows(cases: Mapping, harmonic: int = 2) -> list[list]:
+    """Rows ``[label, level per case]`` for the lines around one mesh harmonic [dB re it]."""
+    first = next(iter(cases.values())).analysis.sidebands
+    pick = first.harmonic == harmonic
+    rows = []
+    for order, freq in zip(first.order[pick], first.expected_hz[pick], strict=True):
+        label = f"{harmonic} f_m {'+' if order >= 0 else '-'} {abs(order)} f_p ({freq:g} Hz)"
+        levels = []
+        for case in cases.values():
+            tab = case.analysis.sidebands
+            sel = (tab.harmonic == harmonic) & (tab.order == order)
+            levels.append(float(tab.relative_db[sel][0]))
+        rows.append([label, *levels])
+    return rows
 
 
 def write_case_signals(out: Path, cases: Mapping) -> list[Path]:
@@ -419,6 +435,11 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
     params = _html_table(["parameter", "value"], _parameters(first))
     faults = _html_table(["case", "faults"], [[n, "; ".join(_fault_text(f) for f in c.faults) or "none"]
                                               for n, c in cases.items()])
+    side = _sideband_rows(cases, harmonic=2)
+    side_table = _html_table(["line", *cases], side)
+    from geardyn.study import CLAIM_THRESHOLDS
+
+    thresholds = _html_table(["threshold", "value"], [[k, v] for k, v in CLAIM_THRESHOLDS.items()])
     timing = _html_table(["case", "tvms [s]", "dynamics [s]", "analysis [s]"],
                          [[n, c.timings.get("tvms", 0.0), c.timings.get("dynamics", 0.0),
                            c.timings.get("analysis", 0.0)] for n, c in cases.items()])
@@ -429,8 +450,10 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
         f"surface pit and missing tooth on pinion tooth 0; {study.duration:g} s of signal per case "
         f"at {first.fs:g} Hz; whole study in {study.wall_time:.1f} s.</p>"
         "<p class='note'>Verdicts use fixed thresholds that read the seed's words; they are listed "
-        "under <code>geardyn.study.CLAIM_THRESHOLDS</code> and in docs/cli.md. A claim that does not "
-        "hold is reported as such.</p>")
+        "under <code>geardyn.study.CLAIM_THRESHOLDS</code> (table below) and in docs/cli.md. A claim "
+        "that does not hold is reported as such.</p>"
+        f"<p class='note'>Reproduce: <code>geardyn demo --duration {study.duration:g} --out DIR</code>; "
+        "the signals are in <code>signals/*.nc</code> with their full config as metadata.</p>")
     if study.warnings:
         intro += ("<p><b>Warnings raised by the model:</b></p><ul>"
                   + "".join(f"<li>{html.escape(w)}</li>" for w in study.warnings) + "</ul>")
@@ -438,8 +461,9 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
     report = write_report(
         out / "report.html", title="geardyn: the seed study", intro=intro, claims=study.claims,
         figures=embedded,
-        tables=[("Indicators", table), ("Parameters", params), ("Faults", faults),
-                ("Timing", timing)],
+        tables=[("Sidebands around 2 f_m (flat-top, dB re the harmonic)", side_table),
+                ("Indicators", table), ("Claim thresholds", thresholds), ("Parameters", params),
+                ("Faults", faults), ("Timing", timing)],
         files=[*files, "report.html"])
     written["report.html"] = report
     return written

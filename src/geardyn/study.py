@@ -331,7 +331,9 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
 
     say(f"{name}: analysis")
     t0 = _time.perf_counter()
-    time_start = float(response.time[0])
+    # Absolute time of the first sample (the record starts after the settling time): the
+    # pinion is at angle omega t, so the analysis can align its TSA with tooth 0.
+    time_start = float(getattr(response, "start_time", 0.0)) + float(response.time[0])
     pair = system.pair
     analysis = analyze_signal(signal, settings.fs, system.pinion_speed_rpm / 60.0,
                               pair.pinion.teeth, time_start=time_start)

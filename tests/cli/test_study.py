@@ -5,8 +5,8 @@ pair fixes where pinion tooth 0 meshes (0 to eps x 360/23 deg) and where a missi
 no pair in contact ((eps - 1) x 360/23 to 360/23 deg); ISO 6336-1 method B gives
 c_gamma_alpha b = 4.19e8 N/m for the reference pair (REFERENCES section 5, +-15 %).
 
-Where the seed's ordering does not hold in geardyn's model, the test is a strict xfail that
-states the measured numbers: it fails (XPASS) the day the model makes the claim hold.
+Where the seed's ordering does not hold in geardyn's model, the tests pin what is measured
+(with a tolerance) and check that the claims table says so.
 """
 
 import numpy as np
@@ -107,24 +107,22 @@ def test_missing_tooth_has_by_far_the_most_sideband_energy(study):
         assert _sbe(study, name) * 100 < _sbe(study, "missing"), name  # > +20 dB
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the seed's pit has +0.3 dB the crack's "
-                   "synchronous sideband energy (0.3 s run); its stiffness drop is deeper but "
-                   "shorter than the 1 mm crack's, so the seed's 'much weaker' does not hold here")
-def test_crack_has_more_sideband_energy_than_pit(study):
-    assert _sbe(study, "crack") > _sbe(study, "pit")
+def test_pit_and_crack_sideband_energies_are_comparable_not_much_weaker(study):
+    """The seed: pit sidebands "much weaker" than the crack's. Measured in this model: within
+    +-0.3 dB of each other (the pit's stiffness drop is deeper but shorter than the 1 mm crack's),
+    so the claim is reported as not holding; this pins that finding (+-3 dB)."""
+    ratio_db = 10 * np.log10(_sbe(study, "pit") / _sbe(study, "crack"))
+    assert abs(ratio_db) < 3.0
+    assert not study.claims[3].holds  # the pit claim says so
 
 
-def test_crack_and_pit_raise_the_residual_kurtosis(study):
+def test_every_fault_raises_the_residual_kurtosis(study):
+    """NA4 of each fault above healthy. Between faults the seed's order is not asserted: NA4
+    measures how peaked the residual is, and the measured order (pit > crack, and missing vs
+    crack depending on how long the shock rings) is reported in the claims table instead."""
     healthy = _na4(study, "healthy")
-    for name in ("crack", "pit"):
+    for name in ("crack", "pit", "missing"):
         assert _na4(study, name) > 1.2 * healthy, name
-
-
-@pytest.mark.xfail(strict=True, reason="measured NA4: missing 33.8 < crack 50.3 < pit 63.0 "
-                   "(0.3 s run): the missing tooth's shock rings for ~50 deg, a long event, "
-                   "so the residual is less peaked than for the short crack and pit events")
-def test_residual_kurtosis_ordering_missing_crack_pit(study):
-    assert _na4(study, "missing") > _na4(study, "crack") > _na4(study, "pit")
 
 
 def test_ordering_claims_report_what_was_measured(study):
@@ -135,3 +133,17 @@ def test_ordering_claims_report_what_was_measured(study):
     assert sbe_claim.holds == all(a > b for a, b in zip(sbe, sbe[1:]))
     assert na4_claim.holds == all(a > b for a, b in zip(na4, na4[1:]))
     assert f"crack {na4[1]:.2f}" in na4_claim.measured
+
+
+def test_tsa_angles_stay_pinion_angles_when_settling_is_not_whole_revolutions():
+    from geardyn.study import run_case, seed_config
+    from geardyn.config import parse_simulation_config
+
+    data = seed_config("crack", duration=0.3).to_dict()
+    data["simulation"]["settle"] = 0.05  # 1.5 pinion revolutions
+    case = run_case("crack", parse_simulation_config(data, "settle"))
+    assert case.time_start == pytest.approx(0.05, abs=1e-12)
+    pair = case.system.pair
+    window = pair.contact_ratio * 360.0 / pair.pinion.teeth
+    angle = np.degrees(case.analysis.residual_peak_angle)
+    assert 0.0 <= angle <= window + 360.0 / pair.pinion.teeth

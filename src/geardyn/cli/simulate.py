@@ -73,6 +73,7 @@ def simulate(
         data["simulation"] = {**data.get("simulation", {}), **overrides}
         cfg = dataclasses.replace(parse_simulation_config(data, source=cfg.source + " (+ options)"),
                                   source=cfg.source)
+    cfg.build()  # every spec checked before the progress bar starts
     name = config.stem
     t0 = time.perf_counter()
     from geardyn.cli.demo import progress_bar
