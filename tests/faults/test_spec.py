@@ -105,3 +105,12 @@ _faults = st.one_of(
 def test_text_form_round_trips(fault):
     # format_fault writes floats with repr, which parses back to the same double
     assert parse_fault(format_fault(fault)) == fault
+
+
+def test_specs_pickle_for_worker_processes():
+    # datasets ship fault specs to process pools and Dask workers
+    import pickle
+
+    for fault in (RootCrack(depth_end=0.0, slices=5), SurfacePit(center_radius=0.024),
+                  MissingTooth(gear="gear", tooth=7)):
+        assert pickle.loads(pickle.dumps(fault)) == fault
