@@ -12,6 +12,7 @@ from importlib import import_module
 _EXPORTS = {
     "plot_tooth": "geardyn.plots.geometry",
     "plot_mesh_stiffness": "geardyn.plots.stiffness",
+    "plot_tooth_compliance": "geardyn.plots.stiffness",
     "plot_response": "geardyn.plots.dynamics",
     "plot_waveform": "geardyn.plots.signals",
     "plot_spectrum": "geardyn.plots.signals",
