@@ -43,21 +43,18 @@ class UniformInverse:
             p = np.clip(p - (y - y_nodes) / dy, low, high)
         p[0], p[-1] = p_start, p_end
         self._step = (self.y_end - self.y_start) / (nodes - 1)
-        self._p = p
-        self._slope = self._step / segment(p)[3]  # dp/dy, scaled to one cell
+        slope = self._step / segment(p)[3]  # dp/dy, scaled to one cell
+        # cubic Hermite per cell in Horner form: p = c0 + u (c1 + u (c2 + u c3)), u in [0, 1]
+        p0, p1, m0, m1 = p[:-1], p[1:], slope[:-1], slope[1:]
+        self._coef = np.stack([p0, m0, 3 * (p1 - p0) - 2 * m0 - m1, 2 * (p0 - p1) + m0 + m1])
 
     def __call__(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return (x, p) at ``y`` (inside [y_start, y_end], not checked here)."""
         t = (y - self.y_start) / self._step
-        k = np.clip(t.astype(np.intp), 0, self._p.size - 2)
+        k = np.clip(t.astype(np.intp), 0, self._coef.shape[1] - 1)
         u = t - k
-        p0, p1 = self._p[k], self._p[k + 1]
-        m0, m1 = self._slope[k], self._slope[k + 1]
-        # cubic Hermite basis in u = local coordinate of the cell
-        u2 = u * u
-        u3 = u2 * u
-        p = ((2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0
-             + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1)
+        c0, c1, c2, c3 = self._coef[:, k]
+        p = c0 + u * (c1 + u * (c2 + u * c3))
         x, y_p, dx, dy = self._segment(p)
         dp = (y - y_p) / dy
         return x + dx * dp, p + dp

@@ -27,6 +27,7 @@ from geardyn.geometry._flank import FILLET, INVOLUTE, Flank, ToothProfile
 
 __all__ = ["Material", "STEEL", "Gear", "GearPair", "ToothProfile", "FILLET", "INVOLUTE"]
 
+
 def _in_range(name, value, low, high, unit, **kwargs):
     """``require_in_range`` with the unit appended to the message."""
     try:
@@ -115,6 +116,15 @@ class Gear:
     -----
     Profile (REFERENCES section 2): trochoid of the cutter's tip round from the root circle
     (gamma = pi/2) to the form point (gamma = alpha_0 without undercut), involute above it.
+    Undercut when ``a + rho sin(alpha_0) > r sin^2(alpha_0)`` (the cutter's flank/round junction
+    cuts beyond the interference point); the form point is then the trochoid/involute crossing.
+
+    References
+    ----------
+    .. [1] F. L. Litvin and A. Fuentes, *Gear Geometry and Applied Theory*, 2nd ed., Cambridge
+       University Press, 2004, ch. 10.
+    .. [2] ISO 53:1998, cylindrical gears for general and heavy engineering - standard basic
+       rack tooth profile (h_a* = 1, c* = 0.25, rho* = 0.38).
     """
 
     teeth: int
