@@ -52,6 +52,21 @@ def test_frequency_of_an_off_bin_tone_found_within_half_a_bin():
     assert abs(frequency - 1234.4) <= 0.5 * spec.resolution_hz
 
 
+@pytest.mark.parametrize(("window", "tolerance"), [("hann", 1e-6), ("rectangular", 1e-3)])
+@pytest.mark.parametrize("frequency_hz", [1234.37, 2000.5, 700.81])
+def test_refined_peak_gives_frequency_and_amplitude_between_bins(window, tolerance,
+                                                                 frequency_hz):
+    # Two-bin interpolation is exact for one sinusoid in the large-n limit (Grandke 1983);
+    # what is left is the leakage of the negative-frequency image and of the other tone:
+    # ~1/(pi x 2000 bins) ~ 1e-4 for the rectangular window, ~1e-10 for Hann (side lobes
+    # falling as 1/bin^3).
+    x = tone(1.3, frequency_hz) + tone(0.2, 5000.0)
+    spec = spectrum(x, FS, window)
+    found, amplitude = spec.peak(frequency_hz, 2.0, refine=True)
+    assert found == pytest.approx(frequency_hz, abs=tolerance * spec.resolution_hz)
+    assert amplitude == pytest.approx(1.3, rel=tolerance)
+
+
 def test_dc_and_db_levels():
     # A constant c reads c at 0 Hz (no doubling); 1e-3 re 1e-6 is 60 dB (20 log10 1000).
     spec = spectrum(np.full(1024, 0.2) + tone(1e-3, 5000.0, n=1024, fs=10240.0), 10240.0,
@@ -127,3 +142,6 @@ def test_envelope_band_and_order_shaft_checked():
         order_spectrum(np.ones(100), 1000.0, 600.0)
     with pytest.raises(GearDesignError, match=r"frequency_hz must be in \[0, fs/2 = 500\] Hz"):
         spectrum(np.ones(100), 1000.0).peak(800.0)
+    with pytest.raises(GearDesignError, match=r"refine needs window 'hann' or 'rectangular' "
+                                              r"without zero padding; got window='flattop'"):
+        spectrum(np.ones(100), 1000.0, "flattop").peak(100.0, refine=True)

@@ -100,8 +100,8 @@ class Spectrum:
             )
         return self.frequency_hz / self.shaft_frequency_hz
 
-    def peak(self, frequency_hz, tolerance_hz: float | None = None):
-        """Largest line within ``tolerance_hz`` of each expected frequency.
+    def peak(self, frequency_hz, tolerance_hz: float | None = None, *, refine: bool = False):
+        r"""Largest line within ``tolerance_hz`` of each expected frequency.
 
         Parameters
         ----------
@@ -110,12 +110,26 @@ class Spectrum:
         tolerance_hz : float, optional
             Half-width of the search band [Hz]; default one bin. The nearest bin is always
             searched, so a tolerance below half a bin still finds a line.
+        refine : bool
+            Interpolate between the largest bin and its larger neighbour, exactly for one
+            sinusoid (windows ``"hann"`` and ``"rectangular"``, no zero padding): frequency
+            and amplitude of a line off the bin grid, instead of the bin's.
 
         Returns
         -------
         (frequency_hz, amplitude) : tuple of ndarray
             Frequency of the largest bin found [Hz] and its amplitude (signal unit), shaped as
-            the input.
+            the input (refined if asked).
+
+        Notes
+        -----
+        With :math:`\rho = A_{k\pm1} / A_k` (the larger neighbour) the line lies
+        :math:`\pm\delta` bins from bin k, where for Hann :math:`\delta = (2\rho - 1)/(1 + \rho)`
+        and for the rectangular window :math:`\delta = \rho / (1 + \rho)`; its amplitude is
+        :math:`A_k / W(\delta)` with :math:`W = \mathrm{sinc}\,\delta / (1 - \delta^2)` (Hann)
+        or :math:`\mathrm{sinc}\,\delta`, the window kernels for n >> 1 (Grandke 1983,
+        "Interpolation algorithms for discrete Fourier transforms of weighted signals,"
+        IEEE Trans. Instrum. Meas. 32(2)).
         """
         expected = np.asarray(frequency_hz, dtype=float)
         df = self.resolution_hz
@@ -140,7 +154,30 @@ class Spectrum:
         amps = np.where(inside, self.amplitude[idx], -np.inf)
         best = idx[np.arange(flat.size), np.argmax(amps, axis=1)]
         shape = expected.shape
-        return self.frequency_hz[best].reshape(shape), self.amplitude[best].reshape(shape)
+        if not refine:
+            return self.frequency_hz[best].reshape(shape), self.amplitude[best].reshape(shape)
+        found_hz, amplitude = self._refine(best)
+        return found_hz.reshape(shape), amplitude.reshape(shape)
+
+    def _refine(self, best: np.ndarray):
+        if self.window not in ("hann", "rectangular") or self.nfft != self.n_samples:
+            raise GearDesignError(
+                "refine needs window 'hann' or 'rectangular' without zero padding; got "
+                f"window={self.window!r}, nfft={self.nfft} for {self.n_samples} samples"
+            )
+        a = self.amplitude
+        k = np.clip(best, 1, a.size - 2)  # a line on the first/last bin is not interpolated
+        upper = a[k + 1] >= a[k - 1]
+        rho = np.where(upper, a[k + 1], a[k - 1]) / np.where(a[k] > 0, a[k], 1.0)
+        if self.window == "hann":
+            delta = np.clip((2.0 * rho - 1.0) / (1.0 + rho), 0.0, 1.0)
+            kernel = np.sinc(delta) / (1.0 - np.minimum(delta, 0.999) ** 2)
+        else:
+            delta = rho / (1.0 + rho)
+            kernel = np.sinc(delta)
+        sign = np.where(upper, 1.0, -1.0)
+        found = (k + sign * delta) * self.resolution_hz
+        return found, a[k] / kernel
 
     def to_pandas(self):
         """DataFrame indexed by ``frequency_hz`` with ``amplitude`` and ``level_db`` columns."""
