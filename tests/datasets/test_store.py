@@ -163,3 +163,18 @@ def test_bad_options_refused_before_work(tmp_path):
     with pytest.raises(GearDesignError, match=r"--scheduler must be 'tcp://HOST:PORT'.*got 'http://x'"):
         make_dataset(spec(), path, scheduler="http://x", task_function=fakes.fake_task)
     assert not path.exists()
+
+
+def test_dask_local_cluster_option(serial_store, tmp_path, monkeypatch):
+    """scheduler="local" (the CLI's --dask local): a LocalCluster of worker processes on
+    127.0.0.1, started and closed by make_dataset, writes the same store."""
+    import os
+
+    # Dask's worker processes find the fake task function through PYTHONPATH.
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([fakes.__file__.rsplit("/", 1)[0],
+                                                      os.environ.get("PYTHONPATH", "")]))
+    path = tmp_path / "dask-local.zarr"
+    summary = make_dataset(spec(), path, scheduler="local", workers=1,
+                           task_function=fakes.fake_task, progress=False)
+    assert (summary.done, summary.failed) == (32, 16)
+    assert_same_store(serial_store, path)

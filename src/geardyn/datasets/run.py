@@ -74,16 +74,30 @@ def _pending_tasks(plan: Plan, status, retry_failed: bool) -> list[Task]:
     return out
 
 
-def _worker_init() -> None:
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` runs (a killed parent not yet reaped is a zombie: not alive)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return True  # no /proc: trust os.kill
+
+
+def _worker_init(main_pid: int) -> None:
     """Set up a pool worker: Ctrl-C is the parent's business, and the parent's death ends it."""
     # The parent stops the workers on Ctrl-C; otherwise each would print a traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    # After a kill -9 of the parent nobody would stop a worker that is blocked on its queue:
-    # watch for re-parenting and exit, so that no orphan keeps computing.
-    parent = os.getppid()
+    # After a kill -9 of the main process nobody would stop a worker blocked on its queue (its
+    # own parent is the fork server, which outlives it): watch the main process and exit.
 
     def watch():
-        while os.getppid() == parent:
+        while _alive(main_pid):
             time.sleep(0.5)
         os._exit(1)
 
@@ -99,9 +113,16 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    # spawn: a clean interpreter per worker (fork would copy the parent's threads and locks).
-    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_worker_init)
+    # Not fork: it would copy the parent's threads and locks. A fork server, started clean and
+    # with the heavy modules imported once, starts workers in ~1.5 s instead of ~2.5-5 s for
+    # spawn on the 2-core machine; spawn where there is no fork server (Windows).
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    if context.get_start_method() == "forkserver":
+        context.set_forkserver_preload(["geardyn.dynamics", "geardyn.signals",
+                                        "geardyn.datasets"])
+    pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
+                               initargs=(os.getpid(),))
     queue, running = iter(tasks), set()
     try:
         while True:
@@ -203,7 +224,8 @@ def make_dataset(
     progress : bool
         Show a rich progress bar (samples done, rate, ETA).
     console : rich.console.Console, optional
-        Where the progress bar goes.
+        Where the progress bar and the workers' warnings go (each distinct warning once; without
+        a console they are re-issued as ``GearDesignWarning``).
 
     Returns
     -------
@@ -260,8 +282,11 @@ def make_dataset(
             for message in (m for r in task_results for m in r.warnings):
                 if message not in seen_warnings:
                     seen_warnings.add(message)
-                    warnings.warn(f"in a dataset worker: {message}", GearDesignWarning,
-                                  stacklevel=2)
+                    if console is not None:  # the CLI: one plain line above the progress bar
+                        console.print(f"warning (from a worker): {message}")
+                    else:
+                        warnings.warn(f"in a dataset worker: {message}", GearDesignWarning,
+                                      stacklevel=2)
             computed += len(task_results)
             simulations += 1
             if bar is not None:

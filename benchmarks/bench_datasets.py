@@ -1,0 +1,135 @@
+"""Dataset throughput: signal-seconds per wall-second for 1 s signals of the reference rig.
+
+Prints, all measured in this process on this machine:
+
+1. the baseline: ``geardyn.dynamics.simulate`` + indicators in a plain loop, no store;
+2. ``make_dataset`` with 1 and 2 worker processes (spawned workers, Zarr writing included),
+   its ratio to the baseline and the scaling from 1 to 2 workers;
+3. the same with noise replicates (several samples per simulation), in samples per second;
+4. the store size per sample, and the size of ``examples/datasets/realistic.toml``'s store:
+   extrapolated from (4), or measured with ``--realistic`` (runs the whole example).
+
+    python benchmarks/bench_datasets.py [--simulations 24] [--realistic]
+
+Wall times include worker start-up, as a user sees them. The target of issue 8 is 20
+signal-seconds per wall-second on 2 cores.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import shutil
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _size(path: Path) -> int:
+    return sum(f.stat().st_size for f in path.rglob("*") if f.is_file())
+
+
+def _spec(simulations: int, replicates: int, snrs=(20.0,)):
+    from geardyn.datasets import SweepSpec
+
+    torques = [10.0 + 30.0 * i / max(1, simulations - 1) for i in range(simulations)]
+    return SweepSpec(name="bench", seed=1, duration=1.0, fs=51200.0,
+                     axes={"pinion_torque": torques, "snr_db": list(snrs)},
+                     samples_per_combination=replicates)
+
+
+def baseline(simulations: int) -> float:
+    """Signal-seconds per wall-second of a plain serial loop (one core, no store)."""
+    import numpy as np
+
+    import geardyn
+    from geardyn.dynamics import simulate
+    from geardyn.signals import add_noise, indicators
+
+    system = geardyn.reference_system()
+    stiffness = geardyn.mesh_stiffness(system.pair)
+    simulate(system, 0.05, stiffness=stiffness)  # load the compiled kernels first
+    start = time.perf_counter()
+    for torque in _spec(simulations, 1).axes["pinion_torque"]:
+        response = simulate(dataclasses.replace(system, pinion_torque=torque), 1.0,
+                            stiffness=stiffness)
+        x = add_noise(response.signal(), 20.0, np.random.default_rng(0)).astype(np.float32)
+        indicators(x, 51200.0, 30.0, teeth=23)
+    return simulations / (time.perf_counter() - start)
+
+
+def run(spec, workers: int, tmp: Path):
+    from geardyn.datasets import make_dataset
+
+    path = tmp / f"bench-{workers}-{spec.samples_per_combination}.zarr"
+    shutil.rmtree(path, ignore_errors=True)
+    summary = make_dataset(spec, path, workers=workers, progress=False)
+    assert summary.failed == 0, "benchmark samples failed"
+    return summary, _size(path)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--simulations", type=int, default=24)
+    parser.add_argument("--realistic", action="store_true",
+                        help="run examples/datasets/realistic.toml fully (minutes)")
+    args = parser.parse_args()
+    warnings.simplefilter("ignore")  # fit-range notes of the reference rig, once per worker
+    n = args.simulations
+    with tempfile.TemporaryDirectory() as tmpdir:
+        tmp = Path(tmpdir)
+        base = baseline(n)
+        print(f"baseline: serial simulate + noise + indicators, {n} x 1 s: "
+              f"{base:.2f} signal-s/s (one core, no store)")
+        # Fixed costs of a run (store creation, worker start-up, first kernel load): a sweep of
+        # tiny signals, so that the steady rate can be separated from them.
+        fixed = {}
+        for workers in (1, 2):
+            tiny = dataclasses.replace(_spec(2 * workers, 1), duration=0.05, indicators=())
+            fixed[workers] = run(tiny, workers, tmp)[0].wall_time
+        results = {}
+        for workers in (1, 2):
+            summary, size = run(_spec(n, 1), workers, tmp)
+            results[workers] = summary.throughput
+            steady = n / max(summary.wall_time - fixed[workers], 1e-9)
+            print(f"make_dataset, {workers} worker(s), {n} x 1 s: {summary.throughput:.2f} "
+                  f"signal-s/s in {summary.wall_time:.1f} s (x{summary.throughput / base:.2f} "
+                  f"the baseline); fixed costs {fixed[workers]:.1f} s, steady rate "
+                  f"{steady:.2f} signal-s/s")
+        print(f"scaling 1 -> 2 workers: x{results[2] / results[1]:.2f} (ideal x2.00); "
+              f"target 20 signal-s/s: {'met' if results[2] >= 20 else 'NOT met'} "
+              f"({results[2]:.2f})")
+        summary, size = run(_spec(max(2, n // 2), 4, snrs=(0.0, 10.0, 20.0)), 2, tmp)
+        per_sample = size / summary.samples
+        print(f"with 3 SNR x 4 replicates per simulation, 2 workers: "
+              f"{summary.samples / summary.wall_time:.1f} samples/s of 1 s "
+              f"({summary.samples} samples from {summary.simulations} simulations in "
+              f"{summary.wall_time:.1f} s)")
+        print(f"store: {per_sample / 1e3:.0f} kB per 1 s float32 sample "
+              f"(raw {51200 * 4 / 1e3:.0f} kB; noisy signals barely compress)")
+
+        from geardyn.datasets import load_spec, plan_sweep
+
+        spec_file = ROOT / "examples" / "datasets" / "realistic.toml"
+        plan = plan_sweep(load_spec(spec_file))
+        print(f"realistic example: {plan.n_samples} samples, {len(plan.tasks)} simulations; "
+              f"extrapolated store {plan.n_samples * per_sample / 1e6:.0f} MB, "
+              f"{len(plan.tasks) / results[2] / 60:.1f} min at the measured 2-worker rate")
+        if args.realistic:
+            from geardyn.datasets import make_dataset
+
+            path = tmp / "realistic.zarr"
+            summary = make_dataset(load_spec(spec_file), path, progress=False)
+            print(f"realistic example, measured: {summary.done} done, {summary.failed} failed, "
+                  f"{summary.wall_time:.0f} s, {summary.throughput:.2f} signal-s/s, store "
+                  f"{_size(path) / 1e6:.0f} MB")
+    if not math.isfinite(results[2]):
+        raise SystemExit(1)
+
+
+if __name__ == "__main__":
+    main()
