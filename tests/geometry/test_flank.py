@@ -112,3 +112,18 @@ def test_profile_csv_round_trip(tmp_path):
     np.testing.assert_allclose(data["x_m"], p.x, rtol=1e-12)
     np.testing.assert_allclose(data["radius_m"], p.radius, rtol=1e-12)
     assert list(data["segment"][:1]) == ["fillet"] and data["segment"][-1] == "involute"
+
+
+@pytest.mark.parametrize("teeth", [23, 84])
+def test_half_thickness_slope_at_the_root_is_that_of_the_root_circle(teeth):
+    # the fillet is tangent to the root circle at polar angle theta_f: dx/dy = -cot(theta_f)
+    # (steep: -7.6 for z = 23, -27.9 for z = 84); one-sided difference, O(h) error ~1e-5
+    g = gear(teeth)
+    h = 1e-10
+    slope = (g.half_thickness(g.root_section_y + h) - g.half_thickness(g.root_section_y)) / h
+    assert slope == pytest.approx(-1 / math.tan(g.root_half_angle), rel=1e-4)
+
+
+def test_profile_points_are_validated():
+    with pytest.raises(GearDesignError, match=r"points must be an integer in \[16, 10000000\]"):
+        gear(23).tooth_profile(points=5)
