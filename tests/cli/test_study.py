@@ -147,3 +147,16 @@ def test_tsa_angles_stay_pinion_angles_when_settling_is_not_whole_revolutions():
     window = pair.contact_ratio * 360.0 / pair.pinion.teeth
     angle = np.degrees(case.analysis.residual_peak_angle)
     assert 0.0 <= angle <= window + 360.0 / pair.pinion.teeth
+
+
+def test_noise_from_the_config_has_the_asked_snr_and_is_reproducible():
+    from geardyn.study import run_case, seed_config
+
+    clean = run_case("healthy", seed_config("healthy", duration=0.2)).signal
+    noisy = run_case("healthy", seed_config("healthy", duration=0.2, snr_db=20.0, seed=7)).signal
+    again = run_case("healthy", seed_config("healthy", duration=0.2, snr_db=20.0, seed=7)).signal
+    np.testing.assert_array_equal(noisy, again)  # same seed, same signal
+    noise = noisy - clean
+    snr = 10 * np.log10(np.mean(clean**2) / np.mean(noise**2))
+    # one draw of n = 10240 samples: 4.3 sqrt(2 / n) = 0.06 dB standard deviation
+    assert snr == pytest.approx(20.0, abs=0.3)
