@@ -175,3 +175,26 @@ def test_real_entry_point_in_a_subprocess(tmp_path, written):
     run = subprocess.run([str(GEARDYN), "analyze", str(written / "crack.nc"), "--quiet"],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0 and run.stdout == "" and run.stderr == ""
+
+
+def test_global_quiet_and_failure_exit_code(monkeypatch, tmp_path, capsys, written):
+    assert main(["--quiet", "analyze", str(written / "crack.nc")]) == 0
+    assert capsys.readouterr().out == ""
+    assert main(["analyze", str(written / "crack.nc")]) == 0  # quiet does not stick
+    assert "na4" in capsys.readouterr().out
+
+    import geardyn.study
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("integrator exploded")
+
+    monkeypatch.setattr(geardyn.study, "run_study", boom)
+    assert main(["demo", "--out", str(tmp_path), "--quiet"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["geardyn: failed: RuntimeError: integrator exploded "
+                   "(set GEARDYN_DEBUG=1 for the traceback)"]
+
+
+def test_demo_duration_below_what_the_analysis_resolves_is_a_usage_error(capsys):
+    assert main(["demo", "--duration", "0.1"]) == 2
+    assert "--duration" in _error_line(capsys)

@@ -45,7 +45,7 @@ def print_claims(console, claims) -> None:
 @app.command()
 def demo(
     out: Path = typer.Option(Path("demo-output"), "--out", "-o", help="Folder to write into (created)."),
-    duration: float = typer.Option(1.0, "--duration", "-d", min=0.1, max=60.0,
+    duration: float = typer.Option(1.0, "--duration", "-d", min=0.2, max=60.0,
                                    help="Signal length per case after settling [s]."),
     snr_db: float | None = typer.Option(None, "--snr-db", help="Add white noise at this SNR [dB] (default: none)."),
     quiet: bool = QUIET_OPTION,
