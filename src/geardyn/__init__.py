@@ -15,7 +15,8 @@ try:
 except PackageNotFoundError:  # running from a source tree that was not installed
     __version__ = "0+unknown"
 
-# public name -> module that defines it (a module path alone means the name is that module)
+# public name -> module that defines it; names in _MODULES are the modules themselves
+_MODULES = {"iso6336", "signals", "datasets", "plots"}
 _EXPORTS = {
     "GearDesignError": "geardyn._errors",
     "GearDesignWarning": "geardyn._errors",
@@ -58,7 +59,7 @@ def __getattr__(name: str):
     except KeyError:
         raise AttributeError(f"module 'geardyn' has no attribute {name!r}") from None
     module = import_module(module_name)
-    value = module if module_name.rsplit(".", 1)[-1] == name else getattr(module, name)
+    value = module if name in _MODULES else getattr(module, name)
     globals()[name] = value
     return value
 
