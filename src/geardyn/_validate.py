@@ -106,6 +106,6 @@ def require_finite_array(name: str, value: object, *, ndim: int | None = None) -
     if bad.any():
         first = int(np.flatnonzero(bad.ravel())[0])
         raise GearDesignError(
-            f"{name} must be finite everywhere; got {array.ravel()[first]!r} at flat index {first}"
+            f"{name} must be finite everywhere; got {float(array.ravel()[first])!r} at flat index {first}"
         )
     return array
