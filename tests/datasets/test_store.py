@@ -97,13 +97,21 @@ def test_process_pool_and_dask_give_identical_stores(serial_store, tmp_path):
     pool = tmp_path / "pool.zarr"
     summary = make_dataset(spec(), pool, workers=2, task_function=fakes.fake_task, progress=False)
     assert (summary.samples, summary.computed, summary.failed) == (48, 48, 16)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    # Threaded workers behind a real TCP scheduler: the --scheduler tcp://HOST:PORT path.
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
+                      host="127.0.0.1", dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         dask_path = tmp_path / "dask.zarr"
-        make_dataset(spec(), dask_path, client=client, task_function=fakes.fake_task,
-                     progress=False)
+        make_dataset(spec(), dask_path, scheduler=cluster.scheduler_address,
+                     task_function=fakes.fake_task, progress=False)
+        with Client(cluster) as client:  # an existing client is used as given, and kept open
+            client_path = tmp_path / "client.zarr"
+            make_dataset(spec(), client_path, client=client, task_function=fakes.fake_task,
+                         progress=False)
+            assert client.status == "running"
     assert_same_store(serial_store, pool)
     assert_same_store(serial_store, dask_path)
+    assert_same_store(serial_store, client_path)
 
 
 def test_interrupted_run_resumes_without_recomputing(serial_store, tmp_path):
@@ -178,3 +186,21 @@ def test_dask_local_cluster_option(serial_store, tmp_path, monkeypatch):
                            task_function=fakes.fake_task, progress=False)
     assert (summary.done, summary.failed) == (32, 16)
     assert_same_store(serial_store, path)
+
+
+def test_concurrent_run_on_same_store_refused(serial_store):
+    """A second run writing the same store would be a second writer: refused while locked."""
+    import os
+
+    from geardyn.datasets.store import StoreLock
+
+    before = read_status(serial_store).copy()
+    with StoreLock(serial_store):
+        with pytest.raises(GearDesignError, match=rf"is being written by another run "
+                           rf"\(pid {os.getpid()}\); wait for it to finish or stop it"):
+            make_dataset(spec(), serial_store, workers=1, task_function=fakes.fake_task,
+                         retry_failed=True)
+    assert np.array_equal(read_status(serial_store), before)
+    # Released: the same store opens again (nothing left to do).
+    assert make_dataset(spec(), serial_store, workers=1, task_function=fakes.fake_task,
+                        progress=False).computed == 0

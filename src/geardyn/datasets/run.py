@@ -22,7 +22,8 @@ from geardyn._validate import require_int
 from geardyn.datasets.plan import Plan, Task, plan_sweep
 from geardyn.datasets.sample import run_task, simulate_task
 from geardyn.datasets.spec import SweepSpec, load_spec
-from geardyn.datasets.store import DONE, FAILED, PENDING, StoreWriter, create_or_resume
+from geardyn.datasets.store import (DONE, FAILED, PENDING, StoreLock, StoreWriter,
+                                     create_or_resume)
 
 __all__ = ["DatasetSummary", "make_dataset"]
 
@@ -136,11 +137,12 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
             finished, running = wait(running, return_when=FIRST_COMPLETED)
             for future in finished:
                 yield future.result()
-    except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
+    except BaseException:  # Ctrl-C, or GeneratorExit when the caller stops early
         # Stop the running simulations now instead of waiting for them (concurrent.futures has
         # no public way to do this); their samples stay pending and are rerun on resume.
-        for process in list(getattr(pool, "_processes", {}).values()):
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
             process.terminate()
         raise
     pool.shutdown(wait=True)
@@ -248,6 +250,13 @@ def make_dataset(
     fn = task_function or simulate_task
     plan = plan_sweep(spec)  # builds the base system: a bad base is refused here
     path = create_or_resume(plan, out)
+    with StoreLock(path):
+        return _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console,
+                    start)
+
+
+def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console, start):
+    spec = plan.spec
     writer = StoreWriter(path, spec)
     tasks = _pending_tasks(plan, writer.status, retry_failed)
     total, pending = plan.n_samples, sum(len(t.samples) for t in tasks)
@@ -292,6 +301,7 @@ def make_dataset(
             if bar is not None:
                 bar.update(job, advance=len(task_results))
     finally:
+        results.close()  # stops the workers now if the loop ended early (Ctrl-C, error)
         if bar is not None:
             bar.stop()
         if own_client is not None:

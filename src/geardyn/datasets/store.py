@@ -33,8 +33,8 @@ from geardyn._errors import GearDesignError
 from geardyn.datasets.plan import Plan
 from geardyn.datasets.spec import AXES, SIGNALS, SweepSpec
 
-__all__ = ["PENDING", "DONE", "FAILED", "ERROR_WIDTH", "StoreWriter", "create_or_resume",
-           "read_status"]
+__all__ = ["PENDING", "DONE", "FAILED", "ERROR_WIDTH", "StoreLock", "StoreWriter",
+           "create_or_resume", "read_status"]
 
 PENDING, DONE, FAILED = 0, 1, 2
 #: Characters kept of a failure message (strings are fixed-width: see _quiet_zarr).
@@ -147,7 +147,11 @@ def create_or_resume(plan: Plan, path: str | Path) -> Path:
     ds, encoding = _template(plan)
     with _quiet_zarr():
         ds.to_zarr(str(tmp), mode="w-", compute=False, encoding=encoding, consolidated=True)
-    os.replace(tmp, path)
+    try:
+        os.rename(tmp, path)
+    except OSError:  # another run created it meanwhile: check that one instead
+        shutil.rmtree(tmp, ignore_errors=True)
+        return create_or_resume(plan, path)
     return path
 
 
@@ -176,6 +180,40 @@ def _changed_keys(old_toml: str, spec: SweepSpec) -> str:
     a, b = flat(old), flat(spec.to_dict())
     keys = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
     return ", ".join(keys[:8]) + (" ..." if len(keys) > 8 else "") if keys else "formatting only"
+
+
+class StoreLock:
+    """An exclusive lock on a store for one run: a second concurrent run would be a second
+    writer. ``flock`` is released by the kernel when its process dies, so a killed run never
+    leaves a stale lock. (No-op where ``fcntl`` does not exist.)"""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path) / ".geardyn-lock"
+        self.fd = None
+
+    def __enter__(self):
+        try:
+            import fcntl
+        except ImportError:  # pragma: no cover - Windows
+            return self
+        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(self.fd, 32, 0).decode(errors="replace").strip() or "?"
+            os.close(self.fd)
+            self.fd = None
+            raise GearDesignError(f"--out {str(self.path.parent)!r} is being written by another "
+                                  f"run (pid {holder}); wait for it to finish or stop it") from None
+        os.ftruncate(self.fd, 0)
+        os.pwrite(self.fd, str(os.getpid()).encode(), 0)
+        return self
+
+    def __exit__(self, *exc):
+        if self.fd is not None:
+            os.close(self.fd)  # releases the lock
+            self.fd = None
+        return False
 
 
 def read_status(path: str | Path) -> np.ndarray:
