@@ -20,7 +20,7 @@ def short_plan(system, tables):
 def _run(integrate, plan):
     q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
     status = integrate(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
-                       plan.table, plan.table.shape[1], q, v, a, force, loss)
+                       plan.table, plan.table.shape[0], q, v, a, force, loss)
     return status, q, v, a, force, loss
 
 
@@ -40,7 +40,7 @@ def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
 def test_static_state_is_an_equilibrium_of_the_right_hand_side(short_plan):
     a = np.empty(6)
     force, state = K.rhs(0.0, short_plan.q0, np.zeros(6), short_plan.params, short_plan.table,
-                         short_plan.table.shape[1], a)
+                         short_plan.table.shape[0], a)
     assert state == K.CONTACT_DRIVE
     # accelerations vanish at the static deflection, against F / m_p ~ 4e3 m/s^2 scale
     scale = force / short_plan.params[K.P_M_P]
@@ -71,3 +71,37 @@ def test_fir_decimate_equals_a_plain_convolution(kernel):
     expected = np.array([np.convolve(row, taps[::-1], mode="valid")[::2] for row in x])
     out = kernel(x, taps, 2, np.empty((3, expected.shape[1])))
     assert np.allclose(out, expected, rtol=1e-12, atol=1e-12)
+
+
+def _hermite(table_rows, angle, period):
+    """Evaluate the stiffness of a kernel table (n, 8) the way rhs does, through the kernels."""
+    rows = np.zeros((4, table_rows.shape[-1]))
+    rows[K.TAB_K] = table_rows[0]
+    table = np.ascontiguousarray(np.vstack([rows, K.monotone_slopes(rows)]).T)
+    n = table.shape[0]
+    out = []
+    for a in angle:
+        i, t = K.table_position(n, period, a)
+        j = (i + 1) % n
+        h = ((1 + 2 * t) * (1 - t) ** 2, t * (1 - t) ** 2, t * t * (3 - 2 * t), -t * t * (1 - t))
+        out.append(K.table_value(table, 0, i, j, *h))
+    return np.array(out)
+
+
+def test_monotone_cubic_table_is_exact_on_lines_and_never_overshoots_a_step():
+    period = 2 * math.pi
+    n = 16
+    angle = np.linspace(1.0, 14.0, 200) * period / n  # intervals 1..13: no wrap neighbour
+    # a linear stretch (away from the periodic wrap) is reproduced exactly: Hermite with the
+    # secant slopes is exact on polynomials of degree 1
+    line = 3.0 + 2.0 * np.arange(n)
+    assert np.allclose(_hermite(line[None, :], angle, period),
+                       3.0 + 2.0 * angle * n / period, rtol=1e-12)
+    # a stiffness step from 0 to 1 (missing tooth edge): values stay in [0, 1] and the flat
+    # parts stay exactly flat (zero slopes at the extrema of the data)
+    step = (np.arange(n) >= 8).astype(float)
+    fine = np.linspace(0.0, period, 2001)[:-1]
+    values = _hermite(step[None, :], fine, period)
+    assert values.min() >= 0.0 and values.max() <= 1.0
+    flat_zero = (fine > period * 0.5 / n) & (fine < period * 7 / n)
+    assert np.all(values[flat_zero] == 0.0)

@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 import scipy.integrate
+import scipy.interpolate
 import scipy.linalg
 
 import geardyn
@@ -123,8 +124,9 @@ def _reference_rhs(system, stiffness):
     """The seed's six equations, with the corrected signs and the rigid mode projected out."""
     rows = _friction_table(stiffness, system.pair)
     period = 2 * math.pi * stiffness.revolutions
-    nodes = np.append(stiffness.angle, period)
-    rows = np.hstack([rows, rows[:, :1]])
+    # scipy's PCHIP on three periods: the same monotone C1 cubic as the kernel's table
+    nodes = np.concatenate([stiffness.angle - period, stiffness.angle, stiffness.angle + period])
+    interpolants = [scipy.interpolate.PchipInterpolator(nodes, np.tile(row, 3)) for row in rows]
     r_p, r_g = system.pinion_base_radius, system.gear_base_radius
     mass = np.array([system.pinion_mass, system.pinion_mass, system.pinion_inertia,
                      system.gear_mass, system.gear_mass, system.gear_inertia])
@@ -138,8 +140,7 @@ def _reference_rhs(system, stiffness):
 
     def f(t, state):
         q, v = state[:6], state[6:]
-        k, a_f, b_p, b_g = (np.interp((system.omega_pinion * t) % period, nodes, row)
-                            for row in rows)
+        k, a_f, b_p, b_g = (float(p((system.omega_pinion * t) % period)) for p in interpolants)
         y = q[1] - q[4] + r_p * q[2] - r_g * q[5]
         dy = v[1] - v[4] + r_p * v[2] - r_g * v[5]
         force = max(k * y + c_m * dy, 0.0) if y > 0 else 0.0

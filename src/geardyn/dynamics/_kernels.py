@@ -4,10 +4,12 @@ Array rules (one place where "no Python objects" holds):
 
 - ``params`` is a float64 vector laid out by the ``P_*`` indices below (built by
   ``geardyn.dynamics.simulate._pack_params``); SI units.
-- ``table`` is a float64 (4, n_table) periodic mesh table over the nominal pinion angle, rows
-  ``TAB_*``: total stiffness [N/m] and the three friction factors [-, m, m] (see
-  ``geardyn.dynamics.simulate.mesh_table``). Only the first ``n_table`` columns are read, so tables
-  of different lengths can share one padded batch array.
+- ``table`` is a float64 (n_table, 8) periodic mesh table over the nominal pinion angle (the
+  transpose of ``geardyn.dynamics.simulate.mesh_table``: one angle's 8 values share a cache
+  line). Columns ``TAB_*``: total stiffness [N/m] and the three friction factors [-, m, m], then
+  their slopes per table step (``TAB_SLOPE + column``, from ``monotone_slopes``) for the C1 cubic
+  Hermite interpolation. Only the first ``n_table`` rows are read, so tables of different
+  lengths can share one padded batch array.
 - State: ``q`` = (x_p, y_p, theta_p, x_g, y_g, theta_g) [m, m, rad, m, m, rad], ``v`` = dq/dt.
 - Outputs are preallocated by the caller; a kernel returns a status vector
   ``(code, sample, dof)``: code 0 = success, 1 = a non-finite or runaway state at that output
@@ -38,6 +40,7 @@ N_PARAMS = 29
 
 # mesh table rows
 TAB_K, TAB_A, TAB_BP, TAB_BG = 0, 1, 2, 3
+TAB_SLOPE = 4  # row offset of the slopes
 
 # contact states returned by the right-hand side
 CONTACT_DRIVE, CONTACT_LOST, CONTACT_BACK = 0, 1, 2
@@ -50,8 +53,8 @@ RUNAWAY = 1.0
 def table_position(n_table, period, angle):
     """Column ``i`` and fraction ``frac`` of a pinion ``angle`` [rad] in a periodic table.
 
-    The table's column j sits at angle j period / n_table; the value at ``angle`` is
-    table[i] + frac (table[i + 1] - table[i]) with i + 1 wrapping to 0 (linear, periodic).
+    The table's column j sits at angle j period / n_table; ``angle`` lies between columns i
+    and i + 1 (wrapping to 0) at the fraction ``frac`` in [0, 1].
     """
     u = angle * (n_table / period)
     u -= math.floor(u / n_table) * n_table
@@ -61,6 +64,32 @@ def table_position(n_table, period, angle):
         i = n_table - 1
         frac = 1.0
     return i, frac
+
+
+@njit(cache=True, inline="always")
+def table_value(table, row, i, j, h00, h10, h01, h11):
+    """Cubic Hermite value of one table quantity between angles i and j from the basis weights."""
+    return (h00 * table[i, row] + h10 * table[i, TAB_SLOPE + row]
+            + h01 * table[j, row] + h11 * table[j, TAB_SLOPE + row])
+
+
+def monotone_slopes(values):
+    """Periodic slopes (per column) of a monotone C1 cubic Hermite interpolant (rows, n).
+
+    Fritsch-Butland on a uniform grid: the harmonic mean of the two adjacent secants where they
+    have the same sign, zero at a local extremum. The interpolant then never overshoots the
+    data -- a zero-stiffness (missing tooth) zone stays exactly zero, a jump does not ring --
+    and it is continuous with its first derivative, which keeps RK4 near its fourth order
+    across the stiffness steps instead of dropping to second order at every kink of a linear
+    interpolation.
+    """
+    values = np.asarray(values, dtype=float)
+    right = np.roll(values, -1, axis=-1) - values
+    left = values - np.roll(values, 1, axis=-1)
+    same_sign = left * right > 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        harmonic = 2.0 * left * right / (left + right)
+    return np.where(same_sign, harmonic, 0.0)
 
 
 def derive_params(params):
@@ -116,7 +145,15 @@ def rhs(t, q, v, params, table, n_table, a):
 
     i, frac = table_position(n_table, period, angle)
     j = i + 1 if i + 1 < n_table else 0
-    k_mesh = table[TAB_K, i] + frac * (table[TAB_K, j] - table[TAB_K, i])
+    # cubic Hermite basis on the unit interval
+    f2 = frac * frac
+    g = 1.0 - frac
+    g2 = g * g
+    h00 = (1.0 + 2.0 * frac) * g2
+    h10 = frac * g2
+    h01 = f2 * (3.0 - 2.0 * frac)
+    h11 = -f2 * g
+    k_mesh = table_value(table, TAB_K, i, j, h00, h10, h01, h11)
     y = q[1] - q[4] + r_p * q[2] - r_g * q[5]
     dy = v[1] - v[4] + r_p * v[2] - r_g * v[5]
     c_mesh = params[P_C_MESH]
@@ -143,9 +180,9 @@ def rhs(t, q, v, params, table, n_table, a):
     mu = params[P_MU]
     if mu != 0.0 and force > 0.0:
         mu_f = mu * force
-        friction = mu_f * (table[TAB_A, i] + frac * (table[TAB_A, j] - table[TAB_A, i]))
-        moment_p = -mu_f * (table[TAB_BP, i] + frac * (table[TAB_BP, j] - table[TAB_BP, i]))
-        moment_g = mu_f * (table[TAB_BG, i] + frac * (table[TAB_BG, j] - table[TAB_BG, i]))
+        friction = mu_f * table_value(table, TAB_A, i, j, h00, h10, h01, h11)
+        moment_p = -mu_f * table_value(table, TAB_BP, i, j, h00, h10, h01, h11)
+        moment_g = mu_f * table_value(table, TAB_BG, i, j, h00, h10, h01, h11)
 
     inv_m_p = params[P_INV_M_P]
     inv_m_g = params[P_INV_M_G]

@@ -4,7 +4,8 @@ The flow of one run:
 
 1. The mesh record (a ``MeshStiffness``, computed from the faults or given) becomes a periodic
    table over the nominal pinion angle (``mesh_table``): total stiffness and three friction
-   factors, linearly and periodically interpolated by the kernel.
+   factors, interpolated periodically by a monotone C1 cubic (no overshoot at the stiffness
+   steps, so a zero-stiffness zone stays zero).
 2. The step comes from the highest natural frequency of the linearised model at the maximum
    stiffness: omega_max dt <= 0.5 (RK4 is stable to 2.8; 0.5 keeps its phase error near 1e-4),
    shortened to an integer number of steps per stored sample.
@@ -60,9 +61,10 @@ def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
 
     Returns
     -------
-    table : ndarray (4, n)
+    table : ndarray (8, n)
         Rows: k(phi) [N/m]; A = sum_i K_i lambda_i / k [-]; B_p = sum_i K_i lambda_i s_i / k [m];
-        B_g = sum_i K_i lambda_i (T1T2 - s_i) / k [m].
+        B_g = sum_i K_i lambda_i (T1T2 - s_i) / k [m]; then the four rows' slopes per column
+        for the kernel's monotone cubic Hermite interpolation (``_kernels.monotone_slopes``).
     period : float
         The table's period, ``revolutions * 2 pi`` [rad].
 
@@ -104,6 +106,7 @@ def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
     table = np.vstack([total, share.sum(axis=0), (share * s_pairs).sum(axis=0),
                        (share * (length - s_pairs)).sum(axis=0)])
     table[1:, total <= 0.0] = 0.0
+    table = np.vstack([table, K.monotone_slopes(table)])
     return np.ascontiguousarray(table), period
 
 
@@ -173,7 +176,7 @@ def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> n
     if stiffness is None:
         stiffness = _compute_stiffness(system, faults)
     table, _ = mesh_table(stiffness, system.pair)
-    return _static_state(system, table[:, 0])
+    return _static_state(system, table[:4, 0])
 
 
 def _compute_stiffness(system: GearSystem, faults) -> Any:
@@ -265,14 +268,14 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     t0 = settle - n_lead * store_interval
 
     if initial_state is None:
-        q0, v0 = _static_state(system, table[:, 0]), np.zeros(6)
+        q0, v0 = _static_state(system, table[:4, 0]), np.zeros(6)
     else:
         state = require_finite_array("initial_state", initial_state, ndim=2)
         if state.shape != (2, 6):
             raise GearDesignError(f"initial_state must be (2, 6) [displacement; velocity]; got "
                                   f"shape {state.shape}")
         q0, v0 = state[0].copy(), state[1].copy()
-    return _Plan(system, faults, params, table, q0, v0, t0, dt, n_sub, n_skip, n_store, n_out,
+    return _Plan(system, faults, params, np.ascontiguousarray(table.T), q0, v0, t0, dt, n_sub, n_skip, n_store, n_out,
                  oversample, fir, fs, start_time)
 
 
@@ -370,7 +373,7 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
                  initial_state)
     q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
     status = K.integrate(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
-                         plan.table, plan.table.shape[1], q, v, a, force, loss)
+                         plan.table, plan.table.shape[0], q, v, a, force, loss)
     _raise_if_diverged(status, plan)
     return _finish(plan, q, v, a, force, loss)
 
@@ -421,10 +424,10 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
         plans.append(_plan(system, duration, run_faults, fs, settle, run_stiffness, None,
                            anti_alias, None))
     n_store = np.array([p.n_store for p in plans], dtype=np.int64)
-    n_table = np.array([p.table.shape[1] for p in plans], dtype=np.int64)
-    tables = np.zeros((n, 4, n_table.max()))
+    n_table = np.array([p.table.shape[0] for p in plans], dtype=np.int64)
+    tables = np.zeros((n, n_table.max(), plans[0].table.shape[1]))
     for i, p in enumerate(plans):
-        tables[i, :, : n_table[i]] = p.table
+        tables[i, : n_table[i]] = p.table
     q, v, a, force, loss = _allocate(n, int(n_store.max()))
     threads = numba.config.NUMBA_NUM_THREADS if workers is None else \
         int(require_in_range("workers", workers, 1, numba.config.NUMBA_NUM_THREADS))

@@ -1,0 +1,119 @@
+"""Speed of the 6-DOF integrator, as ratios against baselines run in the same process.
+
+1. ``simulate`` for 1 s of 51.2 kHz signal of the reference system: ratio to real time.
+2. The same equations (the kernel's right-hand side as plain Python, ``rhs.py_func``) under
+   ``scipy.integrate.solve_ivp``, at the loosest tolerance whose error against a fine-step
+   reference is no larger than ours (same accuracy), timed on a short window and scaled to 1 s.
+3. ``simulate_batch`` throughput in signal-seconds per wall-second, all cores vs one.
+
+Run: ``.venv/bin/python benchmarks/bench_dynamics.py`` (``make bench`` runs every benchmark).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import time
+import warnings
+
+import numpy as np
+import scipy.integrate
+
+import geardyn
+from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.model import reference_system
+from geardyn.dynamics.simulate import _plan, simulate, simulate_batch
+
+
+def best_of(repeat, func):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = func()
+        times.append(time.perf_counter() - start)
+    return min(times), result
+
+
+def python_rhs(plan):
+    """solve_ivp's f(t, y) on the kernel's equations, all in interpreted Python."""
+    rhs = K.rhs.py_func  # calls K.table_position: swapped for its py_func by the caller
+    params, table, n_table = plan.params, plan.table, plan.table.shape[0]
+
+    def f(t, state):
+        a = np.empty(6)
+        rhs(t, state[:6], state[6:], params, table, n_table, a)
+        return np.concatenate([state[6:], a])
+
+    return f
+
+
+def main():
+    warnings.simplefilter("ignore", geardyn.GearDesignWarning)
+    system = reference_system()
+    tvms = geardyn.mesh_stiffness(system.pair)
+    fs = 51200.0
+    simulate(system, 0.01, stiffness=tvms)  # load (or compile) the kernels
+
+    # 1. one second of signal -------------------------------------------------------------
+    t_sim, response = best_of(3, lambda: simulate(system, 1.0, stiffness=tvms))
+    print(f"simulate, 1 s at 51.2 kHz (settle {response.start_time * 1e3:.1f} ms, "
+          f"step {response.time_step * 1e6:.3f} us): {t_sim * 1e3:.1f} ms wall "
+          f"= {1.0 / t_sim:.1f}x faster than real time")
+
+    # 2. solve_ivp on the same equations, same accuracy ------------------------------------
+    window = 0.02  # s, after the settling time, point samples at fs (no filter on either side)
+    ours = simulate(system, window, stiffness=tvms, anti_alias=False)
+    fine = simulate(system, window, stiffness=tvms, anti_alias=False,
+                    time_step=ours.time_step / 8)
+    scale = np.sqrt(np.mean(fine.acceleration[1] ** 2))
+    our_error = np.sqrt(np.mean((ours.acceleration[1] - fine.acceleration[1]) ** 2)) / scale
+    plan = _plan(system, window, (), fs, None, tvms, None, False, None)
+    f = python_rhs(plan)
+    state0 = np.concatenate([ours.displacement[:, 0], ours.velocity[:, 0]])
+    t_eval = ours.start_time + ours.time
+    t_ours_window, _ = best_of(3, lambda: simulate(system, window, stiffness=tvms,
+                                                   anti_alias=False, settle=0.0,
+                                                   initial_state=np.reshape(state0, (2, 6))))
+    print(f"our RK4 error vs step/8 reference: {our_error:.2e} (RMS of y_p acceleration)")
+    compiled_position = K.table_position
+    K.table_position = K.table_position.py_func  # all-Python baseline
+    try:
+        chosen = _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window)
+    finally:
+        K.table_position = compiled_position
+    per_second = chosen / window
+    print(f"solve_ivp at our accuracy: {per_second:.1f} s per signal-second (scaled from "
+          f"{window * 1e3:.0f} ms) -> compiled integrator {per_second / t_sim:.0f}x faster "
+          f"(kernel alone on the same window: {per_second * window / t_ours_window:.0f}x)")
+
+    # 3. batch throughput ------------------------------------------------------------------
+    n_runs, duration = 8, 0.5
+    systems = [dataclasses.replace(system, pinion_torque=10.0 + 2.0 * i) for i in range(n_runs)]
+    simulate_batch(systems[:2], 0.01, stiffness=tvms)  # compile the parallel kernel
+    cores = os.cpu_count() or 1
+    t_one, _ = best_of(2, lambda: simulate_batch(systems, duration, stiffness=tvms, workers=1))
+    t_all, _ = best_of(2, lambda: simulate_batch(systems, duration, stiffness=tvms))
+    print(f"simulate_batch, {n_runs} x {duration} s: 1 thread {n_runs * duration / t_one:.1f}, "
+          f"all {cores} cores {n_runs * duration / t_all:.1f} signal-seconds per wall-second "
+          f"(speed-up {t_one / t_all:.2f}x)")
+
+
+def _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window):
+    """Wall time of the loosest DOP853 tolerance whose error is at most ours."""
+    elapsed = None
+    for rtol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
+        start = time.perf_counter()
+        sol = scipy.integrate.solve_ivp(f, (t_eval[0], t_eval[-1]), state0, method="DOP853",
+                                        t_eval=t_eval, rtol=rtol, atol=rtol * 1e-6)
+        elapsed = time.perf_counter() - start
+        acc = np.array([f(t, y)[7] for t, y in zip(sol.t, sol.y.T)])
+        error = np.sqrt(np.mean((acc - fine.acceleration[1]) ** 2)) / scale
+        print(f"  solve_ivp DOP853 rtol {rtol:.0e}: {elapsed:.2f} s for {window * 1e3:.0f} ms, "
+              f"{sol.nfev} evaluations, error {error:.2e}")
+        if error <= our_error:
+            break
+    return elapsed
+
+
+if __name__ == "__main__":
+    main()
