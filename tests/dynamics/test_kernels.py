@@ -102,6 +102,6 @@ def test_monotone_cubic_table_is_exact_on_lines_and_never_overshoots_a_step():
     step = (np.arange(n) >= 8).astype(float)
     fine = np.linspace(0.0, period, 2001)[:-1]
     values = _hermite(step[None, :], fine, period)
-    assert values.min() >= 0.0 and values.max() <= 1.0
+    assert values.min() >= 0.0 and values.max() <= 1.0 + 1e-15  # round-off of the basis
     flat_zero = (fine > period * 0.5 / n) & (fine < period * 7 / n)
     assert np.all(values[flat_zero] == 0.0)
