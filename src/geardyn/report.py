@@ -81,8 +81,8 @@ def figure_tvms(cases: Mapping, healthy=None, reference: str = "healthy"):
         ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
         ax.legend(loc="lower right", fontsize=8, frameon=False)
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("pinion rotation [deg] (shaded: the faulted tooth in mesh)")
-    axes[-1, 0].set_xlim(0, 360)
+    axes[-1, 0].set_xlabel("pinion rotation [deg] (shaded: the faulted pinion tooth in mesh)")
+    axes[-1, 0].set_xlim(0, 360 * max(int(cases[n].stiffness.revolutions) for n in faulty))
     fig.suptitle("Time-varying mesh stiffness over one pinion revolution")
     fig.tight_layout()
     return fig
@@ -172,7 +172,7 @@ def figure_zoom(cases: Mapping, harmonic: int = 2, orders: int = 8):
 
 
 def figure_tsa(cases: Mapping):
-    """TSA residual (mesh harmonics removed) over one pinion revolution, per case."""
+    """TSA residual (mesh harmonics removed) over one revolution of the analysed shaft."""
     plt = _plt()
     fig, axes = plt.subplots(len(cases), 1, figsize=(9, 1.9 * len(cases) + 0.6), sharex=True,
                              squeeze=False)
@@ -184,9 +184,11 @@ def figure_tsa(cases: Mapping):
         ax.set_title(f"{case.label}: NA4 = {case.analysis.residual_kurtosis:.2f}", fontsize=9,
                      loc="left")
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("pinion angle [deg] (dotted: largest |residual|)")
+    shafts = {getattr(c, "shaft", "shaft") for c in cases.values()}
+    shaft = shafts.pop() if len(shafts) == 1 else "shaft"
+    axes[-1, 0].set_xlabel(f"{shaft} angle [deg] (dotted: largest |residual|)")
     axes[-1, 0].set_xlim(0, 360)
-    fig.suptitle("Time-synchronous average residual over one pinion revolution")
+    fig.suptitle(f"Time-synchronous average residual over one {shaft} revolution")
     fig.tight_layout()
     return fig
 
@@ -370,8 +372,11 @@ def write_case_signals(out: Path, cases: Mapping) -> list[Path]:
     for name, case in cases.items():
         pair = case.system.pair
         attrs = {
+            "shaft": case.shaft,  # the shaft the analysis follows (TSA, sidebands)
             "shaft_frequency_hz": case.shaft_hz,
-            "mesh_frequency_hz": case.shaft_hz * pair.pinion.teeth,
+            "teeth": case.teeth,
+            "mesh_frequency_hz": case.shaft_hz * case.teeth,
+            "pinion_speed_rpm": case.system.pinion_speed_rpm,
             "pinion_teeth": pair.pinion.teeth,
             "gear_teeth": pair.gear.teeth,
             "sensor": "radial acceleration at the pinion bearing",
@@ -446,7 +451,7 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
     intro = (
         "<p>The seed study on the reference rig (23/84 teeth, m = 2 mm, pinion at "
         f"{first.system.pinion_speed_rpm:g} rpm: f_p = {first.shaft_hz:g} Hz, f_m = "
-        f"{first.shaft_hz * first.system.pair.pinion.teeth:g} Hz): healthy pair, root crack, "
+        f"{first.shaft_hz * first.teeth:g} Hz): healthy pair, root crack, "
         f"surface pit and missing tooth on pinion tooth 0; {study.duration:g} s of signal per case "
         f"at {first.fs:g} Hz; whole study in {study.wall_time:.1f} s.</p>"
         "<p class='note'>Verdicts use fixed thresholds that read the seed's words; they are listed "

@@ -30,6 +30,7 @@ __all__ = [
     "Study",
     "analyze_signal",
     "check_claims",
+    "analysis_shaft",
     "run_case",
     "run_study",
     "seed_config",
@@ -278,6 +279,7 @@ class CaseResult:
     system: Any
     faults: tuple
     stiffness: Any
+    shaft: str
     signal: np.ndarray
     fs: float
     time_start: float
@@ -288,7 +290,19 @@ class CaseResult:
 
     @property
     def shaft_hz(self) -> float:
-        return self.system.pinion_speed_rpm / 60.0
+        """Rotation frequency of the analysed shaft [Hz]."""
+        return self.analysis.shaft_hz
+
+    @property
+    def teeth(self) -> int:
+        """Teeth on the analysed shaft."""
+        return getattr(self.system.pair, self.shaft).teeth
+
+
+def analysis_shaft(faults) -> str:
+    """The shaft whose revolutions the TSA and sidebands follow: the gear when every fault is
+    on the gear, else the pinion (healthy, pinion faults, or both)."""
+    return "gear" if faults and all(f.gear == "gear" for f in faults) else "pinion"
 
 
 def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
@@ -314,7 +328,14 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
 
     say(f"{name}: mesh stiffness")
     t0 = _time.perf_counter()
-    stiffness = mesh_stiffness(system.pair, revolutions=1, faults=faults, **stiffness_options)
+    options = dict(stiffness_options)
+    if "revolutions" not in options:
+        # one pinion revolution is periodic unless a gear tooth is faulted: then the hunting
+        # period (84 pinion revolutions for 23/84)
+        from geardyn.faults import fault_period_revolutions
+
+        options["revolutions"] = fault_period_revolutions(system.pair, faults)
+    stiffness = mesh_stiffness(system.pair, faults=faults, **options)
     timings["tvms"] = _time.perf_counter() - t0
 
     say(f"{name}: dynamics")
@@ -335,8 +356,12 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     # pinion is at angle omega t, so the analysis can align its TSA with tooth 0.
     time_start = float(getattr(response, "start_time", 0.0)) + float(response.time[0])
     pair = system.pair
-    analysis = analyze_signal(signal, settings.fs, system.pinion_speed_rpm / 60.0,
-                              pair.pinion.teeth, time_start=time_start)
+    shaft = analysis_shaft(faults)
+    shaft_hz = system.pinion_speed_rpm / 60.0
+    if shaft == "gear":
+        shaft_hz *= pair.pinion.teeth / pair.gear.teeth
+    analysis = analyze_signal(signal, settings.fs, shaft_hz, getattr(pair, shaft).teeth,
+                              time_start=time_start)
     timings["analysis"] = _time.perf_counter() - t0
     report(f"{name}: done", True)
     companions = {
@@ -346,7 +371,7 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     }
     return CaseResult(
         name=name, label=label or CASE_LABELS.get(name, name), config=config, system=system,
-        faults=faults, stiffness=stiffness, signal=signal, fs=settings.fs, time_start=time_start,
+        faults=faults, stiffness=stiffness, shaft=shaft, signal=signal, fs=settings.fs, time_start=time_start,
         companions=companions,
         contact_loss_fraction=float(np.mean(np.asarray(response.contact_loss))),
         analysis=analysis, timings=timings,

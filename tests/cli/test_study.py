@@ -160,3 +160,22 @@ def test_noise_from_the_config_has_the_asked_snr_and_is_reproducible():
     snr = 10 * np.log10(np.mean(clean**2) / np.mean(noise**2))
     # one draw of n = 10240 samples: 4.3 sqrt(2 / n) = 0.06 dB standard deviation
     assert snr == pytest.approx(20.0, abs=0.3)
+
+
+def test_gear_fault_is_analysed_on_the_gear_shaft_over_the_hunting_period():
+    from geardyn.config import parse_simulation_text
+    from geardyn.study import run_case
+
+    cfg = parse_simulation_text(
+        "[[faults]]\ntype = 'missing'\ngear = 'gear'\ntooth = 10\n[simulation]\nduration = 0.6\n")
+    case = run_case("gear-missing", cfg)
+    pair = case.system.pair
+    assert case.shaft == "gear" and case.teeth == 84
+    assert case.stiffness.revolutions == 84  # lcm(23, 84) / 23: the hunting period
+    assert case.shaft_hz == pytest.approx(30.0 * 23 / 84, rel=1e-12)
+    assert case.analysis.mesh_hz == pytest.approx(690.0, rel=1e-12)
+    # gear tooth 10 enters the mesh at gear angle 10 x 360/84 = 42.9 deg; the shock follows
+    # the no-contact zone, within its contact period
+    mesh_deg = 360.0 / 84
+    angle = np.degrees(case.analysis.residual_peak_angle)
+    assert 10 * mesh_deg <= angle <= (10 + 2 * pair.contact_ratio) * mesh_deg

@@ -18,7 +18,7 @@ def analyze(
     shaft_hz: float | None = typer.Option(None, "--shaft-hz", min=0.0,
                                           help="Shaft frequency [Hz] (default: the file's shaft_frequency_hz)."),
     teeth: int | None = typer.Option(None, "--teeth", min=1,
-                                     help="Teeth on that shaft (default: the file's pinion_teeth)."),
+                                     help="Teeth on that shaft (default: the file's teeth attribute)."),
     column: str | None = typer.Option(None, "--column", "-c", help="Variable or CSV column to analyse."),
     out: Path | None = typer.Option(None, "--out", "-o", help="Also write figures and CSV tables here."),
     quiet: bool = QUIET_OPTION,
@@ -49,9 +49,9 @@ def analyze(
         raise GearDesignError(
             f"--shaft-hz is required: {signal_file.name} has no shaft_frequency_hz attribute"
         )
-    z = teeth if teeth is not None else record.attrs.get("pinion_teeth")
+    z = teeth if teeth is not None else record.attrs.get("teeth", record.attrs.get("pinion_teeth"))
     if z is None:
-        raise GearDesignError(f"--teeth is required: {signal_file.name} has no pinion_teeth attribute")
+        raise GearDesignError(f"--teeth is required: {signal_file.name} has no teeth attribute")
     time_start = float(record.attrs.get("time_start", 0.0))
     analysis = analyze_signal(record.values, record.fs, float(shaft), int(z), time_start=time_start)
     case = record.attrs.get("case") or signal_file.stem

@@ -27,7 +27,8 @@ def print_summary(console, analysis, title: str) -> None:
     table.add_row("signal peak", f"{analysis.peak:.4g}")
     table.add_row("mesh power fraction", f"{analysis.mesh_power_fraction:.3f}")
     console.print(table)
-    lines = Table(title=f"mesh harmonics (f_m = {analysis.mesh_hz:g} Hz) and +-1..6 f_p sidebands")
+    lines = Table(title=f"mesh harmonics (f_m = {analysis.mesh_hz:g} Hz) and sidebands at "
+                        f"+-1..6 x {analysis.shaft_hz:.4g} Hz (shaft)")
     for col in ("harmonic", "frequency [Hz]", "amplitude", "sideband energy", "SER"):
         lines.add_column(col, justify="right")
     ser = analysis.sidebands.ser
