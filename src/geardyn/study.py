@@ -442,6 +442,12 @@ def _faulty_window(stiffness, fault_tooth: int = 0) -> np.ndarray:
     return phase <= length
 
 
+def _ser_top(analysis) -> int:
+    """Harmonic with the largest TSA sideband energy ratio."""
+    sers = [analysis.indicators.get(f"ser_h{h}", np.nan) for h in HARMONICS]
+    return HARMONICS[int(np.nanargmax(sers))]
+
+
 def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     """Check each claim of the seed on the four cases; see :data:`CLAIM_THRESHOLDS`."""
     th = CLAIM_THRESHOLDS
@@ -486,7 +492,8 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
         "crack", "f_p sidebands around the mesh harmonics, strongest around 2 f_m",
         f"synchronous (TSA) sideband energy {gain:+.1f} dB vs healthy; per harmonic 1..5: "
         + ", ".join(f"{_db(v / max(e0.sum(), 1e-300)):+.1f}" for v in e)
-        + f" dB re healthy total; strongest around {strongest} f_m",
+        + f" dB re healthy total; strongest around {strongest} f_m (relative to its harmonic, "
+        f"TSA SER: around {_ser_top(A['crack'])} f_m)",
         bool(gain > 0 and strongest == 2)))
 
     # Pit: sidebands much weaker than for the crack.
