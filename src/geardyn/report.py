@@ -262,6 +262,28 @@ def _write_tables(out: Path, rows: Mapping[str, Mapping[str, float]]) -> list[Pa
     return [csv_path, md_path]
 
 
+def _write_data_tables(out: Path, cases: Mapping) -> list[Path]:
+    """tvms.csv (one column per case, one pinion revolution) and sidebands.csv (all cases)."""
+    import pandas as pd
+
+    paths = []
+    same_grid = len({c.stiffness.angle.size for c in cases.values()}) == 1
+    if same_grid:
+        first = next(iter(cases.values())).stiffness
+        frame = pd.DataFrame({f"{n}_N_per_m": c.stiffness.total for n, c in cases.items()},
+                             index=pd.Index(np.degrees(first.angle), name="pinion_angle_deg"))
+        frame.to_csv(out / "tvms.csv", float_format="%.8g")
+        paths.append(out / "tvms.csv")
+    tables = []
+    for name, case in cases.items():
+        table = case.analysis.sidebands.to_pandas()
+        table.insert(0, "case", name)
+        tables.append(table)
+    pd.concat(tables).to_csv(out / "sidebands.csv", index=False, float_format="%.6g")
+    paths.append(out / "sidebands.csv")
+    return paths
+
+
 # --- report -------------------------------------------------------------------------------------
 
 
@@ -426,6 +448,8 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
         written[filename] = out / filename
         embedded.append((heading, png, caption))
     for p in _write_tables(out, rows):
+        written[p.name] = p
+    for p in _write_data_tables(out, cases):
         written[p.name] = p
     for p in write_case_signals(out / "signals", cases):
         written[f"signals/{p.name}"] = p

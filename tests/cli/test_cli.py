@@ -59,7 +59,8 @@ def demo_dir(tmp_path_factory):
 
 def test_demo_writes_the_report_and_everything_in_it(demo_dir):
     for name in ("tvms.png", "waveforms.png", "spectra.png", "zoom_2fm.png", "tsa_residual.png",
-                 "indicators.png", "indicators.csv", "indicators.md", "claims.md", "report.html"):
+                 "indicators.png", "indicators.csv", "indicators.md", "claims.md", "tvms.csv",
+                 "sidebands.csv", "report.html"):
         assert (demo_dir / name).stat().st_size > 100, name
     html = (demo_dir / "report.html").read_text()
     assert html.count("data:image/png;base64,") == 6  # self-contained: figures embedded
@@ -75,6 +76,11 @@ def test_demo_tables(demo_dir):
     assert list(frame.index) == ["healthy", "crack", "pit", "missing"]
     assert frame.loc["healthy", "sideband_energy_db_re_healthy"] == 0.0
     assert frame.loc["missing", "tvms_min"] == 0.0
+    tvms = pd.read_csv(demo_dir / "tvms.csv", index_col=0)
+    assert list(tvms.columns) == [f"{c}_N_per_m" for c in ("healthy", "crack", "pit", "missing")]
+    assert tvms.index[0] == 0.0 and tvms.index[-1] < 360.0  # one revolution, endpoint excluded
+    side = pd.read_csv(demo_dir / "sidebands.csv")
+    assert len(side) == 4 * 5 * 13 and set(side["case"]) == {"healthy", "crack", "pit", "missing"}
     md = (demo_dir / "claims.md").read_text().splitlines()
     assert len(md) == 2 + 9 and md[0] == "| case | claim | measured | verdict |"
 
