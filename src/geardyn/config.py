@@ -18,7 +18,8 @@ Schema (all values SI, as everywhere in geardyn)::
                         bearing_damping, mesh_damping_ratio, friction_coefficient, backlash, ...
     [operation]         pinion_speed_rpm, pinion_torque
     [[faults]]          type = "crack" | "pit" | "missing", plus that fault's fields
-    [stiffness]         revolutions, points_per_mesh, root = "trochoid" | "simplified"
+    [stiffness]         revolutions, points_per_mesh, root = "trochoid" | "simplified",
+                        elasticity = "plane_strain" | "plane_stress"
     [simulation]        duration, fs, settle, snr_db, seed, sensor_location,
                         sensor_direction_deg, sensor_quantity
 """
@@ -91,6 +92,7 @@ _STIFFNESS_KEYS: dict[str, tuple] = {
     "revolutions": ("int", 1, 100_000, "["),  # default: 1, or the hunting period for gear faults
     "points_per_mesh": ("int", 8, 100_000, "["),
     "root": ("str", ("trochoid", "simplified")),
+    "elasticity": ("str", ("plane_strain", "plane_stress")),
 }
 _SIMULATION_KEYS: dict[str, tuple] = {
     "duration": ("real", 0.0, 3600.0, "("),

@@ -73,12 +73,16 @@ def test_overrides_reach_the_built_objects():
         [operation]
         pinion_speed_rpm = 1200
         pinion_torque = 10
+        [stiffness]
+        elasticity = "plane_stress"
+        points_per_mesh = 64
         [simulation]
         duration = 0.5
         snr_db = 20
         seed = 3
         """, "rig.toml")
-    system, _, settings, _ = cfg.build()
+    system, _, settings, stiffness = cfg.build()
+    assert stiffness == {"elasticity": "plane_stress", "points_per_mesh": 64}
     assert system.pair.pinion.teeth == 25
     assert system.pair.pinion.material.poisson_ratio == 0.29
     assert system.pair.gear.teeth == 84  # untouched: still the reference gear
