@@ -89,8 +89,8 @@ settle = 0.05
 samples_per_combination = 2
 indicators = ["rms", "fm4"]
 [axes]
-pinion_speed_rpm = [1500.0, 1800.0]
-pinion_torque = [10.0, 20.0, 30.0]
+pinion_speed_rpm = [1500.0, 1800.0, 2100.0]
+pinion_torque = [10.0, 20.0, 30.0, 40.0]
 snr_db = [10.0]
 [[cases]]
 label = "healthy"
@@ -109,25 +109,38 @@ def _cli(*args, **kwargs):
                             start_new_session=True, **kwargs)
 
 
-def test_cli_killed_with_sigkill_resumes_to_identical_store(tmp_path):
+def _start_and_stop(args, store, stop_signal, done_before=0):
+    """Start the CLI, wait until two more samples are done, send ``stop_signal`` to the job."""
+    proc = _cli(*args)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if store.exists() and (read_status(store) == DONE).sum() >= done_before + 2:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, stop_signal)  # the whole job: parent and workers, as a terminal does
+    out, err = proc.communicate(timeout=60)
+    return proc.returncode, out, err
+
+
+def test_cli_stopped_by_ctrl_c_and_sigkill_resumes_to_identical_store(tmp_path):
     spec_file = tmp_path / "kill.toml"
     spec_file.write_text(KILL_SPEC)
-    total = plan_sweep(load_spec(spec_file)).n_samples  # 2 cases x 6 points x 2 = 24
+    total = plan_sweep(load_spec(spec_file)).n_samples  # 2 cases x 12 points x 2 = 48
     store = tmp_path / "killed.zarr"
-    proc = _cli("dataset", spec_file, "--out", store, "--workers", "2", "--quiet")
-    done_at_kill, deadline = 0, time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        if store.exists():
-            done_at_kill = int((read_status(store) == DONE).sum())
-            if done_at_kill >= 2:
-                break
-        time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGKILL)  # the parent and its workers, as kill -9 of the job
-    proc.communicate()
-    assert proc.returncode == -signal.SIGKILL, "the run must be killed mid-run"
+    args = ("dataset", spec_file, "--out", store, "--workers", "2")
+    # Ctrl-C: a clean stop with exit code 130 and a hint, the finished samples on disk.
+    code, out, err = _start_and_stop(args, store, signal.SIGINT)
+    assert code == 130, err
+    assert "rerun the same command to resume" in out and "Traceback" not in err
+    after_int = read_status(store)
+    assert 2 <= (after_int == DONE).sum() < total
+    # kill -9 of the resumed run: nothing written before is lost.
+    code, _, _ = _start_and_stop(args, store, signal.SIGKILL, int((after_int == DONE).sum()))
+    assert code == -signal.SIGKILL, "the run must be killed mid-run"
     after_kill = read_status(store)
-    assert 2 <= (after_kill == DONE).sum() < total
-    rerun = _cli("dataset", spec_file, "--out", store, "--workers", "2")
+    assert np.all(after_kill[after_int == DONE] == DONE)
+    assert (after_kill == DONE).sum() < total
+    rerun = _cli(*args)
     out, err = rerun.communicate(timeout=300)
     assert rerun.returncode == 0, err
     pending = int((after_kill == PENDING).sum())
