@@ -178,3 +178,18 @@ def test_examples_parse_with_documented_sizes(name, samples, simulations):
     """The sizes stated in each example's header comment."""
     plan = plan_sweep(load_spec(ROOT / "examples" / "datasets" / f"{name}.toml"))
     assert (plan.n_samples, len(plan.tasks)) == (samples, simulations)
+
+
+def test_small_example_runs_and_orders_the_seed_faults(tmp_path):
+    """examples/datasets/small.toml as a user runs it; every sample done, and the seed's
+    qualitative claim holds in it: the missing tooth gives much stronger impacts (kurtosis of
+    the TSA) than the healthy pair, at both speeds."""
+    path = tmp_path / "small.zarr"
+    summary = make_dataset(load_spec(ROOT / "examples" / "datasets" / "small.toml"), path,
+                           workers=1, progress=False)
+    assert (summary.done, summary.failed) == (40, 0)
+    ds = xr.open_zarr(path).load()
+    for speed in (1200.0, 1800.0):
+        at = ds.where((ds.pinion_speed_rpm == speed) & (ds.snr_db == 20.0), drop=True)
+        k = at.kurtosis.groupby(at.case).mean()
+        assert float(k.sel(case="missing")) > 2 * float(k.sel(case="healthy")), speed

@@ -9,6 +9,8 @@ import tomllib
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from geardyn import GearDesignError
 from geardyn.datasets import FaultCase, Random, SweepSpec, load_spec, parse_spec, plan_sweep
@@ -153,3 +155,27 @@ def test_unknown_top_level_table_and_file_errors(tmp_path):
         load_spec(bad)
     with pytest.raises(GearDesignError, match=r"spec file .*missing\.toml.* cannot be read"):
         load_spec(tmp_path / "missing.toml")
+
+
+finite = st.floats(min_value=1e-4, max_value=5e-3, allow_nan=False)
+speeds = st.lists(st.floats(min_value=600.0, max_value=3000.0, allow_nan=False), min_size=1,
+                  max_size=3, unique=True)
+
+
+@settings(max_examples=40, deadline=None)
+@given(speeds=speeds, depths=st.lists(finite, min_size=1, max_size=3, unique=True),
+       replicates=st.integers(1, 3), seed=st.integers(0, 2**32))
+def test_property_toml_round_trip_and_plan_is_a_permutation(speeds, depths, replicates, seed):
+    """For any valid spec: to_toml() reads back to the same spec (same hash), and the plan
+    covers every sample index exactly once with the documented product size."""
+    spec = SweepSpec(seed=seed, duration=0.1, samples_per_combination=replicates,
+                     axes={"pinion_speed_rpm": speeds}, indicators=(),
+                     cases=[FaultCase("healthy"),
+                            FaultCase("crack", ({"type": "crack", "depth": depths},))])
+    again = parse_spec(tomllib.loads(spec.to_toml()))
+    assert again == spec and again.hash == spec.hash
+    plan = plan_sweep(spec)
+    assert plan.n_samples == (1 + len(depths)) * len(speeds) * replicates
+    indices = sorted(s[0] for task in plan.tasks for s in task.samples)
+    assert indices == list(range(plan.n_samples))
+    assert np.array_equal(np.sort(np.unique(plan.coords["pinion_speed_rpm"])), np.sort(speeds))
