@@ -29,12 +29,20 @@ def crack_series(depths_mm=DEPTHS_MM, duration: float = 0.5):
         faults = [{"type": "crack", "depth": depth * 1e-3, "angle_deg": 45.0, "start": 0.5}]
         config = parse_simulation_config(
             {"faults": faults if depth else [], "simulation": {"duration": duration}},
-            source=f"crack {depth} mm")
+            source=f"crack {depth} mm",
+        )
         case = run_case(f"{depth:g} mm", config)
         a = case.analysis
-        rows.append({"depth_mm": depth, "tvms_min": float(np.min(case.stiffness.total)),
-                     "sideband_energy": a.total_sideband_energy, "na4": a.residual_kurtosis,
-                     "fm4": a.indicators["fm4"], "rms": a.rms})
+        rows.append(
+            {
+                "depth_mm": depth,
+                "tvms_min": float(np.min(case.stiffness.total)),
+                "sideband_energy": a.total_sideband_energy,
+                "na4": a.residual_kurtosis,
+                "fm4": a.indicators["fm4"],
+                "rms": a.rms,
+            }
+        )
     frame = pd.DataFrame(rows).set_index("depth_mm")
     base = frame.iloc[0]
     frame["tvms_min_change_percent"] = 100 * (frame["tvms_min"] / base["tvms_min"] - 1)
@@ -46,9 +54,12 @@ def plot(frame):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.2))
-    for ax, col, label in zip(axes, ("tvms_min_change_percent", "sideband_energy_db", "na4"),
-                              ("min TVMS change [%]", "sideband energy re healthy [dB]",
-                               "NA4 (residual kurtosis)"), strict=True):
+    for ax, col, label in zip(
+        axes,
+        ("tvms_min_change_percent", "sideband_energy_db", "na4"),
+        ("min TVMS change [%]", "sideband energy re healthy [dB]", "NA4 (residual kurtosis)"),
+        strict=True,
+    ):
         ax.plot(frame.index, frame[col], "o-", color="tab:red")
         ax.set_xlabel("crack depth [mm]")
         ax.set_ylabel(label)

@@ -128,7 +128,7 @@ def _fmt_bounds(low, high, brackets: str) -> str:
 
 
 def _check_value(path: str, value: Any, check: tuple, source: str) -> Any:
-    """Return the validated value of one key, or raise naming ``path``, the allowed values and it."""
+    """Return the validated value of one key, or raise naming ``path``, the allowed values, it."""
     kind = check[0]
     if kind == "str":
         allowed = check[1]
@@ -152,7 +152,8 @@ def _check_value(path: str, value: Any, check: tuple, source: str) -> Any:
                 f"got {value!r}"
             )
     else:
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not number or not math.isfinite(value):
             raise GearDesignError(
                 f"{source}: {path} must be a finite number in {_fmt_bounds(low, high, brackets)}; "
                 f"got {value!r}"
@@ -244,11 +245,12 @@ class SimulationSettings:
     @property
     def units(self) -> str:
         """Unit of the sensor signal."""
-        return {"acceleration": "m/s^2", "velocity": "m/s", "displacement": "m"}[self.sensor_quantity]
+        units = {"acceleration": "m/s^2", "velocity": "m/s", "displacement": "m"}
+        return units[self.sensor_quantity]
 
 
 class BuiltSimulation(NamedTuple):
-    """What :meth:`SimulationConfig.build` returns: unpack as ``system, faults, settings, stiffness``."""
+    """What :meth:`SimulationConfig.build` returns: ``system, faults, settings, stiffness``."""
 
     system: Any
     faults: tuple
@@ -311,7 +313,7 @@ class SimulationConfig:
         return tuple(out)
 
     def build_system(self, base_system=None):
-        """The ``GearSystem``: the reference system with this config's pair, system and operation."""
+        """The ``GearSystem``: the reference with this config's pair, system and operation."""
         if base_system is None:
             base_system = _reference()
         pair = self.build_pair(base_system.pair)
@@ -364,7 +366,8 @@ class SimulationConfig:
 # --- parsing ---------------------------------------------------------------------------------
 
 
-def parse_simulation_config(mapping: Mapping[str, Any], source: str = "<config>") -> SimulationConfig:
+def parse_simulation_config(mapping: Mapping[str, Any],
+                            source: str = "<config>") -> SimulationConfig:
     """Validate a parsed TOML mapping and return a :class:`SimulationConfig`.
 
     Parameters

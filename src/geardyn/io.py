@@ -129,7 +129,8 @@ def write_signal(
         array = np.asarray(array)
         if array.shape != values.shape:
             raise GearDesignError(
-                f"companion {other!r} must have the signal's shape {values.shape}; got {array.shape}"
+                f"companion {other!r} must have the signal's shape {values.shape}; "
+                f"got {array.shape}"
             )
         if array.dtype == bool:  # NetCDF-3 has no boolean type
             array = array.astype(np.int8)
@@ -162,20 +163,34 @@ def write_signal(
     return path
 
 
-def write_signal_csv(path: str | Path, values: np.ndarray, fs: float, *,
-                     name: str = "acceleration", time_start: float = 0.0) -> Path:
+def write_signal_csv(
+    path: str | Path,
+    values: np.ndarray,
+    fs: float,
+    *,
+    name: str = "acceleration",
+    time_start: float = 0.0,
+) -> Path:
     """Write ``time,<name>`` columns as CSV (for spreadsheets; the metadata is not kept)."""
     values = require_finite_array(name, values, ndim=1)
     fs = require_positive("fs", fs)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     time = time_start + np.arange(values.size) / fs
-    np.savetxt(path, np.column_stack([time, values]), delimiter=",", header=f"time,{name}",
-               comments="", fmt=["%.15g", "%.10g"])
+    np.savetxt(
+        path,
+        np.column_stack([time, values]),
+        delimiter=",",
+        header=f"time,{name}",
+        comments="",
+        fmt=["%.15g", "%.10g"],
+    )
     return path
 
 
-def read_signal(path: str | Path, *, fs: float | None = None, column: str | None = None) -> SignalRecord:
+def read_signal(
+    path: str | Path, *, fs: float | None = None, column: str | None = None
+) -> SignalRecord:
     """Read a signal from a geardyn NetCDF file or a CSV file.
 
     Parameters
@@ -205,7 +220,8 @@ def read_signal(path: str | Path, *, fs: float | None = None, column: str | None
     if suffix in (".nc", ".cdf", ".netcdf"):
         return _read_netcdf(path, fs, column)
     raise GearDesignError(
-        f"signal file suffix must be one of {', '.join(_SUFFIXES)}; got {path.suffix!r} ({path.name})"
+        f"signal file suffix must be one of {', '.join(_SUFFIXES)}; "
+        f"got {path.suffix!r} ({path.name})"
     )
 
 
@@ -247,7 +263,9 @@ def _read_csv(path: Path, fs: float | None, column: str | None) -> SignalRecord:
         raise GearDesignError(f"{path.name} is empty")
     header = [h.strip() for h in header]
     if _is_number(header[0]):
-        raise GearDesignError(f"{path.name}: the first row must name the columns (e.g. time,signal)")
+        raise GearDesignError(
+            f"{path.name}: the first row must name the columns (e.g. time,signal)"
+        )
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     except ValueError as exc:

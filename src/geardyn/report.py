@@ -133,8 +133,8 @@ def figure_spectra(cases: Mapping, f_max: float | None = None):
         spec = a.spectrum
         keep = spec.frequency_hz <= top
         ref = spec.amplitude.max()
-        ax.plot(spec.frequency_hz[keep], 20 * np.log10(np.maximum(spec.amplitude[keep], 1e-300) / ref),
-                color=_color(name), lw=0.6)
+        level = 20 * np.log10(np.maximum(spec.amplitude[keep], 1e-300) / ref)
+        ax.plot(spec.frequency_hz[keep], level, color=_color(name), lw=0.6)
         _mark_lines(ax, a, a.sidebands.harmonics, True, 0.0, top)
         ax.set_ylim(-100, 5)
         ax.set_ylabel("dB re max")
@@ -294,12 +294,14 @@ def _png(fig) -> bytes:
     return buf.getvalue()
 
 
-def _html_table(header: Sequence[str], rows: Sequence[Sequence], classes: Sequence[str] = ()) -> str:
+def _html_table(header: Sequence[str], rows: Sequence[Sequence],
+                classes: Sequence[str] = ()) -> str:
     head = "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
     body = []
     for i, row in enumerate(rows):
         cls = f' class="{classes[i]}"' if i < len(classes) and classes[i] else ""
-        body.append(f"<tr{cls}>" + "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in row) + "</tr>")
+        cells = "".join(f"<td>{html.escape(_fmt(v))}</td>" for v in row)
+        body.append(f"<tr{cls}>{cells}</tr>")
     return f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
 
 
@@ -316,7 +318,8 @@ def _parameters(case) -> list[list[str]]:
         for f in dataclasses.fields(gear):
             value = getattr(gear, f.name)
             if dataclasses.is_dataclass(value):
-                value = ", ".join(f"{g.name}={getattr(value, g.name)!r}" for g in dataclasses.fields(value))
+                value = ", ".join(f"{g.name}={getattr(value, g.name)!r}"
+                                  for g in dataclasses.fields(value))
             rows.append([f"gears.{gear_name}.{f.name}", str(value)])
     rows.append(["gears.center_distance [m]", f"{system.pair.center_distance:.6g}"])
     rows.append(["contact ratio", f"{system.pair.contact_ratio:.4f}"])
@@ -331,8 +334,8 @@ def _parameters(case) -> list[list[str]]:
 
 
 _CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;margin:2em auto;
-padding:0 1em;color:#222;line-height:1.45}
+body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;
+margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.8em}
 table{border-collapse:collapse;margin:.8em 0;font-size:.85em}
 td,th{border:1px solid #ccc;padding:.25em .5em;text-align:left;vertical-align:top}
@@ -351,7 +354,7 @@ def write_report(path: Path, *, title: str, intro: str, claims=None,
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
              f"<style>{_CSS}</style></head><body><h1>{html.escape(title)}</h1>",
              f"<p class='note'>geardyn {html.escape(__version__)}, "
-             f"{_dt.datetime.now(_dt.timezone.utc):%Y-%m-%d %H:%M UTC}</p>", intro]
+             f"{_dt.datetime.now(_dt.UTC):%Y-%m-%d %H:%M UTC}</p>", intro]
     if claims:
         parts.append("<h2>The seed's claims, checked</h2>")
         parts.append(_html_table(["case", "claim", "measured", "verdict"], claims_rows(claims),
@@ -359,7 +362,8 @@ def write_report(path: Path, *, title: str, intro: str, claims=None,
     for heading, png, caption in figures:
         data = base64.b64encode(png).decode("ascii")
         parts.append(f"<h2>{html.escape(heading)}</h2><img alt='{html.escape(heading)}' "
-                     f"src='data:image/png;base64,{data}'><p class='note'>{html.escape(caption)}</p>")
+                     f"src='data:image/png;base64,{data}'>"
+                     f"<p class='note'>{html.escape(caption)}</p>")
     for heading, table_html in tables:
         parts.append(f"<h2>{html.escape(heading)}</h2>{table_html}")
     if files:
@@ -462,8 +466,9 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
     table = _html_table(["metric", *rows], [[m, *(rows[c][m] for c in rows)] for m in metrics])
     first = next(iter(cases.values()))
     params = _html_table(["parameter", "value"], _parameters(first))
-    faults = _html_table(["case", "faults"], [[n, "; ".join(_fault_text(f) for f in c.faults) or "none"]
-                                              for n, c in cases.items()])
+    faults = _html_table(["case", "faults"],
+                         [[n, "; ".join(_fault_text(f) for f in c.faults) or "none"]
+                          for n, c in cases.items()])
     side = _sideband_rows(cases, harmonic=2)
     side_table = _html_table(["line", *cases], side)
     from geardyn.study import CLAIM_THRESHOLDS
@@ -480,9 +485,10 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
         f"at {first.fs:g} Hz; whole study in {study.wall_time:.1f} s. "
         f"<b>{sum(c.holds for c in study.claims)} of {len(study.claims)} claims hold.</b></p>"
         "<p class='note'>Verdicts use fixed thresholds that read the seed's words; they are listed "
-        "under <code>geardyn.study.CLAIM_THRESHOLDS</code> (table below) and in docs/cli.md. A claim "
-        "that does not hold is reported as such.</p>"
-        f"<p class='note'>Reproduce: <code>geardyn demo --duration {study.duration:g} --out DIR</code>; "
+        "under <code>geardyn.study.CLAIM_THRESHOLDS</code> (table below) and in docs/cli.md. A "
+        "claim that does not hold is reported as such.</p>"
+        "<p class='note'>Reproduce: "
+        f"<code>geardyn demo --duration {study.duration:g} --out DIR</code>; "
         "the signals are in <code>signals/*.nc</code> with their full config as metadata.</p>")
     if study.warnings:
         intro += ("<p><b>Warnings raised by the model:</b></p><ul>"

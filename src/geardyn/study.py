@@ -11,6 +11,7 @@ claim that does not hold is reported as such.
 
 from __future__ import annotations
 
+import itertools
 import time as _time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -158,7 +159,8 @@ class SignalAnalysis:
 
     def summary(self) -> dict[str, float]:
         """The numbers of one row of the indicators table."""
-        row = {"rms": self.rms, "peak": self.peak, **{k: float(v) for k, v in self.indicators.items()}}
+        row = {"rms": self.rms, "peak": self.peak}
+        row.update({k: float(v) for k, v in self.indicators.items()})
         row["sideband_energy_tsa"] = self.total_sideband_energy
         for h, e in zip(HARMONICS, self.sync_sideband_energy, strict=True):
             row[f"sideband_energy_tsa_h{h}"] = float(e)
@@ -260,7 +262,8 @@ def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
     return SignalAnalysis(
         fs=fs, shaft_hz=shaft_hz, mesh_hz=mesh_hz, spectrum=spec, sidebands=table,
         harmonic_amplitude=harmonic_amp, sideband_energy=sideband_energy,
-        sync_sideband_energy=sync_energy, mesh_power_fraction=mesh_fraction, comb_lines=comb, tsa=sync, indicators=inds,
+        sync_sideband_energy=sync_energy, mesh_power_fraction=mesh_fraction, comb_lines=comb,
+        tsa=sync, indicators=inds,
         residual_peak_angle=float(angle), periodic_fraction=periodic, dominance=dominance,
         rms=float(np.sqrt(np.mean(x**2))), peak=float(np.max(np.abs(x))),
     )
@@ -313,6 +316,7 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     of the three steps (stiffness, dynamics, analysis), for a progress bar.
     """
     from geardyn import mesh_stiffness
+
     # (not `from geardyn import simulate`: the lazy export returns the module of that name)
     from geardyn.dynamics.simulate import simulate
 
@@ -347,7 +351,8 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     if settings.snr_db is not None:
         from geardyn.signals import add_noise
 
-        signal = np.asarray(add_noise(signal, settings.snr_db, np.random.default_rng(settings.seed)))
+        rng = np.random.default_rng(settings.seed)
+        signal = np.asarray(add_noise(signal, settings.snr_db, rng))
     timings["dynamics"] = _time.perf_counter() - t0
 
     say(f"{name}: analysis")
@@ -371,7 +376,8 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     }
     return CaseResult(
         name=name, label=label or CASE_LABELS.get(name, name), config=config, system=system,
-        faults=faults, stiffness=stiffness, shaft=shaft, signal=signal, fs=settings.fs, time_start=time_start,
+        faults=faults, stiffness=stiffness, shaft=shaft, signal=signal, fs=settings.fs,
+        time_start=time_start,
         companions=companions,
         contact_loss_fraction=float(np.mean(np.asarray(response.contact_loss))),
         analysis=analysis, timings=timings,
@@ -428,6 +434,11 @@ class Claim:
         return "holds" if self.holds else "does not hold"
 
 
+def _floor(analysis) -> float:
+    """Sideband energy of a case, floored so that ratios to it stay finite."""
+    return max(analysis.total_sideband_energy, 1e-300)
+
+
 def _db(ratio: float) -> float:
     return float(10 * np.log10(max(ratio, 1e-300)))
 
@@ -462,7 +473,8 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     spec = A["healthy"].spectrum
     band = spec.frequency_hz > 0.5 * fp
     f_top = float(spec.frequency_hz[band][np.argmax(spec.amplitude[band])])
-    top_is_mesh = abs(f_top / fm - round(f_top / fm)) * fm <= 2 * spec.resolution_hz and round(f_top / fm) >= 1
+    k_top = round(f_top / fm)
+    top_is_mesh = k_top >= 1 and abs(f_top - k_top * fm) <= 2 * spec.resolution_hz
     claims.append(Claim(
         "healthy", f"the mesh frequency {fm:g} Hz and its harmonics dominate the spectrum",
         f"{100 * frac:.1f} % of the spectral power within +-2 bins of k x {fm:g} Hz "
@@ -477,7 +489,8 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     in_window = (ang <= window + mesh_angle) or (ang >= 2 * np.pi - mesh_angle)
     kurt = {k: A[k].residual_kurtosis for k in A}
     claims.append(Claim(
-        "crack", f"periodic impacts once per pinion revolution (f_p = {fp:g} Hz) at the cracked tooth",
+        "crack",
+        f"periodic impacts once per pinion revolution (f_p = {fp:g} Hz) at the cracked tooth",
         f"TSA residual peak at {np.degrees(ang):.1f} deg (cracked tooth in mesh 0-"
         f"{np.degrees(window):.1f} deg, +-1 mesh period allowed); residual kurtosis "
         f"{kurt['crack']:.2f} vs healthy {kurt['healthy']:.2f}",
@@ -502,8 +515,7 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
         "pit", "f_p sidebands present but much weaker than for the crack",
         f"pit synchronous sideband energy {ratio:+.1f} dB re crack (threshold "
         f"{th['pit_vs_crack_sideband_db']:+.0f} dB); "
-        f"{_db(A['pit'].total_sideband_energy / max(A['healthy'].total_sideband_energy, 1e-300)):+.1f}"
-        " dB re healthy",
+        f"{_db(A['pit'].total_sideband_energy / _floor(A['healthy'])):+.1f} dB re healthy",
         bool(ratio <= th["pit_vs_crack_sideband_db"]
              and A["pit"].total_sideband_energy > A["healthy"].total_sideband_energy)))
 
@@ -524,7 +536,8 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     claims.append(Claim(
         "missing", "very large shocks once per pinion revolution",
         f"peak |a| {A['missing'].peak:.3g} = {shock:.1f} x healthy (threshold "
-        f"{th['missing_shock_ratio']:g}); the largest event of {100 * per:.0f} % of the revolutions "
+        f"{th['missing_shock_ratio']:g}); the largest event of {100 * per:.0f} % of the "
+        f"revolutions "
         f"starts within one mesh period of the same angle (healthy: "
         f"{100 * A['healthy'].periodic_fraction:.0f} %; threshold "
         f"{100 * th['periodic_fraction']:.0f} %); it is {dom:.1f} x the largest |a| a quarter "
@@ -542,7 +555,8 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     lines = A["missing"].comb_lines
     claims.append(Claim(
         "missing", "a wide comb of f_p sidebands with amplitudes comparable to the mesh harmonics",
-        f"{lines} f_p lines up to {HARMONICS[-1]} f_m reach {100 * th['comb_relative']:.0f} % of the "
+        f"{lines} f_p lines up to {HARMONICS[-1]} f_m reach "
+        f"{100 * th['comb_relative']:.0f} % of the "
         f"largest mesh harmonic (crack: {A['crack'].comb_lines}, healthy: "
         f"{A['healthy'].comb_lines}; threshold {th['comb_min_lines']}); largest sideband / its "
         f"harmonic = {comparable:.2f} (threshold {th['comparable_ratio']:g})",
@@ -553,12 +567,13 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     sbe = [A[k].total_sideband_energy for k in order]
     claims.append(Claim(
         "all", "severity ordering missing > crack > pit > healthy in synchronous sideband energy",
-        ", ".join(f"{k} {_db(v / max(sbe[-1], 1e-300)):+.1f} dB" for k, v in zip(order, sbe, strict=True))
+        ", ".join(f"{k} {_db(v / max(sbe[-1], 1e-300)):+.1f} dB"
+                  for k, v in zip(order, sbe, strict=True))
         + " (re healthy)",
-        bool(all(a > b for a, b in zip(sbe, sbe[1:])))))
+        bool(all(a > b for a, b in itertools.pairwise(sbe)))))
     ks = [kurt[k] for k in order]
     claims.append(Claim(
         "all", "severity ordering missing > crack > pit > healthy in residual kurtosis (NA4)",
         ", ".join(f"{k} {v:.2f}" for k, v in zip(order, ks, strict=True)),
-        bool(all(a > b for a, b in zip(ks, ks[1:])))))
+        bool(all(a > b for a, b in itertools.pairwise(ks)))))
     return tuple(claims)

@@ -58,9 +58,20 @@ def demo_dir(tmp_path_factory):
 
 
 def test_demo_writes_the_report_and_everything_in_it(demo_dir):
-    for name in ("tvms.png", "waveforms.png", "spectra.png", "zoom_2fm.png", "tsa_residual.png",
-                 "indicators.png", "indicators.csv", "indicators.md", "claims.md", "tvms.csv",
-                 "sidebands.csv", "report.html"):
+    for name in (
+        "tvms.png",
+        "waveforms.png",
+        "spectra.png",
+        "zoom_2fm.png",
+        "tsa_residual.png",
+        "indicators.png",
+        "indicators.csv",
+        "indicators.md",
+        "claims.md",
+        "tvms.csv",
+        "sidebands.csv",
+        "report.html",
+    ):
         assert (demo_dir / name).stat().st_size > 100, name
     html = (demo_dir / "report.html").read_text()
     assert html.count("data:image/png;base64,") == 6  # self-contained: figures embedded
@@ -98,8 +109,15 @@ def test_demo_signals_carry_their_metadata(demo_dir):
 
 @pytest.mark.parametrize("name", ["healthy", "crack", "pit", "missing"])
 def test_simulate_each_example(name, tmp_path, capsys):
-    args = ["simulate", str(EXAMPLES / f"{name}.toml"), "--out", str(tmp_path), "--duration",
-            "0.2", "--quiet"]
+    args = [
+        "simulate",
+        str(EXAMPLES / f"{name}.toml"),
+        "--out",
+        str(tmp_path),
+        "--duration",
+        "0.2",
+        "--quiet",
+    ]
     if name != "crack":
         args.append("--no-plots")  # figures once are enough for the test time
     assert main(args) == 0
@@ -108,20 +126,41 @@ def test_simulate_each_example(name, tmp_path, capsys):
     assert rec.values.size == round(0.2 * 51200) and rec.attrs["case"] == name
     stated = tomllib.loads((EXAMPLES / f"{name}.toml").read_text())
     saved = tomllib.loads(rec.attrs["config_toml"])
-    assert saved.get("faults", []) == [{"gear": "pinion", "tooth": 0, **f} | {"type": f["type"]}
-                                       for f in stated.get("faults", [])]
+    assert saved.get("faults", []) == [
+        {"gear": "pinion", "tooth": 0, **f} | {"type": f["type"]} for f in stated.get("faults", [])
+    ]
     assert saved["simulation"]["duration"] == 0.2  # the override
     if name == "crack":
-        for suffix in ("tvms.png", "waveform.png", "spectrum.png", "zoom_2fm.png", "tsa.png",
-                       "report.html"):
+        for suffix in (
+            "tvms.png",
+            "waveform.png",
+            "spectrum.png",
+            "zoom_2fm.png",
+            "tsa.png",
+            "report.html",
+        ):
             assert (tmp_path / f"crack_{suffix}").exists(), suffix
 
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     out = tmp_path_factory.mktemp("sim")
-    assert main(["simulate", str(EXAMPLES / "crack.toml"), "--out", str(out), "--duration",
-                 "0.3", "--csv", "--no-plots", "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                str(EXAMPLES / "crack.toml"),
+                "--out",
+                str(out),
+                "--duration",
+                "0.3",
+                "--csv",
+                "--no-plots",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     return out
 
 
@@ -134,8 +173,22 @@ def test_analyze_saved_file_and_its_csv_agree(written, tmp_path, capsys):
     # the CSV has no metadata: the shaft and teeth must be given
     assert main(["analyze", str(written / "crack.csv"), "--quiet"]) == 2
     assert "--shaft-hz is required" in _error_line(capsys)
-    assert main(["analyze", str(written / "crack.csv"), "--shaft-hz", "30", "--teeth", "23",
-                 "--out", str(tmp_path / "b"), "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "analyze",
+                str(written / "crack.csv"),
+                "--shaft-hz",
+                "30",
+                "--teeth",
+                "23",
+                "--out",
+                str(tmp_path / "b"),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     a = pd.read_csv(tmp_path / "a" / "crack_indicators.csv", index_col=0)["value"]
     b = pd.read_csv(tmp_path / "b" / "crack_indicators.csv", index_col=0)["value"]
     # same signal, CSV keeps 10 significant digits; time_start read from its time column
@@ -150,7 +203,10 @@ def test_analyze_saved_file_and_its_csv_agree(written, tmp_path, capsys):
         ("[system]\npinon_mass = 0.2\n", "unknown key 'system.pinon_mass'"),
         ("[system]\npinion_mass = 'x'\n", "system.pinion_mass must be a finite number"),
         ("[simulation]\nfs = -1\n", "simulation.fs must be in (0, 1e+08]; got -1.0"),
-        ("[[faults]]\ntype = 'broken'\n", "faults[0].type must be one of 'crack', 'pit', 'missing'"),
+        (
+            "[[faults]]\ntype = 'broken'\n",
+            "faults[0].type must be one of 'crack', 'pit', 'missing'",
+        ),
         ("[gears.pinion]\nbore_radius = 0.03\n", "[gears.pinion]"),
     ],
 )
@@ -171,15 +227,21 @@ def test_real_entry_point_in_a_subprocess(tmp_path, written):
     assert GEARDYN.exists(), GEARDYN
     bad = tmp_path / "bad.toml"
     bad.write_text("[simulation]\nduraton = 1\n")
-    run = subprocess.run([str(GEARDYN), "simulate", str(bad)], capture_output=True, text=True,
-                         timeout=120)
+    run = subprocess.run(
+        [str(GEARDYN), "simulate", str(bad)], capture_output=True, text=True, timeout=120
+    )
     assert run.returncode == 2
     assert run.stderr.strip().splitlines() == [
         "geardyn: error: bad.toml: unknown key 'simulation.duraton'; allowed keys in "
         "[simulation]: duration, fs, seed, sensor_direction_deg, sensor_location, "
-        "sensor_quantity, settle, snr_db (did you mean 'duration'?)"]
-    run = subprocess.run([str(GEARDYN), "analyze", str(written / "crack.nc"), "--quiet"],
-                         capture_output=True, text=True, timeout=120)
+        "sensor_quantity, settle, snr_db (did you mean 'duration'?)"
+    ]
+    run = subprocess.run(
+        [str(GEARDYN), "analyze", str(written / "crack.nc"), "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert run.returncode == 0 and run.stdout == "" and run.stderr == ""
 
 
@@ -197,8 +259,9 @@ def test_global_quiet_and_failure_exit_code(monkeypatch, tmp_path, capsys, writt
     monkeypatch.setattr(geardyn.study, "run_study", boom)
     assert main(["demo", "--out", str(tmp_path), "--quiet"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["geardyn: failed: RuntimeError: integrator exploded "
-                   "(set GEARDYN_DEBUG=1 for the traceback)"]
+    assert err == [
+        "geardyn: failed: RuntimeError: integrator exploded (set GEARDYN_DEBUG=1 for the traceback)"
+    ]
 
 
 def test_demo_duration_below_what_the_analysis_resolves_is_a_usage_error(capsys):

@@ -80,7 +80,9 @@ def test_overrides_reach_the_built_objects():
         duration = 0.5
         snr_db = 20
         seed = 3
-        """, "rig.toml")
+        """,
+        "rig.toml",
+    )
     system, _, settings, stiffness = cfg.build()
     assert stiffness == {"elasticity": "plane_stress", "points_per_mesh": 64}
     assert system.pair.pinion.teeth == 25
@@ -122,28 +124,62 @@ def test_to_toml_round_trips():
     [
         # unknown keys, with a suggestion
         ("[sytem]\npinion_mass = 1", r"bad\.toml: unknown table \[sytem\].*did you mean 'system'"),
-        ("[system]\npinon_mass = 1", r"unknown key 'system\.pinon_mass'.*did you mean 'pinion_mass'"),
+        (
+            "[system]\npinon_mass = 1",
+            r"unknown key 'system\.pinon_mass'.*did you mean 'pinion_mass'",
+        ),
         ("[gears.pinion]\nteth = 23", r"unknown key 'gears\.pinion\.teth'.*did you mean 'teeth'"),
-        ("[[faults]]\ntype = 'crack'\ndepht = 1e-3", r"unknown key 'faults\[0\]\.depht'.*did you mean 'depth'"),
+        (
+            "[[faults]]\ntype = 'crack'\ndepht = 1e-3",
+            r"unknown key 'faults\[0\]\.depht'.*did you mean 'depth'",
+        ),
         ("[simulation]\nduraton = 1", r"'simulation\.duraton'.*did you mean 'duration'"),
         # wrong types
-        ("[system]\npinion_mass = 'heavy'", r"system\.pinion_mass must be a finite number in \(0, inf\); got 'heavy'"),
-        ("[gears.pinion]\nteeth = 23.5", r"gears\.pinion\.teeth must be an integer in \[5, 10000\]; got 23\.5"),
+        (
+            "[system]\npinion_mass = 'heavy'",
+            r"system\.pinion_mass must be a finite number in \(0, inf\); got 'heavy'",
+        ),
+        (
+            "[gears.pinion]\nteeth = 23.5",
+            r"gears\.pinion\.teeth must be an integer in \[5, 10000\]; got 23\.5",
+        ),
         ("[simulation]\nseed = true", r"simulation\.seed must be an integer"),
         ("system = 3", r"\[system\] must be a table; got int 3"),
         ("faults = {type = 'crack'}", r"faults must be an array of tables"),
         # out of range
         ("[system]\npinion_mass = -0.2", r"system\.pinion_mass must be in \(0, inf\); got -0\.2"),
-        ("[operation]\npinion_speed_rpm = 0", r"operation\.pinion_speed_rpm must be in \(0, 100000\]; got 0\.0"),
+        (
+            "[operation]\npinion_speed_rpm = 0",
+            r"operation\.pinion_speed_rpm must be in \(0, 100000\]; got 0\.0",
+        ),
         ("[simulation]\nduration = 0", r"simulation\.duration must be in \(0, 3600\]; got 0\.0"),
-        ("[gears.pinion.material]\npoisson_ratio = 0.5", r"poisson_ratio must be in \[0, 0\.5\); got 0\.5"),
-        ("[system]\nbearing_stiffness = [1e8, -1]", r"system\.bearing_stiffness\[1\] must be in \(0, inf\); got -1\.0"),
-        ("[[faults]]\ntype = 'crack'\nangle_deg = 120", r"faults\[0\]\.angle_deg must be in \[0, 90\]; got 120\.0"),
+        (
+            "[gears.pinion.material]\npoisson_ratio = 0.5",
+            r"poisson_ratio must be in \[0, 0\.5\); got 0\.5",
+        ),
+        (
+            "[system]\nbearing_stiffness = [1e8, -1]",
+            r"system\.bearing_stiffness\[1\] must be in \(0, inf\); got -1\.0",
+        ),
+        (
+            "[[faults]]\ntype = 'crack'\nangle_deg = 120",
+            r"faults\[0\]\.angle_deg must be in \[0, 90\]; got 120\.0",
+        ),
         # unknown choices
-        ("[[faults]]\ntype = 'crak'", r"faults\[0\]\.type must be one of 'crack', 'pit', 'missing'; got 'crak' \(did you mean 'crack'\?\)"),
-        ("[[faults]]\ntype = 'pit'\ngear = 'pinon'", r"faults\[0\]\.gear must be one of 'pinion', 'gear'; got 'pinon'"),
+        (
+            "[[faults]]\ntype = 'crak'",
+            r"faults\[0\]\.type must be one of 'crack', 'pit', 'missing'; got 'crak' "
+            r"\(did you mean 'crack'\?\)",
+        ),
+        (
+            "[[faults]]\ntype = 'pit'\ngear = 'pinon'",
+            r"faults\[0\]\.gear must be one of 'pinion', 'gear'; got 'pinon'",
+        ),
         ("[[faults]]\ngear = 'pinion'", r"faults\[0\]\.type is required"),
-        ("[stiffness]\nroot = 'fillet'", r"stiffness\.root must be one of 'trochoid', 'simplified'"),
+        (
+            "[stiffness]\nroot = 'fillet'",
+            r"stiffness\.root must be one of 'trochoid', 'simplified'",
+        ),
         # not TOML at all
         ("[system\npinion_mass = 1", r"bad\.toml: not valid TOML"),
     ],

@@ -19,10 +19,21 @@ def test_netcdf_round_trip_is_exact_with_metadata(tmp_path):
     x = _signal()
     force = np.linspace(900.0, 950.0, x.size)
     loss = x > 0.9
-    path = write_signal(tmp_path / "crack", x, FS, case="crack", time_start=0.05,
-                        attrs={"shaft_frequency_hz": 30.0, "pinion_teeth": 23, "note": None,
-                               "flag": True, "config_toml": "[simulation]\nduration = 1.0\n"},
-                        companions={"mesh_force": (force, "N"), "contact_loss": (loss, "1")})
+    path = write_signal(
+        tmp_path / "crack",
+        x,
+        FS,
+        case="crack",
+        time_start=0.05,
+        attrs={
+            "shaft_frequency_hz": 30.0,
+            "pinion_teeth": 23,
+            "note": None,
+            "flag": True,
+            "config_toml": "[simulation]\nduration = 1.0\n",
+        },
+        companions={"mesh_force": (force, "N"), "contact_loss": (loss, "1")},
+    )
     assert path.suffix == ".nc"
     rec = read_signal(path)
     np.testing.assert_array_equal(rec.values, x)  # float64 stored exactly
@@ -56,7 +67,9 @@ def test_other_variable_is_read_with_column(tmp_path):
     rec = read_signal(path, column="mesh_force")
     np.testing.assert_array_equal(rec.values, 2 * x)
     assert rec.units == "N"
-    with pytest.raises(GearDesignError, match=r"variable must be one of .*did you mean 'mesh_force'"):
+    with pytest.raises(
+        GearDesignError, match=r"variable must be one of .*did you mean 'mesh_force'"
+    ):
         read_signal(path, column="mesh_forse")
 
 

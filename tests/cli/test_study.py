@@ -9,6 +9,8 @@ Where the seed's ordering does not hold in geardyn's model, the tests pin what i
 (with a tolerance) and check that the claims table says so.
 """
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -66,7 +68,9 @@ def test_missing_tooth_tvms_is_zero_where_no_other_pair_meshes(study):
     pair = case.system.pair
     mesh = 2 * np.pi / pair.pinion.teeth
     k = case.stiffness
-    alone = (k.angle > (pair.contact_ratio - 1) * mesh + 1e-3 * mesh) & (k.angle < mesh - 1e-3 * mesh)
+    alone = (k.angle > (pair.contact_ratio - 1) * mesh + 1e-3 * mesh) & (
+        k.angle < mesh - 1e-3 * mesh
+    )
     assert alone.sum() > 10
     np.testing.assert_array_equal(k.total[alone], 0.0)
     healthy = study.cases["healthy"].stiffness
@@ -130,14 +134,14 @@ def test_ordering_claims_report_what_was_measured(study):
     order = ("missing", "crack", "pit", "healthy")
     sbe = [_sbe(study, k) for k in order]
     na4 = [_na4(study, k) for k in order]
-    assert sbe_claim.holds == all(a > b for a, b in zip(sbe, sbe[1:]))
-    assert na4_claim.holds == all(a > b for a, b in zip(na4, na4[1:]))
+    assert sbe_claim.holds == all(a > b for a, b in itertools.pairwise(sbe))
+    assert na4_claim.holds == all(a > b for a, b in itertools.pairwise(na4))
     assert f"crack {na4[1]:.2f}" in na4_claim.measured
 
 
 def test_tsa_angles_stay_pinion_angles_when_settling_is_not_whole_revolutions():
-    from geardyn.study import run_case, seed_config
     from geardyn.config import parse_simulation_config
+    from geardyn.study import run_case, seed_config
 
     data = seed_config("crack", duration=0.3).to_dict()
     data["simulation"]["settle"] = 0.05  # 1.5 pinion revolutions
@@ -167,7 +171,8 @@ def test_gear_fault_is_analysed_on_the_gear_shaft_over_the_hunting_period():
     from geardyn.study import run_case
 
     cfg = parse_simulation_text(
-        "[[faults]]\ntype = 'missing'\ngear = 'gear'\ntooth = 10\n[simulation]\nduration = 0.6\n")
+        "[[faults]]\ntype = 'missing'\ngear = 'gear'\ntooth = 10\n[simulation]\nduration = 0.6\n"
+    )
     case = run_case("gear-missing", cfg)
     pair = case.system.pair
     assert case.shaft == "gear" and case.teeth == 84

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 from types import SimpleNamespace
+from typing import Annotated
 
 import typer
 
@@ -13,14 +14,27 @@ from geardyn.cli._app import QUIET_OPTION, app, make_console
 
 @app.command()
 def analyze(
-    signal_file: Path = typer.Argument(..., help="A geardyn .nc signal file, or a CSV with a header row."),
-    fs: float | None = typer.Option(None, "--fs", min=0.0, help="Sampling rate [Hz] (default: from the file)."),
-    shaft_hz: float | None = typer.Option(None, "--shaft-hz", min=0.0,
-                                          help="Shaft frequency [Hz] (default: the file's shaft_frequency_hz)."),
-    teeth: int | None = typer.Option(None, "--teeth", min=1,
-                                     help="Teeth on that shaft (default: the file's teeth attribute)."),
-    column: str | None = typer.Option(None, "--column", "-c", help="Variable or CSV column to analyse."),
-    out: Path | None = typer.Option(None, "--out", "-o", help="Also write figures and CSV tables here."),
+    signal_file: Annotated[
+        Path, typer.Argument(help="A geardyn .nc signal file, or a CSV with a header row.")
+    ],
+    fs: float | None = typer.Option(
+        None, "--fs", min=0.0, help="Sampling rate [Hz] (default: from the file)."
+    ),
+    shaft_hz: float | None = typer.Option(
+        None,
+        "--shaft-hz",
+        min=0.0,
+        help="Shaft frequency [Hz] (default: the file's shaft_frequency_hz).",
+    ),
+    teeth: int | None = typer.Option(
+        None, "--teeth", min=1, help="Teeth on that shaft (default: the file's teeth attribute)."
+    ),
+    column: str | None = typer.Option(
+        None, "--column", "-c", help="Variable or CSV column to analyse."
+    ),
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Also write figures and CSV tables here.")
+    ] = None,
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Spectrum, f_p sidebands, TSA and condition indicators of one signal.
@@ -55,8 +69,11 @@ def analyze(
     time_start = float(record.attrs.get("time_start", 0.0))
     analysis = analyze_signal(record.values, record.fs, float(shaft), int(z), time_start=time_start)
     case = record.attrs.get("case") or signal_file.stem
-    print_summary(console, analysis, f"{case}: {record.name} [{record.units or '?'}], "
-                  f"{record.fs:g} Hz, {record.duration:.3g} s")
+    print_summary(
+        console,
+        analysis,
+        f"{case}: {record.name} [{record.units or '?'}], {record.fs:g} Hz, {record.duration:.3g} s",
+    )
     if out is not None:
         written = _write(out, signal_file.stem, record, analysis, time_start)
         console.print(f"Wrote {', '.join(str(p) for p in written)}.")
@@ -74,12 +91,21 @@ def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Pa
     side = out / f"{stem}_sidebands.csv"
     analysis.sidebands.to_pandas().to_csv(side, index=False, float_format="%.6g")
     # The figure helpers take "cases": a signal with its analysis is enough for these four.
-    case = SimpleNamespace(analysis=analysis, label=record.attrs.get("case") or stem,
-                           signal=record.values, fs=record.fs, time_start=time_start)
+    case = SimpleNamespace(
+        analysis=analysis,
+        label=record.attrs.get("case") or stem,
+        signal=record.values,
+        fs=record.fs,
+        time_start=time_start,
+    )
     cases = {stem: case}
     paths = [ind, side]
-    for fig, suffix in ((figure_spectra(cases), "spectrum"), (figure_zoom(cases), "zoom_2fm"),
-                        (figure_tsa(cases), "tsa"), (figure_waveforms(cases), "waveform")):
+    for fig, suffix in (
+        (figure_spectra(cases), "spectrum"),
+        (figure_zoom(cases), "zoom_2fm"),
+        (figure_tsa(cases), "tsa"),
+        (figure_waveforms(cases), "waveform"),
+    ):
         path = out / f"{stem}_{suffix}.png"
         path.write_bytes(_png(fig))
         paths.append(path)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -14,8 +15,15 @@ def progress_bar(console, total: int, description: str):
     """A rich progress bar and a ``progress(message, done)`` callback that drives it."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    bar = Progress(TextColumn("{task.description:<34}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                   TimeElapsedColumn(), console=console, transient=False, disable=console.quiet)
+    bar = Progress(
+        TextColumn("{task.description:<34}"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total}"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+        disable=console.quiet,
+    )
     task = bar.add_task(description, total=total)
 
     def progress(message: str, done: bool) -> None:
@@ -44,10 +52,20 @@ def print_claims(console, claims) -> None:
 
 @app.command()
 def demo(
-    out: Path = typer.Option(Path("demo-output"), "--out", "-o", help="Folder to write into (created)."),
-    duration: float = typer.Option(1.0, "--duration", "-d", min=0.2, max=60.0,
-                                   help="Signal length per case after settling [s]."),
-    snr_db: float | None = typer.Option(None, "--snr-db", help="Add white noise at this SNR [dB] (default: none)."),
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder to write into (created).")
+    ] = Path("demo-output"),
+    duration: float = typer.Option(
+        1.0,
+        "--duration",
+        "-d",
+        min=0.2,
+        max=60.0,
+        help="Signal length per case after settling [s].",
+    ),
+    snr_db: float | None = typer.Option(
+        None, "--snr-db", help="Add white noise at this SNR [dB] (default: none)."
+    ),
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Reproduce the seed study: healthy pair, root crack, pit and missing tooth on the pinion.
@@ -79,5 +97,7 @@ def demo(
         console.print(f"[yellow]note[/]: {note}")
     print_claims(console, study.claims)
     held = sum(c.holds for c in study.claims)
-    console.print(f"{held} of {len(study.claims)} claims hold. Wrote {len(written)} files to "
-                  f"{out}/ (open {out / 'report.html'}) in {time.perf_counter() - t0:.1f} s.")
+    console.print(
+        f"{held} of {len(study.claims)} claims hold. Wrote {len(written)} files to "
+        f"{out}/ (open {out / 'report.html'}) in {time.perf_counter() - t0:.1f} s."
+    )

@@ -6,6 +6,7 @@ import dataclasses
 import html
 import time
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -27,25 +28,43 @@ def print_summary(console, analysis, title: str) -> None:
     table.add_row("signal peak", f"{analysis.peak:.4g}")
     table.add_row("mesh power fraction", f"{analysis.mesh_power_fraction:.3f}")
     console.print(table)
-    lines = Table(title=f"mesh harmonics (f_m = {analysis.mesh_hz:g} Hz) and sidebands at "
-                        f"+-1..6 x {analysis.shaft_hz:.4g} Hz (shaft)")
+    lines = Table(
+        title=f"mesh harmonics (f_m = {analysis.mesh_hz:g} Hz) and sidebands at "
+        f"+-1..6 x {analysis.shaft_hz:.4g} Hz (shaft)"
+    )
     for col in ("harmonic", "frequency [Hz]", "amplitude", "sideband energy", "SER"):
         lines.add_column(col, justify="right")
     ser = analysis.sidebands.ser
     for i, h in enumerate(HARMONICS):
-        lines.add_row(str(h), f"{h * analysis.mesh_hz:g}", f"{analysis.harmonic_amplitude[i]:.4g}",
-                      f"{analysis.sideband_energy[i]:.4g}", f"{ser[i]:.3f}")
+        lines.add_row(
+            str(h),
+            f"{h * analysis.mesh_hz:g}",
+            f"{analysis.harmonic_amplitude[i]:.4g}",
+            f"{analysis.sideband_energy[i]:.4g}",
+            f"{ser[i]:.3f}",
+        )
     console.print(lines)
 
 
 @app.command()
 def simulate(
-    config: Path = typer.Argument(..., help="TOML config (see docs/cli.md; an empty file = the healthy reference rig)."),
-    out: Path = typer.Option(Path("."), "--out", "-o", help="Folder to write into (created)."),
-    duration: float | None = typer.Option(None, "--duration", "-d", min=0.0, help="Override simulation.duration [s]."),
+    config: Annotated[
+        Path,
+        typer.Argument(
+            help="TOML config (see docs/cli.md; an empty file = the healthy reference rig)."
+        ),
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder to write into (created).")
+    ] = Path("."),
+    duration: float | None = typer.Option(
+        None, "--duration", "-d", min=0.0, help="Override simulation.duration [s]."
+    ),
     fs: float | None = typer.Option(None, "--fs", min=0.0, help="Override simulation.fs [Hz]."),
     snr_db: float | None = typer.Option(None, "--snr-db", help="Override simulation.snr_db [dB]."),
-    csv: bool = typer.Option(False, "--csv", help="Also write the signal as CSV (time, acceleration)."),
+    csv: bool = typer.Option(
+        False, "--csv", help="Also write the signal as CSV (time, acceleration)."
+    ),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write figures and report.html."),
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -67,13 +86,15 @@ def simulate(
 
     console = make_console(quiet)
     cfg = load_simulation_config(config)
-    overrides = {k: v for k, v in (("duration", duration), ("fs", fs), ("snr_db", snr_db))
-                 if v is not None}
+    overrides = {
+        k: v for k, v in (("duration", duration), ("fs", fs), ("snr_db", snr_db)) if v is not None
+    }
     if overrides:  # re-validate through the schema, so the limits are the config's
         data = cfg.to_dict()
         data["simulation"] = {**data.get("simulation", {}), **overrides}
-        cfg = dataclasses.replace(parse_simulation_config(data, source=cfg.source + " (+ options)"),
-                                  source=cfg.source)
+        cfg = dataclasses.replace(
+            parse_simulation_config(data, source=cfg.source + " (+ options)"), source=cfg.source
+        )
     cfg.build()  # every spec checked before the progress bar starts
     name = config.stem
     t0 = time.perf_counter()
@@ -86,7 +107,9 @@ def simulate(
     written = _write_outputs(case, out, csv=csv, plots=plots)
     a = case.analysis
     print_summary(console, a, f"{name}: {case.fs:g} Hz, {a.rms:.4g} m/s^2 rms")
-    console.print(f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s.")
+    console.print(
+        f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s."
+    )
 
 
 def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
@@ -96,8 +119,9 @@ def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
     name = case.name
     written = write_case_signals(out, {name: case})
     if csv:
-        written.append(write_signal_csv(out / f"{name}.csv", case.signal, case.fs,
-                                        time_start=case.time_start))
+        written.append(
+            write_signal_csv(out / f"{name}.csv", case.signal, case.fs, time_start=case.time_start)
+        )
     if plots:
         written += _write_figures(case, out)
     return written
@@ -105,18 +129,29 @@ def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
 
 def _write_figures(case, out: Path) -> list[Path]:
     from geardyn import mesh_stiffness
-    from geardyn.report import (_html_table, _parameters, _png, figure_spectra, figure_tsa,
-                                figure_tvms, figure_waveforms, figure_zoom, indicator_table,
-                                write_report)
+    from geardyn.report import (
+        _html_table,
+        _parameters,
+        _png,
+        figure_spectra,
+        figure_tsa,
+        figure_tvms,
+        figure_waveforms,
+        figure_zoom,
+        indicator_table,
+        write_report,
+    )
 
     name = case.name
     cases = {name: case}
     healthy = mesh_stiffness(case.system.pair, revolutions=1) if case.faults else None
-    figs = [("Mesh stiffness", figure_tvms(cases, healthy=healthy), "tvms"),
-            ("Waveform", figure_waveforms(cases), "waveform"),
-            ("Spectrum", figure_spectra(cases), "spectrum"),
-            ("Zoom around 2 f_m", figure_zoom(cases), "zoom_2fm"),
-            ("TSA residual", figure_tsa(cases), "tsa")]
+    figs = [
+        ("Mesh stiffness", figure_tvms(cases, healthy=healthy), "tvms"),
+        ("Waveform", figure_waveforms(cases), "waveform"),
+        ("Spectrum", figure_spectra(cases), "spectrum"),
+        ("Zoom around 2 f_m", figure_zoom(cases), "zoom_2fm"),
+        ("TSA residual", figure_tsa(cases), "tsa"),
+    ]
     paths, embedded = [], []
     for heading, fig, suffix in figs:
         png = _png(fig)
@@ -125,9 +160,18 @@ def _write_figures(case, out: Path) -> list[Path]:
         paths.append(path)
         embedded.append((heading, png, ""))
     row = indicator_table(cases)[name]
-    tables = [("Indicators", _html_table(["metric", name], [[k, v] for k, v in row.items()])),
-              ("Parameters", _html_table(["parameter", "value"], _parameters(case))),
-              ("Config", f"<pre>{html.escape(case.config.to_toml())}</pre>")]
-    paths.append(write_report(out / f"{name}_report.html", title=f"geardyn simulate: {name}",
-                              intro="", figures=embedded, tables=tables))
+    tables = [
+        ("Indicators", _html_table(["metric", name], [[k, v] for k, v in row.items()])),
+        ("Parameters", _html_table(["parameter", "value"], _parameters(case))),
+        ("Config", f"<pre>{html.escape(case.config.to_toml())}</pre>"),
+    ]
+    paths.append(
+        write_report(
+            out / f"{name}_report.html",
+            title=f"geardyn simulate: {name}",
+            intro="",
+            figures=embedded,
+            tables=tables,
+        )
+    )
     return paths
