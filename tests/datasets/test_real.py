@@ -18,13 +18,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from test_store import assert_same_store
 
 import geardyn
-from geardyn.datasets import DONE, PENDING, load_spec, make_dataset, parse_spec, plan_sweep, read_status
+from geardyn.datasets import (
+    DONE,
+    PENDING,
+    load_spec,
+    make_dataset,
+    parse_spec,
+    plan_sweep,
+    read_status,
+)
 from geardyn.dynamics import simulate
 from geardyn.signals import add_noise, indicators
-
-from test_store import assert_same_store
 
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")

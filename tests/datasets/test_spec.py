@@ -64,7 +64,8 @@ def test_round_trip_and_hash():
         cases=[FaultCase("healthy"),
                FaultCase("crack", ({"type": "crack", "depth": [0.5e-3, 1.0e-3]},)),
                FaultCase("crack+pit", ({"type": "crack", "depth": 1.0e-3},
-                                       {"type": "pit", "depth": Random(1e-4, 5e-4, 2, "loguniform")}))])
+                                       {"type": "pit",
+                                        "depth": Random(1e-4, 5e-4, 2, "loguniform")}))])
     assert python.hash == spec.hash
     changed = parse_spec({**good(), "dataset": {**good()["dataset"], "seed": 8}})
     assert changed.hash != spec.hash
@@ -86,7 +87,8 @@ def test_plan_counts_and_labels():
     torques = set(c["pinion_torque"])
     assert len(torques) == 3 and all(5.0 <= t <= 20.0 for t in torques)
     # Random draws depend on the spec (seed and key path) only: planning twice gives the same.
-    assert np.array_equal(plan_sweep(parse_spec(good())).coords["pinion_torque"], c["pinion_torque"])
+    again = plan_sweep(parse_spec(good()))
+    assert np.array_equal(again.coords["pinion_torque"], c["pinion_torque"])
     # Samples of one combination share every parameter but SNR and replicate.
     for task in plan.tasks:
         idx = [s[0] for s in task.samples]
@@ -130,7 +132,8 @@ def _with(path, value):
     (("axes", "pinion_torque"), {"random": "uniform", "low": 20.0, "high": 5.0, "count": 3},
      r"axes\.pinion_torque\.high must be > low = 20\.0; got 5\.0"),
     (("axes", "pinion_torque"), {"random": "gauss", "low": 1.0, "high": 5.0, "count": 3},
-     r"axes\.pinion_torque\.random must be one of 'uniform', 'loguniform', 'integers'; got 'gauss'"),
+     r"axes\.pinion_torque\.random must be one of 'uniform', 'loguniform', 'integers'; "
+     r"got 'gauss'"),
     (("axes", "snr_db"), [10.0, 10.0], r"axes\.snr_db must not repeat a value"),
     (("dataset", "samples_per_combination"), 0,
      r"dataset\.samples_per_combination must be in \[1, 1e\+06\]; got 0"),

@@ -6,6 +6,7 @@ geardyn_dataset_fakes.py, whose exact output is known, so every stored number ca
 
 import math
 
+import geardyn_dataset_fakes as fakes
 import numpy as np
 import pytest
 import xarray as xr
@@ -13,8 +14,6 @@ import xarray as xr
 import geardyn
 from geardyn import GearDesignError
 from geardyn.datasets import DONE, FAILED, PENDING, make_dataset, parse_spec, read_status
-
-import geardyn_dataset_fakes as fakes
 
 SPEC = {
     "dataset": {"seed": 11, "duration": 0.06, "fs": 20000.0, "samples_per_combination": 2,
@@ -166,7 +165,8 @@ def test_changed_spec_and_foreign_store_refused(serial_store, tmp_path):
 
 def test_bad_options_refused_before_work(tmp_path):
     path = tmp_path / "never.zarr"
-    with pytest.raises(GearDesignError, match=r"--workers must be an integer in \[1, 1024\]; got 0"):
+    with pytest.raises(GearDesignError,
+                       match=r"--workers must be an integer in \[1, 1024\]; got 0"):
         make_dataset(spec(), path, workers=0, task_function=fakes.fake_task)
     with pytest.raises(GearDesignError, match=r"--scheduler must be 'tcp://HOST:PORT'.*got 'http://x'"):
         make_dataset(spec(), path, scheduler="http://x", task_function=fakes.fake_task)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Annotated
 
 import typer
 
@@ -16,15 +17,16 @@ def _store_size(path: Path) -> int:
 
 @app.command("dataset")
 def dataset(
-    spec: Path = typer.Argument(..., help="Sweep spec (TOML); see docs/datasets.md."),
-    out: Path = typer.Option(..., "--out", "-o", help="Zarr store to write, or to resume."),
-    workers: int = typer.Option(None, "--workers", "-j",
-                                help="Worker processes (default: all cores)."),
-    scheduler: str = typer.Option(None, "--scheduler",
-                                  help="Run on the Dask scheduler at tcp://HOST:PORT."),
-    dask: str = typer.Option(None, "--dask", help="'local': run on a local Dask cluster."),
-    retry_failed: bool = typer.Option(False, "--retry-failed",
-                                      help="Also recompute samples recorded as failed."),
+    spec: Annotated[Path, typer.Argument(help="Sweep spec (TOML); see docs/datasets.md.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Zarr store to write, or to resume.")],
+    workers: Annotated[int | None, typer.Option(
+        "--workers", "-j", help="Worker processes (default: all cores).")] = None,
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="Run on the Dask scheduler at tcp://HOST:PORT.")] = None,
+    dask: Annotated[str | None, typer.Option(
+        "--dask", help="'local': run on a local Dask cluster.")] = None,
+    retry_failed: Annotated[bool, typer.Option(
+        "--retry-failed", help="Also recompute samples recorded as failed.")] = False,
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Simulate every sample of a sweep and write them to one Zarr store.

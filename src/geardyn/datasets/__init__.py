@@ -10,8 +10,16 @@ See ``docs/datasets.md`` for the spec format and the store layout.
 from geardyn.datasets.plan import Plan, Task, plan_sweep
 from geardyn.datasets.run import DatasetSummary, make_dataset
 from geardyn.datasets.sample import SampleResult, noise_rng, run_task, simulate_task
-from geardyn.datasets.spec import (AXES, INDICATORS, SIGNALS, FaultCase, Random, SweepSpec,
-                                   load_spec, parse_spec)
+from geardyn.datasets.spec import (
+                                   AXES,
+                                   INDICATORS,
+                                   SIGNALS,
+                                   FaultCase,
+                                   Random,
+                                   SweepSpec,
+                                   load_spec,
+                                   parse_spec,
+)
 from geardyn.datasets.store import DONE, FAILED, PENDING, read_status
 
 __all__ = [

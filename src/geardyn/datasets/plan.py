@@ -71,7 +71,8 @@ def _draw(spec: SweepSpec, path: str, value: Any) -> tuple:
         return value if isinstance(value, tuple) else (value,)
     rng = np.random.default_rng(np.random.SeedSequence([spec.seed, zlib.crc32(path.encode())]))
     if value.distribution == "integers":
-        return tuple(int(v) for v in rng.integers(value.low, value.high, value.count, endpoint=True))
+        draws = rng.integers(value.low, value.high, value.count, endpoint=True)
+        return tuple(int(v) for v in draws)
     if value.distribution == "loguniform":
         draws = np.exp(rng.uniform(math.log(value.low), math.log(value.high), value.count))
     else:
@@ -154,7 +155,8 @@ def plan_sweep(spec: SweepSpec) -> Plan:
     for name in rows[0]:
         column = [row[name] for row in rows]
         kind = name.split("_", 1)[0]
-        field_check = FAULT_TYPES[kind][1].get(name.split("_", 1)[1]) if kind in fault_columns else None
+        field_check = (FAULT_TYPES[kind][1].get(name.split("_", 1)[1])
+                       if kind in fault_columns else None)
         if isinstance(column[0], str) or (field_check is not None and field_check[0] == "str"):
             # Fixed-width unicode: xarray's where/groupby work on it (numpy's StringDType, which
             # zarr returns for variable-length strings, does not promote with NaN).

@@ -22,8 +22,7 @@ from geardyn._validate import require_int
 from geardyn.datasets.plan import Plan, Task, plan_sweep
 from geardyn.datasets.sample import run_task, simulate_task
 from geardyn.datasets.spec import SweepSpec, load_spec
-from geardyn.datasets.store import (DONE, FAILED, PENDING, StoreLock, StoreWriter,
-                                     create_or_resume)
+from geardyn.datasets.store import DONE, FAILED, PENDING, StoreLock, StoreWriter, create_or_resume
 
 __all__ = ["DatasetSummary", "make_dataset"]
 
@@ -175,8 +174,15 @@ def _dask(fn, spec, tasks, client) -> Iterator[list]:
 
 
 def _progress(console, total: int, done: int):
-    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, ProgressColumn,
-                               TextColumn, TimeElapsedColumn, TimeRemainingColumn)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        ProgressColumn,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
     from rich.text import Text
 
     class RateColumn(ProgressColumn):

@@ -26,7 +26,7 @@ import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Union
+from typing import Any
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import suggest
@@ -98,7 +98,7 @@ class Random:
                 "count": self.count}
 
 
-Values = Union[float, int, str, Sequence, Random]
+Values = float | int | str | Sequence | Random
 
 
 @dataclass(frozen=True)
@@ -158,7 +158,8 @@ def _normalise_values(source: str, path: str, value: Any, check: tuple) -> Any:
         if not low < high:
             raise _path_error(source, f"{path}.high", f"must be > low = {low!r}; got {high!r}")
         if value.distribution == "loguniform" and low <= 0:
-            raise _path_error(source, f"{path}.low", f"must be > 0 for a loguniform draw; got {low!r}")
+            raise _path_error(source, f"{path}.low",
+                              f"must be > 0 for a loguniform draw; got {low!r}")
         count = _check_value(f"{path}.count", value.count, ("int", 1, 1_000_000, "["), source)
         return Random(low, high, count, value.distribution)
     if isinstance(value, (list, tuple)):
@@ -259,7 +260,8 @@ class SweepSpec:
             for i, name in enumerate(names):
                 _check_value(f"dataset.{key}[{i}]", name, ("str", allowed), src)
             if len(set(names)) != len(names):
-                raise _path_error(src, f"dataset.{key}", f"must not repeat a name; got {list(names)!r}")
+                raise _path_error(src, f"dataset.{key}",
+                                  f"must not repeat a name; got {list(names)!r}")
             put(self, key, tuple(names))
 
         if not isinstance(self.axes, Mapping):
@@ -295,9 +297,11 @@ class SweepSpec:
             if not isinstance(case, FaultCase):
                 raise _path_error(src, path, f"must be a table or a FaultCase; got {case!r}")
             if not isinstance(case.label, str) or not case.label.strip():
-                raise _path_error(src, f"{path}.label", f"must be a non-empty string; got {case.label!r}")
+                raise _path_error(src, f"{path}.label",
+                                  f"must be a non-empty string; got {case.label!r}")
             if case.label in labels:
-                raise _path_error(src, f"{path}.label", f"must be unique; {case.label!r} is repeated")
+                raise _path_error(src, f"{path}.label",
+                                  f"must be unique; {case.label!r} is repeated")
             labels.add(case.label)
             faults, types = [], []
             if isinstance(case.faults, (str, Mapping)) or not isinstance(case.faults, Sequence):
@@ -310,7 +314,8 @@ class SweepSpec:
                 if "type" not in fault:
                     raise _path_error(src, f"{fpath}.type", "is required: one of "
                                       f"{', '.join(map(repr, FAULT_TYPES))}")
-                kind = _check_value(f"{fpath}.type", fault["type"], ("str", tuple(FAULT_TYPES)), src)
+                kind = _check_value(f"{fpath}.type", fault["type"],
+                                    ("str", tuple(FAULT_TYPES)), src)
                 if kind in types:
                     raise _path_error(src, f"{fpath}.type", f"{kind!r} appears twice in this case; "
                                       "a case holds at most one fault of each type")
@@ -318,8 +323,9 @@ class SweepSpec:
                 schema = FAULT_TYPES[kind][1]
                 fields = {k: v for k, v in fault.items() if k != "type"}
                 _check_keys(src, fpath, fields, tuple(schema))
-                faults.append({"type": kind, **{k: _normalise_values(src, f"{fpath}.{k}", v, schema[k])
-                                                for k, v in fields.items()}})
+                faults.append({"type": kind, **{
+                    k: _normalise_values(src, f"{fpath}.{k}", v, schema[k])
+                    for k, v in fields.items()}})
             out.append(FaultCase(case.label, tuple(faults)))
         return tuple(out)
 
@@ -384,7 +390,8 @@ class SweepSpec:
 def parse_spec(mapping: Mapping[str, Any], source: str = "<spec>") -> SweepSpec:
     """Validate a parsed TOML mapping (see the module docstring) and return a :class:`SweepSpec`."""
     if not isinstance(mapping, Mapping):
-        raise GearDesignError(f"{source}: a sweep spec must be a table; got {type(mapping).__name__}")
+        raise GearDesignError(f"{source}: a sweep spec must be a table; "
+                              f"got {type(mapping).__name__}")
     _check_keys(source, "", mapping, _TOP_KEYS)
     dataset = mapping.get("dataset", {})
     if not isinstance(dataset, Mapping):

@@ -68,7 +68,8 @@ def _template(plan: Plan):
     for name in spec.indicators:
         data[name] = ("sample", da.full(n, np.nan, chunks=SCALAR_CHUNK), {"long_name": name})
     data["status"] = ("sample", da.zeros(n, dtype=np.int8, chunks=SCALAR_CHUNK),
-                      {"flag_values": [PENDING, DONE, FAILED], "flag_meanings": "pending done failed"})
+                      {"flag_values": [PENDING, DONE, FAILED],
+                       "flag_meanings": "pending done failed"})
     data["error"] = ("sample", np.full(n, "", dtype=f"<U{ERROR_WIDTH}"),  # "" = no error
                      {"long_name": f"failure message of a failed sample (first {ERROR_WIDTH} "
                                    "characters)"})
@@ -81,7 +82,7 @@ def _template(plan: Plan):
         spec_toml=spec.to_toml(),
         spec_hash=spec.hash,
         geardyn_version=__version__,
-        created_utc=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        created_utc=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         conventions="status: 0 pending, 1 done, 2 failed; samples of one combination share the "
                     "noise-free simulation and differ only in noise (group splits by combination)",
     )
