@@ -36,7 +36,7 @@ def best_of(repeat, func):
 
 def python_rhs(plan):
     """solve_ivp's f(t, y) on the kernel's equations, all in interpreted Python."""
-    rhs = K.rhs.py_func  # calls K.table_position: swapped for its py_func by the caller
+    rhs = K.rhs.py_func  # calls K.accel etc.: swapped for their py_func by the caller
     params, table, n_table = plan.params, plan.table, plan.table.shape[0]
 
     def f(t, state):
@@ -75,12 +75,14 @@ def main():
                                                    anti_alias=False, settle=0.0,
                                                    initial_state=np.reshape(state0, (2, 6))))
     print(f"our RK4 error vs step/8 reference: {our_error:.2e} (RMS of y_p acceleration)")
-    compiled_position = K.table_position
-    K.table_position = K.table_position.py_func  # all-Python baseline
+    compiled = {name: getattr(K, name) for name in ("accel", "table_position", "table_value")}
+    for name, kernel in compiled.items():  # an all-Python baseline: no compiled code inside
+        setattr(K, name, kernel.py_func)
     try:
         chosen = _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window)
     finally:
-        K.table_position = compiled_position
+        for name, kernel in compiled.items():
+            setattr(K, name, kernel)
     per_second = chosen / window
     print(f"solve_ivp at our accuracy: {per_second:.1f} s per signal-second (scaled from "
           f"{window * 1e3:.0f} ms) -> compiled integrator {per_second / t_sim:.0f}x faster "

@@ -27,7 +27,9 @@ def _run(integrate, plan):
 def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
     status_c, *compiled = _run(K.integrate, short_plan)
     # the pure-Python path: every kernel it calls replaced by its Python source too
-    monkeypatch.setattr(K, "rhs", K.rhs.py_func)
+    monkeypatch.setattr(K, "accel", K.accel.py_func)
+    monkeypatch.setattr(K, "_runaway", K._runaway.py_func)
+    monkeypatch.setattr(K, "table_value", K.table_value.py_func)
     monkeypatch.setattr(K, "table_position", K.table_position.py_func)
     status_p, *python = _run(K.integrate.py_func, short_plan)
     assert list(status_c) == list(status_p) == [0, 0, 0]

@@ -109,8 +109,11 @@ def derive_params(params):
 
 
 @njit(cache=True, inline="always")
-def rhs(t, q, v, params, table, n_table, a):
-    """Accelerations ``a`` (6,) of the 6-DOF pair at time ``t``; returns (mesh force, contact state).
+def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
+    """Accelerations of the 6-DOF pair at time ``t`` from the state (x: displacements, w: velocities).
+
+    Returns ``(a0, ..., a5, mesh force, contact state)`` as scalars: the integrator keeps the
+    whole state in registers (about twice as fast as going through small arrays).
 
     Notes
     -----
@@ -140,10 +143,7 @@ def rhs(t, q, v, params, table, n_table, a):
     """
     r_p = params[P_R_P]
     r_g = params[P_R_G]
-    period = params[P_PERIOD]
-    angle = params[P_OMEGA] * t
-
-    i, frac = table_position(n_table, period, angle)
+    i, frac = table_position(n_table, params[P_PERIOD], params[P_OMEGA] * t)
     j = i + 1 if i + 1 < n_table else 0
     # cubic Hermite basis on the unit interval
     f2 = frac * frac
@@ -154,11 +154,10 @@ def rhs(t, q, v, params, table, n_table, a):
     h01 = f2 * (3.0 - 2.0 * frac)
     h11 = -f2 * g
     k_mesh = table_value(table, TAB_K, i, j, h00, h10, h01, h11)
-    y = q[1] - q[4] + r_p * q[2] - r_g * q[5]
-    dy = v[1] - v[4] + r_p * v[2] - r_g * v[5]
+    y = x1 - x4 + r_p * x2 - r_g * x5
+    dy = w1 - w4 + r_p * w2 - r_g * w5
     c_mesh = params[P_C_MESH]
     backlash = params[P_BACKLASH]
-
     # contact is lost whenever no force is transmitted: separated flanks, a zero-stiffness
     # (missing-tooth) zone, or damping that would pull separating teeth together
     force = 0.0
@@ -173,7 +172,6 @@ def rhs(t, q, v, params, table, n_table, a):
         force = min(k_mesh * (y + backlash) + c_mesh * dy, 0.0)
         if force < 0.0:
             state = CONTACT_BACK
-
     friction = 0.0
     moment_p = 0.0
     moment_g = 0.0
@@ -183,20 +181,34 @@ def rhs(t, q, v, params, table, n_table, a):
         friction = mu_f * table_value(table, TAB_A, i, j, h00, h10, h01, h11)
         moment_p = -mu_f * table_value(table, TAB_BP, i, j, h00, h10, h01, h11)
         moment_g = mu_f * table_value(table, TAB_BG, i, j, h00, h10, h01, h11)
-
     inv_m_p = params[P_INV_M_P]
     inv_m_g = params[P_INV_M_G]
-    a[0] = (friction - params[P_C_PX] * v[0] - params[P_K_PX] * q[0]) * inv_m_p
-    a[1] = (-force - params[P_C_PY] * v[1] - params[P_K_PY] * q[1]) * inv_m_p
-    a[3] = (-friction - params[P_C_GX] * v[3] - params[P_K_GX] * q[3]) * inv_m_g
-    a[4] = (force - params[P_C_GY] * v[4] - params[P_K_GY] * q[4]) * inv_m_g
+    a0 = (friction - params[P_C_PX] * w0 - params[P_K_PX] * x0) * inv_m_p
+    a1 = (-force - params[P_C_PY] * w1 - params[P_K_PY] * x1) * inv_m_p
+    a3 = (-friction - params[P_C_GX] * w3 - params[P_K_GX] * x3) * inv_m_g
+    a4 = (force - params[P_C_GY] * w4 - params[P_K_GY] * x4) * inv_m_g
     a_p = (params[P_T_P] - force * r_p + moment_p) * params[P_INV_I_P]
     a_g = (-params[P_T_G] + force * r_g + moment_g) * params[P_INV_I_G]
     # remove the rigid-body rotation: its generalised force over its modal inertia
     rigid = params[P_RIGID_P] * a_p + params[P_RIGID_G] * a_g
-    a[2] = a_p - rigid * params[P_INV_R_P]
-    a[5] = a_g - rigid * params[P_INV_R_G]
+    a2 = a_p - rigid * params[P_INV_R_P]
+    a5 = a_g - rigid * params[P_INV_R_G]
+    return a0, a1, a2, a3, a4, a5, force, state
+
+
+@njit(cache=True)
+def rhs(t, q, v, params, table, n_table, a):
+    """``accel`` on arrays: fills ``a`` (6,) and returns (mesh force, contact state)."""
+    a[0], a[1], a[2], a[3], a[4], a[5], force, state = accel(
+        t, q[0], q[1], q[2], q[3], q[4], q[5], v[0], v[1], v[2], v[3], v[4], v[5],
+        params, table, n_table)
     return force, state
+
+
+@njit(cache=True)
+def _runaway(x, w, a):
+    """True unless |x| < 1 (m or rad), |w| < 1e12, |a| < 1e18; NaN fails every comparison."""
+    return not (abs(x) < RUNAWAY and abs(w) < 1e12 and abs(a) < 1e18)
 
 
 @njit(cache=True)
@@ -209,63 +221,74 @@ def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
     no mesh force was transmitted at any right-hand-side evaluation since the previous sample.
     Returns the status vector (code, sample, dof).
 
-    The four stages share one call site of ``rhs`` (inlined once), which keeps both the
-    compiled code small and the compilation short.
+    The state lives in scalars, not arrays, so that it stays in registers (twice as fast):
+    x, w = displacements and velocities; stage velocities k, m, n and accelerations a, b, c, d;
+    sq, sv = the RK4 weighted sums.
     """
-    q = q0.copy()
-    v = v0.copy()
-    qs = np.empty(6)
-    vs = np.empty(6)
-    acc = np.empty(6)
-    sum_q = np.empty(6)
-    sum_v = np.empty(6)
+    x0, x1, x2, x3, x4, x5 = q0[0], q0[1], q0[2], q0[3], q0[4], q0[5]
+    w0, w1, w2, w3, w4, w5 = v0[0], v0[1], v0[2], v0[3], v0[4], v0[5]
     status = np.zeros(3, dtype=np.int64)
     lost = False
+    h = 0.5 * dt
+    sixth = dt / 6.0
     n_steps = (n_store - 1) * n_sub
     for step in range(n_steps + 1):
         t = t0 + step * dt  # from the step count: no round-off drift over long runs
-        for stage in range(4):
-            if stage == 0:
-                for d in range(6):
-                    qs[d] = q[d]
-                    vs[d] = v[d]
-                ts = t
-            else:
-                h = dt if stage == 3 else 0.5 * dt
-                for d in range(6):
-                    qs[d] = q[d] + h * vs[d]
-                    vs[d] = v[d] + h * acc[d]
-                ts = t + h
-            force, state = rhs(ts, qs, vs, params, table, n_table, acc)
-            lost = lost or state == CONTACT_LOST
-            if stage == 0:
-                if step % n_sub == 0:
-                    sample = step // n_sub
-                    for d in range(6):
-                        out_q[d, sample] = q[d]
-                        out_v[d, sample] = v[d]
-                        out_a[d, sample] = acc[d]
-                        if not (abs(q[d]) < RUNAWAY and abs(v[d]) < 1e12 and abs(acc[d]) < 1e18):
-                            status[0] = 1  # NaN fails every comparison, so it lands here too
-                            status[1] = sample
-                            status[2] = d
-                            return status
-                    out_force[sample] = force
-                    out_loss[sample] = lost
-                    lost = False
-                    if step == n_steps:
-                        return status
-                for d in range(6):
-                    sum_q[d] = vs[d]
-                    sum_v[d] = acc[d]
-            else:
-                w = 1.0 if stage == 3 else 2.0
-                for d in range(6):
-                    sum_q[d] += w * vs[d]
-                    sum_v[d] += w * acc[d]
-        for d in range(6):
-            q[d] += dt / 6.0 * sum_q[d]
-            v[d] += dt / 6.0 * sum_v[d]
+        a0, a1, a2, a3, a4, a5, force, state = accel(
+            t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        if step % n_sub == 0:
+            s = step // n_sub
+            state_now = ((x0, w0, a0), (x1, w1, a1), (x2, w2, a2),
+                         (x3, w3, a3), (x4, w4, a4), (x5, w5, a5))
+            for d in range(6):
+                x, w, a = state_now[d]
+                out_q[d, s] = x
+                out_v[d, s] = w
+                out_a[d, s] = a
+                if _runaway(x, w, a):
+                    status[0] = 1
+                    status[1] = s
+                    status[2] = d
+                    return status
+            out_force[s] = force
+            out_loss[s] = lost
+            lost = False
+            if step == n_steps:
+                break
+        # stage 2 at t + dt/2 from the stage-1 slopes (w, a)
+        k0, k1, k2, k3, k4, k5 = (w0 + h * a0, w1 + h * a1, w2 + h * a2,
+                                  w3 + h * a3, w4 + h * a4, w5 + h * a5)
+        b0, b1, b2, b3, b4, b5, force, state = accel(
+            t + h, x0 + h * w0, x1 + h * w1, x2 + h * w2, x3 + h * w3, x4 + h * w4,
+            x5 + h * w5, k0, k1, k2, k3, k4, k5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        # stage 3 at t + dt/2 from the stage-2 slopes (k, b)
+        m0, m1, m2, m3, m4, m5 = (w0 + h * b0, w1 + h * b1, w2 + h * b2,
+                                  w3 + h * b3, w4 + h * b4, w5 + h * b5)
+        c0, c1, c2, c3, c4, c5, force, state = accel(
+            t + h, x0 + h * k0, x1 + h * k1, x2 + h * k2, x3 + h * k3, x4 + h * k4,
+            x5 + h * k5, m0, m1, m2, m3, m4, m5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        # stage 4 at t + dt from the stage-3 slopes (m, c)
+        n0, n1, n2, n3, n4, n5 = (w0 + dt * c0, w1 + dt * c1, w2 + dt * c2,
+                                  w3 + dt * c3, w4 + dt * c4, w5 + dt * c5)
+        d0, d1, d2, d3, d4, d5, force, state = accel(
+            t + dt, x0 + dt * m0, x1 + dt * m1, x2 + dt * m2, x3 + dt * m3, x4 + dt * m4,
+            x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        x0 += sixth * (w0 + 2.0 * (k0 + m0) + n0)
+        x1 += sixth * (w1 + 2.0 * (k1 + m1) + n1)
+        x2 += sixth * (w2 + 2.0 * (k2 + m2) + n2)
+        x3 += sixth * (w3 + 2.0 * (k3 + m3) + n3)
+        x4 += sixth * (w4 + 2.0 * (k4 + m4) + n4)
+        x5 += sixth * (w5 + 2.0 * (k5 + m5) + n5)
+        w0 += sixth * (a0 + 2.0 * (b0 + c0) + d0)
+        w1 += sixth * (a1 + 2.0 * (b1 + c1) + d1)
+        w2 += sixth * (a2 + 2.0 * (b2 + c2) + d2)
+        w3 += sixth * (a3 + 2.0 * (b3 + c3) + d3)
+        w4 += sixth * (a4 + 2.0 * (b4 + c4) + d4)
+        w5 += sixth * (a5 + 2.0 * (b5 + c5) + d5)
     return status
 
 
