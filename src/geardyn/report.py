@@ -53,37 +53,46 @@ def _color(name: str) -> str:
 
 
 def figure_tvms(cases: Mapping, healthy=None, reference: str = "healthy"):
-    """Healthy vs each faulted TVMS over one pinion revolution, the faulted tooth's mesh shaded.
+    """Healthy vs each faulted TVMS: the whole record (left) and a zoom on the faulted pinion
+    tooth's mesh periods (right, shaded where that tooth is in mesh).
 
     ``healthy`` is the healthy ``MeshStiffness`` to overlay (default: that of case ``reference``).
     """
     plt = _plt()
     faulty = [k for k in cases if k != reference] or list(cases)
-    fig, axes = plt.subplots(len(faulty), 1, figsize=(9, 2.3 * len(faulty) + 0.6), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(len(faulty), 2, figsize=(11, 2.3 * len(faulty) + 0.6),
+                             squeeze=False, gridspec_kw={"width_ratios": (2.2, 1)})
     if healthy is None and reference in cases:
         healthy = cases[reference].stiffness
-    for ax, name in zip(axes[:, 0], faulty, strict=True):
+    for row, name in zip(axes, faulty, strict=True):
         case = cases[name]
         k = case.stiffness
-        if healthy is not None and case.faults:
-            ax.plot(np.degrees(healthy.angle), healthy.total / 1e8, color="0.6",
-                    lw=1.0, label="healthy")
-        ax.plot(np.degrees(k.angle), k.total / 1e8, color=_color(name), lw=1.2, label=case.label)
         pair = case.system.pair
         mesh = 360.0 / pair.pinion.teeth
-        for fault in case.faults:
-            if getattr(fault, "gear", "pinion") == "pinion":
-                start = fault.tooth * mesh
-                ax.axvspan(start, start + pair.contact_ratio * mesh, color=_color(name), alpha=0.12,
-                           lw=0)
-        ax.set_ylabel("k_m [1e8 N/m]")
-        ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
-        ax.legend(loc="lower right", fontsize=8, frameon=False)
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("pinion rotation [deg] (shaded: the faulted pinion tooth in mesh)")
-    axes[-1, 0].set_xlim(0, 360 * max(int(cases[n].stiffness.revolutions) for n in faulty))
-    fig.suptitle("Time-varying mesh stiffness over one pinion revolution")
+        teeth = [f.tooth for f in case.faults if getattr(f, "gear", "pinion") == "pinion"]
+        centre = (teeth[0] + pair.contact_ratio / 2) * mesh if teeth else 180.0
+        period = 360.0 * int(k.revolutions)
+        for ax, shifts in ((row[0], (0.0,)), (row[1], (-period, 0.0))):  # zoom: wrap around
+            for shift in shifts:
+                first = shift == 0.0
+                if healthy is not None and case.faults:
+                    ax.plot(np.degrees(healthy.angle) + shift, healthy.total / 1e8, color="0.6",
+                            lw=1.0, label="healthy" if first else None)
+                ax.plot(np.degrees(k.angle) + shift, k.total / 1e8, color=_color(name), lw=1.2,
+                        label=case.label if first else None)
+        for ax in row:
+            for tooth in teeth:
+                ax.axvspan(tooth * mesh, (tooth + pair.contact_ratio) * mesh,
+                           color=_color(name), alpha=0.12, lw=0)
+            ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
+            ax.grid(alpha=0.3)
+        row[0].set_ylabel("k_m [1e8 N/m]")
+        row[0].set_xlim(0, period)
+        row[0].legend(loc="lower right", fontsize=8, frameon=False)
+        row[1].set_xlim(centre - 2.5 * mesh, centre + 2.5 * mesh)
+    axes[-1, 0].set_xlabel("pinion rotation [deg]")
+    axes[-1, 1].set_xlabel("zoom [deg] (shaded: the faulted tooth in mesh)")
+    fig.suptitle("Time-varying mesh stiffness, healthy (grey) and faulted")
     fig.tight_layout()
     return fig
 
