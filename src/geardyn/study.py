@@ -315,10 +315,7 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     ``progress(message, done)`` is called before (``done=False``) and after (``done=True``) each
     of the three steps (stiffness, dynamics, analysis), for a progress bar.
     """
-    from geardyn import mesh_stiffness
-
-    # (not `from geardyn import simulate`: the lazy export returns the module of that name)
-    from geardyn.dynamics.simulate import simulate
+    from geardyn import mesh_stiffness, simulate
 
     report = progress or (lambda _msg, _done: None)
 
