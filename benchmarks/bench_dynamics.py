@@ -12,6 +12,7 @@ Run: ``.venv/bin/python benchmarks/bench_dynamics.py`` (``make bench`` runs ever
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 import time
 import warnings
@@ -84,7 +85,7 @@ def main():
         for name, kernel in compiled.items():
             setattr(K, name, kernel)
     per_second = chosen / window
-    print(f"solve_ivp at our accuracy: {per_second:.1f} s per signal-second (scaled from "
+    print(f"solve_ivp at our accuracy (interpolated): {per_second:.1f} s per signal-second (from "
           f"{window * 1e3:.0f} ms) -> compiled integrator {per_second / t_sim:.0f}x faster "
           f"(kernel alone on the same window: {per_second * window / t_ours_window:.0f}x)")
 
@@ -101,8 +102,9 @@ def main():
 
 
 def _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window):
-    """Wall time of the loosest DOP853 tolerance whose error is at most ours."""
-    elapsed = None
+    """Wall time of DOP853 at our error: log-log interpolated between the two tolerances that
+    bracket it (the looser one is less accurate than us, the tighter one more)."""
+    runs = []
     for rtol in (1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8):
         start = time.perf_counter()
         sol = scipy.integrate.solve_ivp(f, (t_eval[0], t_eval[-1]), state0, method="DOP853",
@@ -112,9 +114,14 @@ def _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window
         error = np.sqrt(np.mean((acc - fine.acceleration[1]) ** 2)) / scale
         print(f"  solve_ivp DOP853 rtol {rtol:.0e}: {elapsed:.2f} s for {window * 1e3:.0f} ms, "
               f"{sol.nfev} evaluations, error {error:.2e}")
+        runs.append((error, elapsed))
         if error <= our_error:
             break
-    return elapsed
+    if len(runs) == 1:
+        return runs[0][1]
+    (e_loose, t_loose), (e_tight, t_tight) = runs[-2], runs[-1]
+    weight = math.log(e_loose / our_error) / math.log(e_loose / e_tight)
+    return t_loose * (t_tight / t_loose) ** weight
 
 
 if __name__ == "__main__":

@@ -313,27 +313,29 @@ def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table,
 def fir_decimate(x, taps, factor, out):
     """Symmetric (linear-phase) FIR filter and keep every ``factor``-th sample ("valid" part).
 
-    out[r, j] = sum_k taps[k] x[r, factor j + k] for the odd-length symmetric ``taps``; zero
-    taps are skipped and the symmetric pairs share one multiplication, so a half-band filter
-    costs about a quarter of a plain convolution.
+    out[r, j] = sum_k taps[k] x[r, factor j + k] for the odd-length symmetric ``taps``. The
+    input is split into its ``factor`` polyphase components first, so that every tap reads a
+    contiguous run; zero taps are skipped and symmetric pairs share one multiplication (a
+    half-band filter costs about a quarter of a plain convolution).
     """
     n_taps = taps.size
     half = n_taps // 2
-    pairs = 0
-    lag = np.empty(half, dtype=np.int64)
-    weight = np.empty(half)
-    for k in range(half):
-        if taps[k] != 0.0:
-            lag[pairs] = k
-            weight[pairs] = taps[k]
-            pairs += 1
-    centre = taps[half]
+    n_out = out.shape[1]
     for r in range(x.shape[0]):
-        for j in range(out.shape[1]):
-            base = factor * j
-            acc = centre * x[r, base + half]
-            for p in range(pairs):
-                k = lag[p]
-                acc += weight[p] * (x[r, base + k] + x[r, base + n_taps - 1 - k])
-            out[r, j] = acc
+        phases = [x[r, p::factor].copy() for p in range(factor)]
+        centre = phases[half % factor]
+        offset = half // factor
+        for j in range(n_out):
+            out[r, j] = taps[half] * centre[j + offset]
+        for k in range(half):
+            wk = taps[k]
+            if wk == 0.0:
+                continue
+            mirror = n_taps - 1 - k
+            lo = phases[k % factor]
+            hi = phases[mirror % factor]
+            lo_off = k // factor
+            hi_off = mirror // factor
+            for j in range(n_out):
+                out[r, j] += wk * (lo[j + lo_off] + hi[j + hi_off])
     return out
