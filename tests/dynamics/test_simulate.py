@@ -141,3 +141,12 @@ def test_batch_equals_single_runs(system, tvms):
         simulate_batch([], 0.01)
     with pytest.raises(GearDesignError, match=r"stiffness must be one value or one per system"):
         simulate_batch(systems, 0.01, stiffness=[tvms])
+
+
+def test_batch_with_tables_of_different_lengths(system, tables):
+    # padded tables in one batch array: each run reads only its own n_table columns
+    records = [tables.rectangular_wave(system.pair, points_per_mesh=p) for p in (16, 40)]
+    batch = simulate_batch([system, system], 0.005, stiffness=records, settle=0.0)
+    for record, many in zip(records, batch):
+        one = simulate(system, 0.005, stiffness=record, settle=0.0)
+        assert np.array_equal(one.acceleration, many.acceleration)
