@@ -171,8 +171,8 @@ class SignalAnalysis:
         return row
 
 
-def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
-                   time_start: float = 0.0) -> SignalAnalysis:
+def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
+                   time_start: float = 0.0, tacho=None) -> SignalAnalysis:
     """Spectrum, sidebands, TSA, indicators and impact periodicity of one signal.
 
     Parameters
@@ -181,27 +181,40 @@ def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
         The signal (e.g. housing acceleration [m/s^2]).
     fs : float
         Sampling rate [Hz].
-    shaft_hz : float
-        Rotation frequency of the shaft of interest [Hz] (pinion: 30 Hz on the reference rig).
+    shaft_hz : float or None
+        Rotation frequency of the shaft of interest [Hz] (pinion: 30 Hz on the reference rig);
+        None with ``tacho`` = its mean speed.
     teeth : int
         Teeth of the gear on that shaft (mesh frequency = teeth x shaft_hz).
     time_start : float
-        Time of the first sample [s]; the shaft is taken at angle 0 at t = 0 (constant speed),
-        so the record is trimmed to start on a whole revolution.
+        Time of the first sample [s]. Without a tacho the shaft is taken at angle 0 at t = 0
+        (constant speed), so the record is trimmed to start on a whole revolution.
+    tacho : array_like, optional
+        Once-per-revolution pulse signal sampled with ``values`` (e.g. a key-phasor): the TSA
+        then follows the measured speed and its angle 0 is the pulse's rising edge.
     """
     from geardyn import signals
     from geardyn._validate import require_int, require_positive
 
     fs = require_positive("fs", fs)
-    shaft_hz = require_positive("shaft_hz", shaft_hz)
     teeth = require_int("teeth", teeth, 1, None)
     values = np.asarray(values, dtype=float)
+    pulses = None
+    if tacho is not None:
+        pulses = signals.pulse_times(np.asarray(tacho, dtype=float), fs)
+        if shaft_hz is None:  # the mean speed over the whole revolutions seen
+            shaft_hz = (pulses.size - 1) / (pulses[-1] - pulses[0])
+    shaft_hz = require_positive("shaft_hz", shaft_hz)
     mesh_hz = teeth * shaft_hz
-    # Start on a revolution boundary, so that TSA angles are pinion angles.
-    start_rev = np.ceil(time_start * shaft_hz - 1e-9) / shaft_hz
-    skip = int(round((start_rev - time_start) * fs))
+    if pulses is None:
+        # Start on a revolution boundary, so that TSA angles are shaft angles.
+        start_rev = np.ceil(time_start * shaft_hz - 1e-9) / shaft_hz
+        skip = int(round((start_rev - time_start) * fs))
+    else:
+        skip = int(np.floor(pulses[0] * fs))  # the first pulse at t in [0, 1/fs)
+        pulses = pulses - skip / fs
     x = values[skip:]
-    n_rev = int(np.floor(x.size * shaft_hz / fs + 1e-9))
+    n_rev = int(np.floor(x.size * shaft_hz / fs + 1e-9)) if pulses is None else pulses.size - 1
     if n_rev < 2:
         raise GearDesignError(
             f"signal must cover at least 2 shaft revolutions ({2 / shaft_hz:.4g} s) after the "
@@ -229,7 +242,10 @@ def analyze_signal(values, fs: float, shaft_hz: float, teeth: int, *,
     _, line_amp = table.spectrum.peak(orders_all * shaft_hz, table.tolerance_hz)
     comb = int(np.sum(line_amp >= CLAIM_THRESHOLDS["comb_relative"] * harmonic_amp.max()))
 
-    sync = signals.tsa(x, fs, shaft_hz, teeth=teeth)  # all whole revolutions
+    if pulses is None:
+        sync = signals.tsa(x, fs, shaft_hz, teeth=teeth)  # all whole revolutions
+    else:
+        sync = signals.tsa(x, fs, tacho=pulses[pulses <= (x.size - 1) / fs], teeth=teeth)
     residual = np.asarray(sync.residual)
     angle = 2 * np.pi * np.argmax(np.abs(residual)) / residual.size
     inds = signals.indicators(sync, ser_harmonics=HARMONICS).as_dict()

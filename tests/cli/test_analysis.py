@@ -86,3 +86,27 @@ def test_bad_parameters_are_named():
         analyze_signal(x, FS, -30.0, Z)
     with pytest.raises(GearDesignError, match=r"teeth must be an integer"):
         analyze_signal(x, FS, FP, 2.5)
+
+
+def _varying_speed(duration, wobble=0.03):
+    """Shaft angle [rev] for a speed 30 Hz x (1 + wobble sin(2 pi 1.5 t)), and a tacho."""
+    t = np.arange(int(duration * FS)) / FS
+    w = 2 * np.pi * 1.5
+    revs = FP * (t - wobble * (np.cos(w * t) - 1) / w)  # integral of the speed
+    tacho = ((revs % 1.0) < 0.1).astype(float)  # rising edge at angle 0
+    return t, revs, tacho
+
+
+def test_tacho_follows_a_varying_speed():
+    angle = 200.0
+    _, revs, tacho = _varying_speed(1.0)
+    phase = (revs - angle / 360 + 0.5) % 1.0 - 0.5
+    carrier = sum(a * np.cos(2 * np.pi * h * Z * revs) for h, a in zip(HARMONICS, AMPS, strict=True))
+    x = 0.2 * carrier + 5.0 * np.exp(-0.5 * (phase / 0.006) ** 2)  # pulse 0.006 rev wide
+    a = analyze_signal(x, FS, None, Z, tacho=tacho)
+    assert a.shaft_hz == pytest.approx(FP, rel=0.01)  # mean speed over whole revolutions
+    assert np.degrees(a.residual_peak_angle) == pytest.approx(angle, abs=1.0)
+    assert a.tsa.revolutions >= 28
+    # with a 3 % speed wobble and no tacho, the TSA smears the pulse: a lower residual peak
+    blind = analyze_signal(x, FS, a.shaft_hz, Z)
+    assert np.max(np.abs(blind.tsa.residual)) < 0.8 * np.max(np.abs(a.tsa.residual))

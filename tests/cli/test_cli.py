@@ -267,3 +267,27 @@ def test_global_quiet_and_failure_exit_code(monkeypatch, tmp_path, capsys, writt
 def test_demo_duration_below_what_the_analysis_resolves_is_a_usage_error(capsys):
     assert main(["demo", "--duration", "0.1"]) == 2
     assert "--duration" in _error_line(capsys)
+
+
+def test_analyze_measured_csv_with_a_tacho(tmp_path, capsys):
+    """A 'measured' record: speed wobbling +-3 % around 30 Hz, a key-phasor column."""
+    fs = 51200.0
+    t = np.arange(int(0.8 * fs)) / fs
+    w = 2 * np.pi * 1.5
+    revs = 30.0 * (t - 0.03 * (np.cos(w * t) - 1) / w)
+    accel = np.cos(2 * np.pi * 23 * revs) + 0.01 * np.random.default_rng(1).standard_normal(t.size)
+    tacho = ((revs % 1.0) < 0.1).astype(float)
+    path = tmp_path / "rig.csv"
+    np.savetxt(path, np.column_stack([t, accel, tacho]), delimiter=",",
+               header="time,accel,keyphasor", comments="", fmt="%.12g")
+    assert main(["analyze", str(path), "--teeth", "23", "--tacho", "keyphasr"]) == 2
+    assert "did you mean 'keyphasor'" in _error_line(capsys)
+    assert main(["analyze", str(path), "--teeth", "23", "--tacho", "keyphasor",
+                 "--out", str(tmp_path / "a")]) == 0
+    out = capsys.readouterr().out
+    assert "rig: accel" in out
+    import pandas as pd
+
+    row = pd.read_csv(tmp_path / "a" / "rig_indicators.csv", index_col=0)["value"]
+    # a pure mesh tone followed in angle: its TSA is that tone, crest factor sqrt(2)
+    assert row["crest_factor"] == pytest.approx(np.sqrt(2), rel=0.02)

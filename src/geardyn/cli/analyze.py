@@ -32,6 +32,9 @@ def analyze(
     column: str | None = typer.Option(
         None, "--column", "-c", help="Variable or CSV column to analyse."
     ),
+    tacho: str | None = typer.Option(
+        None, "--tacho", help="Once-per-revolution pulse column/variable: TSA follows its speed."
+    ),
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Also write figures and CSV tables here.")
     ] = None,
@@ -40,7 +43,8 @@ def analyze(
     """Spectrum, f_p sidebands, TSA and condition indicators of one signal.
 
     Metadata (fs, shaft frequency, teeth) are read from a geardyn .nc file; for a CSV give
-    --shaft-hz and --teeth, and --fs unless the CSV has a time column. With --out, writes
+    --shaft-hz (or --tacho, a once-per-revolution pulse column) and --teeth, and --fs unless
+    the CSV has a time column. With --out, writes
     <stem>_indicators.csv, <stem>_sidebands.csv, <stem>_spectrum.png, <stem>_zoom_2fm.png,
     <stem>_tsa.png and <stem>_waveform.png.
 
@@ -51,6 +55,8 @@ def analyze(
         geardyn analyze measured.csv --shaft-hz 30 --teeth 23 --out analysis
 
         geardyn analyze accel.csv --fs 51200 --shaft-hz 29.8 --teeth 23 --column ch2
+
+        geardyn analyze rig.csv --teeth 23 --tacho keyphasor   (speed from the tacho)
     """
     from geardyn.cli.simulate import print_summary
     from geardyn.io import read_signal
@@ -58,8 +64,19 @@ def analyze(
 
     console = make_console(quiet)
     record = read_signal(signal_file, fs=fs, column=column)
+    pulses = None
+    if tacho is not None:
+        from geardyn._validate import suggest
+
+        if tacho not in record.companions:
+            names = sorted(record.companions)
+            raise GearDesignError(
+                f"--tacho must name another column of {signal_file.name}: one of "
+                f"{', '.join(map(repr, names)) or 'none'}; got {tacho!r}{suggest(tacho, names)}"
+            )
+        pulses = record.companions[tacho]
     shaft = shaft_hz if shaft_hz is not None else record.attrs.get("shaft_frequency_hz")
-    if shaft is None:
+    if shaft is None and pulses is None:
         raise GearDesignError(
             f"--shaft-hz is required: {signal_file.name} has no shaft_frequency_hz attribute"
         )
@@ -67,7 +84,8 @@ def analyze(
     if z is None:
         raise GearDesignError(f"--teeth is required: {signal_file.name} has no teeth attribute")
     time_start = float(record.attrs.get("time_start", 0.0))
-    analysis = analyze_signal(record.values, record.fs, float(shaft), int(z), time_start=time_start)
+    analysis = analyze_signal(record.values, record.fs, None if shaft is None else float(shaft),
+                              int(z), time_start=time_start, tacho=pulses)
     case = record.attrs.get("case") or signal_file.stem
     print_summary(
         console,
