@@ -101,7 +101,8 @@ def test_tacho_follows_a_varying_speed():
     angle = 200.0
     _, revs, tacho = _varying_speed(1.0)
     phase = (revs - angle / 360 + 0.5) % 1.0 - 0.5
-    carrier = sum(a * np.cos(2 * np.pi * h * Z * revs) for h, a in zip(HARMONICS, AMPS, strict=True))
+    carrier = sum(a * np.cos(2 * np.pi * h * Z * revs)
+                  for h, a in zip(HARMONICS, AMPS, strict=True))
     x = 0.2 * carrier + 5.0 * np.exp(-0.5 * (phase / 0.006) ** 2)  # pulse 0.006 rev wide
     a = analyze_signal(x, FS, None, Z, tacho=tacho)
     assert a.shaft_hz == pytest.approx(FP, rel=0.01)  # mean speed over whole revolutions
