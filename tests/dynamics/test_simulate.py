@@ -150,3 +150,11 @@ def test_batch_with_tables_of_different_lengths(system, tables):
     for record, many in zip(records, batch):
         one = simulate(system, 0.005, stiffness=record, settle=0.0)
         assert np.array_equal(one.acceleration, many.acceleration)
+
+
+def test_default_settle_of_an_undamped_system_is_capped_with_a_warning(system, tables):
+    free = dataclasses.replace(system, bearing_damping=0.0, mesh_damping_ratio=0.0)
+    with pytest.warns(geardyn.GearDesignWarning, match=r"settle capped at 1 s"):
+        r = simulate(free, 0.001, stiffness=tables.constant_stiffness(system.pair))
+    # 1 s rounded up to whole pinion revolutions (30 of them at 1800 rpm)
+    assert r.start_time == pytest.approx(1.0, rel=1e-9)

@@ -18,6 +18,7 @@ The flow of one run:
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,9 +26,9 @@ import numba
 import numpy as np
 import scipy.signal
 
-from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_finite_array, require_in_range, \
-    require_positive, require_real
+from geardyn._errors import GearDesignError, GearDesignWarning
+from geardyn._validate import (require_choice, require_finite_array, require_in_range,
+                               require_positive, require_real)
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
 
@@ -38,6 +39,7 @@ STEP_OMEGA = 0.5        # omega_max * dt for the default step
 STABLE_OMEGA = 2.0      # largest omega_max * dt accepted for a user step (RK4 limit ~2.83)
 OVERSAMPLE = 2          # stored rate / fs when anti-aliasing
 SETTLE_DECAY = math.log(1e3)  # settle until the slowest mode has decayed by 60 dB
+MAX_SETTLE = 1.0        # [s] cap of the default settle
 
 
 class SimulationDivergedError(GearDesignError):
@@ -250,11 +252,7 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     dt = store_interval / n_sub
 
     if settle is None:
-        decay = system.decay_rates(k_mean, c_mesh)
-        slowest = float(decay.min()) if decay.size else 0.0
-        t_settle = SETTLE_DECAY / slowest if slowest > 0.0 else 0.0
-        rev = 1.0 / system.pinion_rotation_hz  # record starts at pinion angle 0 (whole turns)
-        settle = max(1, math.ceil(t_settle / rev * (1.0 - 1e-12))) * rev
+        settle = _default_settle(system, k_mean, c_mesh)
     settle = require_in_range("settle", settle, 0.0, 3600.0)
     fir = _fir(fs, oversample) if anti_alias else None
     half = 0 if fir is None else fir.size // 2
@@ -275,8 +273,27 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
             raise GearDesignError(f"initial_state must be (2, 6) [displacement; velocity]; got "
                                   f"shape {state.shape}")
         q0, v0 = state[0].copy(), state[1].copy()
-    return _Plan(system, faults, params, np.ascontiguousarray(table.T), q0, v0, t0, dt, n_sub, n_skip, n_store, n_out,
-                 oversample, fir, fs, start_time)
+    kernel_table = np.ascontiguousarray(table.T)  # angle-major: one angle per cache line
+    return _Plan(system, faults, params, kernel_table, q0, v0, t0, dt, n_sub, n_skip, n_store,
+                 n_out, oversample, fir, fs, start_time)
+
+
+def _default_settle(system: GearSystem, k_mean: float, c_mesh: float) -> float:
+    """60 dB decay of the slowest linear mode, in whole pinion revolutions (at least one).
+
+    An (almost) undamped mode would need forever: the settle is then capped at MAX_SETTLE
+    with a warning, since the start-up transient will remain in the record.
+    """
+    decay = system.decay_rates(k_mean, c_mesh)
+    slowest = max(float(decay.min()), 0.0)
+    t_settle = SETTLE_DECAY / slowest if slowest > SETTLE_DECAY / MAX_SETTLE else MAX_SETTLE
+    if t_settle >= MAX_SETTLE:
+        warnings.warn(f"the slowest mode of this system decays by 60 dB only after "
+                      f"{SETTLE_DECAY / slowest if slowest > 0 else math.inf:.3g} s; settle "
+                      f"capped at {MAX_SETTLE:g} s (pass settle, or add damping)",
+                      GearDesignWarning, stacklevel=4)
+    rev = 1.0 / system.pinion_rotation_hz  # the record starts at pinion angle 0 (whole turns)
+    return max(1, math.ceil(t_settle / rev * (1.0 - 1e-12))) * rev
 
 
 def _raise_if_diverged(status, plan: _Plan):
