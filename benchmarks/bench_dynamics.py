@@ -2,8 +2,9 @@
 
 1. ``simulate`` for 1 s of 51.2 kHz signal of the reference system: ratio to real time.
 2. The same equations (the kernel's right-hand side as plain Python, ``rhs.py_func``) under
-   ``scipy.integrate.solve_ivp``, at the loosest tolerance whose error against a fine-step
-   reference is no larger than ours (same accuracy), timed on a short window and scaled to 1 s.
+   ``scipy.integrate.solve_ivp`` (DOP853), its cost interpolated (log-log) at exactly our error
+   against a step/8 reference, timed on a 20 ms window and scaled to 1 s; compared with
+   ``simulate`` returning the same point samples, and with the full DAQ-filtered pipeline.
 3. ``simulate_batch`` throughput in signal-seconds per wall-second, all cores vs one.
 
 Run: ``.venv/bin/python benchmarks/bench_dynamics.py`` (``make bench`` runs every benchmark).
@@ -56,7 +57,7 @@ def main():
     simulate(system, 0.01, stiffness=tvms)  # load (or compile) the kernels
 
     # 1. one second of signal -------------------------------------------------------------
-    t_sim, response = best_of(3, lambda: simulate(system, 1.0, stiffness=tvms))
+    t_sim, response = best_of(5, lambda: simulate(system, 1.0, stiffness=tvms))
     print(f"simulate, 1 s at 51.2 kHz (settle {response.start_time * 1e3:.1f} ms, "
           f"step {response.time_step * 1e6:.3f} us): {t_sim * 1e3:.1f} ms wall "
           f"= {1.0 / t_sim:.1f}x faster than real time")
@@ -72,9 +73,8 @@ def main():
     f = python_rhs(plan)
     state0 = np.concatenate([ours.displacement[:, 0], ours.velocity[:, 0]])
     t_eval = ours.start_time + ours.time
-    t_ours_window, _ = best_of(3, lambda: simulate(system, window, stiffness=tvms,
-                                                   anti_alias=False, settle=0.0,
-                                                   initial_state=np.reshape(state0, (2, 6))))
+    # like for like: the same point samples at fs as solve_ivp's t_eval, no DAQ filter
+    t_points, _ = best_of(3, lambda: simulate(system, 1.0, stiffness=tvms, anti_alias=False))
     print(f"our RK4 error vs step/8 reference: {our_error:.2e} (RMS of y_p acceleration)")
     compiled = {name: getattr(K, name) for name in ("accel", "table_position", "table_value")}
     for name, kernel in compiled.items():  # an all-Python baseline: no compiled code inside
@@ -86,8 +86,9 @@ def main():
             setattr(K, name, kernel)
     per_second = chosen / window
     print(f"solve_ivp at our accuracy (interpolated): {per_second:.1f} s per signal-second (from "
-          f"{window * 1e3:.0f} ms) -> compiled integrator {per_second / t_sim:.0f}x faster "
-          f"(kernel alone on the same window: {per_second * window / t_ours_window:.0f}x)")
+          f"{window * 1e3:.0f} ms)\n  -> simulate with point samples (same output as solve_ivp): "
+          f"{t_points * 1e3:.1f} ms, {per_second / t_points:.0f}x faster\n  -> simulate with the "
+          f"anti-alias FIR: {per_second / t_sim:.0f}x faster")
 
     # 3. batch throughput ------------------------------------------------------------------
     n_runs, duration = 8, 0.5
