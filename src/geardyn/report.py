@@ -19,6 +19,7 @@ import numpy as np
 
 __all__ = [
     "figure_indicators",
+    "figure_sideband_energy",
     "figure_spectra",
     "figure_tsa",
     "figure_tvms",
@@ -198,6 +199,27 @@ def figure_tsa(cases: Mapping):
     axes[-1, 0].set_xlabel(f"{shaft} angle [deg] (dotted: largest |residual|)")
     axes[-1, 0].set_xlim(0, 360)
     fig.suptitle(f"Time-synchronous average residual over one {shaft} revolution")
+    fig.tight_layout()
+    return fig
+
+
+def figure_sideband_energy(cases: Mapping):
+    """Synchronous (TSA) sideband energy around each mesh harmonic, per case (log scale)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(9, 3.4))
+    first = next(iter(cases.values())).analysis
+    harmonics = np.asarray(first.sidebands.harmonics)
+    width = 0.8 / max(len(cases), 1)
+    for i, (name, case) in enumerate(cases.items()):
+        energy = np.maximum(case.analysis.sync_sideband_energy, 1e-300)
+        ax.bar(harmonics + (i - (len(cases) - 1) / 2) * width, energy, width,
+               color=_color(name), label=case.label)
+    ax.set_xticks(harmonics, [f"{h} f_m" for h in harmonics])
+    ax.set_yscale("log")
+    ax.set_ylabel("sum of squared sidebands [(m/s$^2$)$^2$]")
+    ax.legend(fontsize=8, frameon=False)
+    ax.grid(alpha=0.3, axis="y")
+    ax.set_title("Sideband energy (+-1..6 shaft orders, TSA) around each mesh harmonic")
     fig.tight_layout()
     return fig
 
@@ -449,6 +471,8 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
          "Dashed: mesh harmonics k f_m; triangles: the +-1..6 f_p sidebands read by the analysis."),
         ("Zoom around 2 f_m", figure_zoom(cases), "zoom_2fm.png",
          "Flat-top spectrum, linear amplitude, around the second mesh harmonic."),
+        ("Sideband energy per harmonic", figure_sideband_energy(cases), "sideband_energy.png",
+         "The seed: crack sidebands strongest around 2 f_m; pit much weaker than crack."),
         ("TSA residual", figure_tsa(cases), "tsa_residual.png",
          "Average over pinion revolutions with the mesh harmonics removed."),
         ("Indicators", figure_indicators(rows), "indicators.png",

@@ -74,7 +74,7 @@ def test_demo_writes_the_report_and_everything_in_it(demo_dir):
     ):
         assert (demo_dir / name).stat().st_size > 100, name
     html = (demo_dir / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == 6  # self-contained: figures embedded
+    assert html.count("data:image/png;base64,") == 7  # self-contained: figures embedded
     assert "src='http" not in html and 'src="http' not in html
     assert html.count("<tr class=") == 9  # the claims table
     assert "holds" in html and "690" in html
