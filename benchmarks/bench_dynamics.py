@@ -111,7 +111,7 @@ def _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window
         sol = scipy.integrate.solve_ivp(f, (t_eval[0], t_eval[-1]), state0, method="DOP853",
                                         t_eval=t_eval, rtol=rtol, atol=rtol * 1e-6)
         elapsed = time.perf_counter() - start
-        acc = np.array([f(t, y)[7] for t, y in zip(sol.t, sol.y.T)])
+        acc = np.array([f(t, y)[7] for t, y in zip(sol.t, sol.y.T, strict=True)])
         error = np.sqrt(np.mean((acc - fine.acceleration[1]) ** 2)) / scale
         print(f"  solve_ivp DOP853 rtol {rtol:.0e}: {elapsed:.2f} s for {window * 1e3:.0f} ms, "
               f"{sol.nfev} evaluations, error {error:.2e}")

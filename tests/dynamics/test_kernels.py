@@ -33,7 +33,7 @@ def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
     monkeypatch.setattr(K, "table_position", K.table_position.py_func)
     status_p, *python = _run(K.integrate.py_func, short_plan)
     assert list(status_c) == list(status_p) == [0, 0, 0]
-    for c, p in zip(compiled, python):
+    for c, p in zip(compiled, python, strict=True):
         # same operations in the same order: agreement to a few ulps
         assert np.allclose(c, p, rtol=1e-12, atol=0.0)
     assert np.abs(compiled[2]).max() > 0.0  # a real run, not a trivial rest state

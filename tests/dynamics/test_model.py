@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from geardyn import GearDesignError
-from geardyn.dynamics.model import GearSystem, reference_system
+from geardyn.dynamics.model import reference_system
 
 
 def test_reference_system_matches_the_seed_table(system):

@@ -29,7 +29,8 @@ def _undamped(system, **changes):
 def test_static_transmission_error_is_torque_over_base_radius_times_stiffness(system, tables):
     k = 3.0e8
     frictionless = dataclasses.replace(system, friction_coefficient=0.0)
-    r = simulate(frictionless, 0.01, stiffness=tables.constant_stiffness(system.pair, k), settle=0.0)
+    stiff = tables.constant_stiffness(system.pair, k)
+    r = simulate(frictionless, 0.01, stiffness=stiff, settle=0.0)
     # constant stiffness, started at rest in static equilibrium: y = T_p / (R_p k) throughout
     expected = system.pinion_torque / (system.pinion_base_radius * k)
     assert np.max(np.abs(r.transmission_error / expected - 1.0)) < 1e-9
@@ -70,7 +71,8 @@ def _peak_frequency(signal, fs, near):
     band = np.flatnonzero(np.abs(freq - near) < 0.01 * near)
     i = band[np.argmax(spec[band])]
     a, b, c = np.log(spec[i - 1 : i + 2])
-    return freq[i] + 0.5 * (a - c) / (a - 2 * b + c) * (freq[1] - freq[0]), spec[i] / np.median(spec)
+    peak = freq[i] + 0.5 * (a - c) / (a - 2 * b + c) * (freq[1] - freq[0])
+    return peak, spec[i] / np.median(spec)
 
 
 def test_response_spectrum_peaks_at_the_linear_model_eigenfrequencies(system, tables):
@@ -87,7 +89,8 @@ def test_response_spectrum_peaks_at_the_linear_model_eigenfrequencies(system, ta
     # without friction the x modes live in x_p, x_g only; the other three in y and theta
     x_signal = sum(a / np.std(a) for a in r.acceleration[[0, 3]])
     yt_signal = sum(a / np.std(a) for a in r.acceleration[[1, 2, 4, 5]])
-    for f, signal in zip(expected, [x_signal, x_signal, yt_signal, yt_signal, yt_signal]):
+    carriers = [x_signal, x_signal, yt_signal, yt_signal, yt_signal]
+    for f, signal in zip(expected, carriers, strict=True):
         peak, prominence = _peak_frequency(signal, r.fs, f)
         # 0.25 s Hann record: 4 Hz bins; parabolic interpolation is good to a fraction of a bin
         assert abs(peak - f) / f < 1e-3, (f, peak)
@@ -112,7 +115,7 @@ def _friction_table(stiffness, pair):
     rows = np.zeros((4, stiffness.angle.size))
     rows[0] = stiffness.total
     for n in range(stiffness.angle.size):
-        for k_i, s_i in zip(k_pairs[:, n], s_pairs[:, n]):
+        for k_i, s_i in zip(k_pairs[:, n], s_pairs[:, n], strict=True):
             if k_i > 0:
                 lam = 1.0 if s_i > pair.pitch_point_position else -1.0
                 w = k_i * lam / stiffness.total[n]
@@ -168,7 +171,7 @@ def test_rk4_agrees_with_solve_ivp_dop853_on_the_same_equations(system, tables):
     sol = scipy.integrate.solve_ivp(rhs, (0.0, r.time[-1]), state0.ravel(), method="DOP853",
                                     t_eval=r.time, rtol=1e-10, atol=1e-14)
     assert sol.success
-    acc = np.array([rhs(t, y)[6:] for t, y in zip(sol.t, sol.y.T)]).T
+    acc = np.array([rhs(t, y)[6:] for t, y in zip(sol.t, sol.y.T, strict=True)]).T
     for dof in (0, 1, 2, 4):
         error = np.sqrt(np.mean((r.acceleration[dof] - acc[dof]) ** 2))
         assert error / np.sqrt(np.mean(acc[dof] ** 2)) < 5e-3, dof

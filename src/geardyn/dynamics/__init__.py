@@ -5,8 +5,14 @@ preparation, batch runs and the result type, ``_kernels`` every numba kernel.
 """
 
 from geardyn.dynamics.model import DOF_NAMES, GearSystem, reference_system
-from geardyn.dynamics.simulate import (Response, SimulationDivergedError, mesh_table, simulate,
-                                       simulate_batch, static_deflection)
+from geardyn.dynamics.simulate import (
+                                       Response,
+                                       SimulationDivergedError,
+                                       mesh_table,
+                                       simulate,
+                                       simulate_batch,
+                                       static_deflection,
+)
 
 __all__ = ["DOF_NAMES", "GearSystem", "Response", "SimulationDivergedError", "mesh_table",
            "reference_system", "simulate", "simulate_batch", "static_deflection"]

@@ -110,7 +110,7 @@ def derive_params(params):
 
 @njit(cache=True, inline="always")
 def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
-    """Accelerations of the 6-DOF pair at time ``t`` from the state (x: displacements, w: velocities).
+    """Accelerations of the 6-DOF pair at time ``t`` (x: displacements, w: velocities).
 
     Returns ``(a0, ..., a5, mesh force, contact state)`` as scalars: the integrator keeps the
     whole state in registers (about twice as fast as going through small arrays).

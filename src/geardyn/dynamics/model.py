@@ -38,7 +38,7 @@ def _bearing_values(name: str, value: Any, *, allow_zero: bool) -> BearingValues
             f"{name} must be a scalar, (pinion, gear) or ((pinion_x, pinion_y), (gear_x, gear_y));"
             f" got {value!r}")
     rows = []
-    for gear, entry in zip(("pinion", "gear"), value):
+    for gear, entry in zip(("pinion", "gear"), value, strict=True):
         if isinstance(entry, (list, tuple)):
             if len(entry) != 2:
                 raise GearDesignError(f"{name}[{gear}] must be a scalar or an (x, y) pair; "
@@ -112,8 +112,8 @@ class GearSystem:
     def __post_init__(self):
         for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
             if not hasattr(self.pair, attr):
-                raise GearDesignError(
-                    f"pair must be a geardyn.GearPair (with .{attr}); got {type(self.pair).__name__}")
+                raise GearDesignError(f"pair must be a geardyn.GearPair (with .{attr}); "
+                                      f"got {type(self.pair).__name__}")
         set_ = object.__setattr__
         for name in ("pinion_mass", "gear_mass", "pinion_inertia", "gear_inertia"):
             set_(self, name, require_positive(name, getattr(self, name)))
@@ -230,8 +230,9 @@ class GearSystem:
 def reference_system(**overrides) -> GearSystem:
     r"""The seed's test rig, with every value the paper leaves open chosen and justified.
 
-    From the seed's table: 23/84 teeth, module 2 mm, 20 deg, face width 20 mm, masses 0.22 / 1.90 kg,
-    inertias 4.858e-5 / 3.509e-3 kg m^2, pinion 1800 rpm (f_p = 30 Hz, f_m = 690 Hz). Chosen here:
+    From the seed's table: 23/84 teeth, module 2 mm, 20 deg, face width 20 mm, masses
+    0.22 / 1.90 kg, inertias 4.858e-5 / 3.509e-3 kg m^2, pinion 1800 rpm (f_p = 30 Hz,
+    f_m = 690 Hz). Chosen here:
 
     - Material ``STEEL`` (E = 206 GPa, nu = 0.3, rho = 7850 kg/m^3) and the ISO 53 A basic rack
       (the geometry defaults).

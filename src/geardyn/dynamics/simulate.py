@@ -27,8 +27,13 @@ import numpy as np
 import scipy.signal
 
 from geardyn._errors import GearDesignError, GearDesignWarning
-from geardyn._validate import (require_choice, require_finite_array, require_in_range,
-                               require_positive, require_real)
+from geardyn._validate import (
+    require_choice,
+    require_finite_array,
+    require_in_range,
+    require_positive,
+    require_real,
+)
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
 
@@ -314,7 +319,7 @@ def _allocate(n_runs, n_store):
             np.empty((n_runs, n_store), dtype=np.bool_))
 
 
-def _finish(plan: _Plan, q, v, a, force, loss) -> "Response":
+def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
     """Anti-alias filter and decimate the stored run into a Response."""
     start = plan.n_skip
     q, v, a = q[:, start:], v[:, start:], a[:, start:]
@@ -346,7 +351,7 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> "Response":
 def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0,
              settle: float | None = None, stiffness: Any = None, *,
              time_step: float | None = None, anti_alias: bool = True,
-             initial_state: Any = None) -> "Response":
+             initial_state: Any = None) -> Response:
     r"""Vibration of the gear pair over ``duration`` seconds, sampled at ``fs``.
 
     Parameters
@@ -397,7 +402,7 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
 
 def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
                    settle: float | None = None, stiffness: Any = None, *,
-                   anti_alias: bool = True, workers: int | None = None) -> list["Response"]:
+                   anti_alias: bool = True, workers: int | None = None) -> list[Response]:
     """Run many systems in one call, in parallel threads (numba ``prange``) over all cores.
 
     Parameters
@@ -431,7 +436,8 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
                                  is_single=lambda s: not isinstance(s, (tuple, list)))
     cache: dict = {}
     plans = []
-    for system, run_faults, run_stiffness in zip(systems, per_run_faults, per_run_stiffness):
+    runs = zip(systems, per_run_faults, per_run_stiffness, strict=True)
+    for system, run_faults, run_stiffness in runs:
         run_faults = tuple(run_faults)
         if run_stiffness is None and isinstance(system, GearSystem):
             key = (system.pair, run_faults, _revolutions_for(system, run_faults))

@@ -37,8 +37,9 @@ def plot_response(response, direction_deg: float | None = None, location: str = 
     ax_a.set_xlabel("time [ms]")
     ax_a.set_ylabel("acceleration [m/s$^2$]")
     direction = 90.0 if direction_deg is None else direction_deg
+    rms, peak = np.sqrt(np.mean(signal**2)), np.abs(signal).max()
     ax_a.set_title(f"{location} bearing, {direction:g} deg from x (line of action = 90 deg); "
-                   f"RMS {np.sqrt(np.mean(signal**2)):.4g}, peak {np.abs(signal).max():.4g} m/s$^2$")
+                   f"RMS {rms:.4g}, peak {peak:.4g} m/s$^2$")
 
     ax_f.plot(time_ms, response.mesh_force, lw=0.6, color="C1")
     ax_f.set_xlabel("time [ms]")
