@@ -60,6 +60,8 @@ def test_to_xarray_carries_axes_and_units(system, tvms):
     assert list(ds.dof.values) == ["x_p", "y_p", "theta_p", "x_g", "y_g", "theta_g"]
     assert ds.acceleration.dims == ("dof", "time") and ds.attrs["fs"] == 51200.0
     assert ds.time.attrs["units"] == "s" and ds.mesh_force.attrs["units"] == "N"
+    # nominal pinion angle: omega_p (start + t); 1800 rpm = 60 pi rad/s
+    assert float(ds.pinion_angle[1] - ds.pinion_angle[0]) == pytest.approx(60 * math.pi / 51200)
 
 
 def test_the_real_mesh_stiffness_path(system, tvms):

@@ -559,7 +559,8 @@ class Response:
         return math.cos(angle) * x + math.sin(angle) * y
 
     def to_xarray(self):
-        """An ``xarray.Dataset`` with dims ("dof", "time") and units in the attributes."""
+        """An ``xarray.Dataset`` with dims ("dof", "time"), the nominal pinion angle as a second
+        time coordinate, and units in the attributes."""
         import xarray as xr
 
         dof = ("dof", list(DOF_NAMES))
@@ -571,8 +572,10 @@ class Response:
             "transmission_error": ("time", self.transmission_error, {"units": "m"}),
             "contact_loss": ("time", self.contact_loss),
         }
-        ds = xr.Dataset(data, coords={"time": ("time", self.time, {"units": "s"}), "dof": dof,
-                                      "dof_unit": ("dof", list(DOF_UNITS))})
+        coords = {"time": ("time", self.time, {"units": "s"}), "dof": dof,
+                  "dof_unit": ("dof", list(DOF_UNITS)),
+                  "pinion_angle": ("time", self.pinion_angle, {"units": "rad"})}
+        ds = xr.Dataset(data, coords=coords)
         ds.attrs.update(fs=self.fs, start_time=self.start_time, time_step=self.time_step,
                         pinion_speed_rpm=self.system.pinion_speed_rpm,
                         pinion_torque=self.system.pinion_torque,
