@@ -119,8 +119,8 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
     if context.get_start_method() == "forkserver":
-        context.set_forkserver_preload(["geardyn.dynamics", "geardyn.signals",
-                                        "geardyn.datasets"])
+        # _preload also runs the compiled kernels once, so workers fork with them loaded.
+        context.set_forkserver_preload(["geardyn.datasets", "geardyn.datasets._preload"])
     pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
                                initargs=(os.getpid(),))
     queue, running = iter(tasks), set()
@@ -308,6 +308,7 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
                 bar.update(job, advance=len(task_results))
     finally:
         results.close()  # stops the workers now if the loop ended early (Ctrl-C, error)
+        writer.flush()  # the completion records of everything written so far
         if bar is not None:
             bar.stop()
         if own_client is not None:

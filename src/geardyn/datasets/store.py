@@ -14,9 +14,10 @@ Layout (``xarray.open_zarr(path)``)::
 Why it cannot lose or corrupt data: only the parent process writes (workers return arrays), so no
 two writers ever share a chunk; zarr's local store writes every chunk file atomically (temporary
 file + rename), so a kill -9 leaves each chunk either old or new; a sample's signals and indicators
-are written before its ``status`` chunk, so a sample interrupted mid-write is still pending and is
-simply recomputed; the empty store is created under a temporary name and renamed into place, so a
-half-created store never exists.
+are written before its ``status`` chunk (status chunks are batched, at most one second behind),
+so a sample interrupted mid-write is still pending and is simply recomputed; the empty store is
+created under a temporary name and renamed into place, so a half-created store never exists; a
+lock (``flock``) keeps a second run from writing the same store at the same time.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from __future__ import annotations
 import datetime as _dt
 import os
 import shutil
+import time
 import warnings
 from pathlib import Path
 
@@ -223,44 +225,52 @@ def read_status(path: str | Path) -> np.ndarray:
 
 
 class StoreWriter:
-    """The one writer of a store: signals first, then indicators, then the status record.
+    """The one writer of a store: signals at once, then (batched) indicators and status.
 
-    The per-sample scalars are kept in memory and their chunks rewritten whole, so a write never
-    reads back and always leaves a complete chunk.
+    Signals are written as each result arrives. The per-sample scalars are kept in memory and
+    their chunks rewritten whole, at most every ``flush_interval`` seconds and at the end:
+    a scalar chunk costs as much to write as a whole signal, and one per indicator per sample
+    would make the writer the bottleneck. The status record is always written after the data it
+    vouches for, so a kill -9 costs at most the last interval's records (those samples are
+    recomputed on resume), never a sample marked done without its data.
     """
 
-    def __init__(self, path: str | Path, spec: SweepSpec):
+    def __init__(self, path: str | Path, spec: SweepSpec, flush_interval: float = 1.0):
         self.spec = spec
         self.group = _open_group(Path(path), "r+")
         self.status = np.asarray(self.group["status"][:])
         self.error = np.asarray(self.group["error"][:])
         self.indicators = {k: np.asarray(self.group[k][:]) for k in spec.indicators}
-        self.nt = n_time(spec)
+        self.flush_interval = flush_interval
+        self._dirty: set[int] = set()
+        self._last_flush = time.monotonic()
 
     def write(self, results) -> None:
         """Write the results of one task (a list of ``SampleResult``)."""
         results = [r for r in results if self.status[r.index] != DONE]
-        if not results:
-            return
         for r in results:
             if not r.error:
                 for name in self.spec.signals:
                     self.group[name][r.index, :] = r.signals[name]
         for r in results:
             for name in self.spec.indicators:
-                self.indicators[name][r.index] = r.indicators.get(name, np.nan) if not r.error \
-                    else np.nan
+                self.indicators[name][r.index] = (np.nan if r.error
+                                                  else r.indicators.get(name, np.nan))
             self.error[r.index] = r.error[:ERROR_WIDTH]
-        blocks = sorted({r.index // SCALAR_CHUNK for r in results})
-        for name in (*self.spec.indicators, "error"):
-            source = self.error if name == "error" else self.indicators[name]
+            self.status[r.index] = FAILED if r.error else DONE
+            self._dirty.add(r.index // SCALAR_CHUNK)
+        if time.monotonic() - self._last_flush >= self.flush_interval:
+            self.flush()
+
+    def flush(self) -> None:
+        """Write the changed scalar chunks: indicators and errors first, the status last."""
+        blocks = sorted(self._dirty)
+        for name in (*self.spec.indicators, "error", "status"):
+            source = {"error": self.error, "status": self.status}.get(name)
+            if source is None:
+                source = self.indicators[name]
             for b in blocks:
                 sl = slice(b * SCALAR_CHUNK, (b + 1) * SCALAR_CHUNK)
                 self.group[name][sl] = source[sl]
-        # The completion record goes last: until it is on disk the samples count as pending.
-        for r in results:
-            self.status[r.index] = FAILED if r.error else DONE
-        for b in blocks:
-            sl = slice(b * SCALAR_CHUNK, (b + 1) * SCALAR_CHUNK)
-            self.group["status"][sl] = self.status[sl]
-
+        self._dirty.clear()
+        self._last_flush = time.monotonic()

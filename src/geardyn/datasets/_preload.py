@@ -1,0 +1,17 @@
+"""Imported once by the worker pool's fork server: load the compiled kernels before forking.
+
+numba loads each kernel from its on-disk cache on first call (~0.5 s for the integrator). Doing
+that here, in the fork server, means every worker forked from it starts with the machine code
+already in memory. The server is single-threaded at this point, so forking it is safe.
+"""
+
+import warnings
+
+from geardyn.dynamics import reference_system, simulate
+from geardyn.signals import indicators
+
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")  # the workers report the warnings of real samples
+    _response = simulate(reference_system(), 0.04, fs=51200.0)
+    indicators(_response.signal(), 51200.0, 30.0, teeth=23)
+del _response
