@@ -125,6 +125,8 @@ class SignalAnalysis:
     dominance : float
         Median over revolutions of max |signal| / max |signal| farther than a quarter revolution
         from it: about 1 when every mesh looks alike, >> 1 for one shock per revolution.
+    residual_dominance : float
+        The same on the TSA residual: how much the largest residual event stands out.
     rms, peak : float
         Of the whole signal.
     """
@@ -144,6 +146,7 @@ class SignalAnalysis:
     residual_peak_angle: float
     periodic_fraction: float
     dominance: float
+    residual_dominance: float
     rms: float
     peak: float
 
@@ -166,9 +169,19 @@ class SignalAnalysis:
             row[f"sideband_energy_tsa_h{h}"] = float(e)
         row["sideband_energy_spectrum"] = float(np.sum(self.sideband_energy))
         row["dominance"] = self.dominance
+        row["residual_dominance"] = self.residual_dominance
         row["mesh_power_fraction"] = self.mesh_power_fraction
         row["comb_lines"] = self.comb_lines
         return row
+
+
+def _dominance(rows: np.ndarray) -> float:
+    """Median over rows (revolutions) of max / max farther than a quarter revolution from it."""
+    n = rows.shape[1]
+    peak_at = np.argmax(rows, axis=1)
+    lag = np.abs((np.arange(n)[None, :] - peak_at[:, None] + n / 2) % n - n / 2)
+    far = np.where(lag > n / 4, rows, 0.0).max(axis=1)
+    return float(np.median(rows.max(axis=1) / np.maximum(far, np.finfo(float).tiny)))
 
 
 def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
@@ -248,6 +261,7 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
         sync = signals.tsa(x, fs, tacho=pulses[pulses <= (x.size - 1) / fs], teeth=teeth)
     residual = np.asarray(sync.residual)
     angle = 2 * np.pi * np.argmax(np.abs(residual)) / residual.size
+    residual_dominance = _dominance(np.abs(residual)[None, :])
     inds = signals.indicators(sync, ser_harmonics=HARMONICS).as_dict()
     order_amp = sync.order_amplitudes()
     side_orders = np.array([[h * teeth + sgn * o for sgn in (-1, 1) for o in ORDERS]
@@ -269,11 +283,7 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
     centre = np.median(onset)
     dist = np.abs((onset - centre + per_rev / 2) % per_rev - per_rev / 2)
     periodic = float(np.mean(dist <= mesh_samples))
-    peak_at = np.argmax(usable, axis=1)
-    lag = np.abs((np.arange(per_rev)[None, :] - peak_at[:, None] + per_rev / 2) % per_rev
-                 - per_rev / 2)
-    far = np.where(lag > per_rev / 4, usable, 0.0).max(axis=1)
-    dominance = float(np.median(usable.max(axis=1) / np.maximum(far, np.finfo(float).tiny)))
+    dominance = _dominance(usable)
 
     return SignalAnalysis(
         fs=fs, shaft_hz=shaft_hz, mesh_hz=mesh_hz, spectrum=spec, sidebands=table,
@@ -281,6 +291,7 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
         sync_sideband_energy=sync_energy, mesh_power_fraction=mesh_fraction, comb_lines=comb,
         tsa=sync, indicators=inds,
         residual_peak_angle=float(angle), periodic_fraction=periodic, dominance=dominance,
+        residual_dominance=residual_dominance,
         rms=float(np.sqrt(np.mean(x**2))), peak=float(np.max(np.abs(x))),
     )
 
@@ -505,9 +516,13 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
         "crack",
         f"periodic impacts once per pinion revolution (f_p = {fp:g} Hz) at the cracked tooth",
         f"TSA residual peak at {np.degrees(ang):.1f} deg (cracked tooth in mesh 0-"
-        f"{np.degrees(window):.1f} deg, +-1 mesh period allowed); residual kurtosis "
-        f"{kurt['crack']:.2f} vs healthy {kurt['healthy']:.2f}",
-        bool(in_window and kurt["crack"] > kurt["healthy"])))
+        f"{np.degrees(window):.1f} deg, +-1 mesh period allowed), "
+        f"{A['crack'].residual_dominance:.1f} x the residual a quarter revolution away "
+        f"(healthy {A['healthy'].residual_dominance:.1f}; threshold {th['dominance']:g}); "
+        f"residual kurtosis {kurt['crack']:.2f} vs healthy {kurt['healthy']:.2f}; in the raw "
+        f"waveform the event is {A['crack'].dominance:.2f} x the rest of the revolution",
+        bool(in_window and A["crack"].residual_dominance >= th["dominance"]
+             and kurt["crack"] > kurt["healthy"])))
 
     # Crack: f_p sidebands, strongest around 2 f_m.
     e = A["crack"].sync_sideband_energy

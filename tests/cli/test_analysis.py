@@ -70,6 +70,7 @@ def test_once_per_revolution_pulse_is_located_and_dominant(time_start):
     carrier_max = 0.2 * AMPS.sum()
     assert (5 - carrier_max) / carrier_max <= a.dominance <= (5 + carrier_max) / carrier_max
     assert a.residual_kurtosis > 10  # one narrow pulse per revolution: strongly peaked
+    assert a.residual_dominance > 5  # the carrier is removed: the pulse stands alone
     # the pulse train is pinion-synchronous: its sidebands survive the TSA
     assert a.total_sideband_energy > 1e-3
 
