@@ -204,3 +204,27 @@ def test_concurrent_run_on_same_store_refused(serial_store):
     # Released: the same store opens again (nothing left to do).
     assert make_dataset(spec(), serial_store, workers=1, task_function=fakes.fake_task,
                         progress=False).computed == 0
+
+
+def test_status_is_never_ahead_of_the_data(tmp_path):
+    """The writer's order (signals, then batched indicators, then status): what a reader (or a
+    resumed run after kill -9) sees on disk before a flush is data without status, never the
+    reverse."""
+    from geardyn.datasets import plan_sweep, run_task
+    from geardyn.datasets.store import StoreWriter, create_or_resume
+
+    sp = spec()
+    plan = plan_sweep(sp)
+    path = create_or_resume(plan, tmp_path / "order.zarr")
+    writer = StoreWriter(path, sp, flush_interval=3600.0)
+    task = plan.tasks[0]
+    writer.write(run_task(fakes.fake_task, sp, task))
+    on_disk = xr.open_zarr(path).load()
+    first = [s[0] for s in task.samples]
+    assert np.all(on_disk.status.values == PENDING)  # not yet vouched for ...
+    assert not np.isnan(on_disk.acceleration.values[first]).any()  # ... though the data is there
+    writer.flush()
+    on_disk = xr.open_zarr(path).load()
+    assert np.all(on_disk.status.values[first] == DONE)
+    assert np.all(on_disk.status.values[len(first):] == PENDING)
+    assert not np.isnan(on_disk.rms.values[first]).any()
