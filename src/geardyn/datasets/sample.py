@@ -144,7 +144,7 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
     sensor signal only, and the indicators are computed on that noisy signal, as on a
     measurement. Mesh force and transmission error are stored noise-free.
     """
-    from geardyn.dynamics import simulate  # geardyn.simulate resolves to the module (see report)
+    from geardyn.dynamics import simulate
     from geardyn.signals import add_noise, indicators
 
     system, options = _base(spec)
