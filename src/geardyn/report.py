@@ -436,13 +436,20 @@ def write_case_signals(out: Path, cases: Mapping) -> list[Path]:
             "pinion_speed_rpm": case.system.pinion_speed_rpm,
             "pinion_teeth": pair.pinion.teeth,
             "gear_teeth": pair.gear.teeth,
-            "sensor": "radial acceleration at the pinion bearing",
+            "sensor": (f"{case.config.simulation.sensor_quantity} at the "
+                       f"{case.config.simulation.sensor_location} bearing, "
+                       f"{case.config.simulation.sensor_direction_deg or 90.0:g} deg from the "
+                       "friction direction (90 = line of action)"),
             "faults": "; ".join(_fault_text(f) for f in case.faults) or "none",
             "config_toml": case.config.to_toml(),
         }
+        sim = case.config.simulation
+        quantity = sim.sensor_quantity
         paths.append(write_signal(out / f"{name}.nc", case.signal, case.fs, case=name,
-                                  long_name="housing acceleration", attrs=attrs,
-                                  companions=case.companions, time_start=case.time_start))
+                                  name=quantity, units=sim.units,
+                                  long_name=f"{sim.sensor_location} bearing {quantity}",
+                                  attrs=attrs, companions=case.companions,
+                                  time_start=case.time_start))
     return paths
 
 

@@ -291,3 +291,16 @@ def test_analyze_measured_csv_with_a_tacho(tmp_path, capsys):
     row = pd.read_csv(tmp_path / "a" / "rig_indicators.csv", index_col=0)["value"]
     # a pure mesh tone followed in angle: its TSA is that tone, crest factor sqrt(2)
     assert row["crest_factor"] == pytest.approx(np.sqrt(2), rel=0.02)
+
+
+def test_sensor_keys_set_the_saved_quantity_and_unit(tmp_path, capsys):
+    path = tmp_path / "disp.toml"
+    path.write_text("[simulation]\nduration = 0.2\nsensor_quantity = 'displacement'\n"
+                    "sensor_location = 'gear'\n")
+    assert main(["simulate", str(path), "--out", str(tmp_path), "--no-plots", "--quiet"]) == 0
+    rec = read_signal(tmp_path / "disp.nc")
+    assert rec.name == "displacement" and rec.units == "m"
+    assert "gear bearing" in rec.attrs["sensor"]
+    # the mean mesh force T_p / R_bp = 20 N m / 21.613 mm = 925 N loads the gear bearing
+    # (1e8 N/m, reference_system) along the line of action: a mean deflection of 9.25 um
+    assert abs(np.mean(rec.values)) == pytest.approx(925.4 / 1e8, rel=0.05)
