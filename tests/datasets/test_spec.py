@@ -182,3 +182,23 @@ def test_property_toml_round_trip_and_plan_is_a_permutation(speeds, depths, repl
     indices = sorted(s[0] for task in plan.tasks for s in task.samples)
     assert indices == list(range(plan.n_samples))
     assert np.array_equal(np.sort(np.unique(plan.coords["pinion_speed_rpm"])), np.sort(speeds))
+
+
+def test_base_system_values_and_integer_draws_reach_the_labels():
+    """Unswept operating values come from the base tables (here [operation]); an integer draw
+    of a fault field gives integers inside its bounds (both included, numpy's endpoint=True)."""
+    spec = parse_spec({
+        "dataset": {"duration": 0.1, "indicators": []},
+        "operation": {"pinion_speed_rpm": 1500.0, "pinion_torque": 12.0},
+        "cases": [{"label": "crack", "faults": [
+            {"type": "crack", "tooth": {"random": "integers", "low": 0, "high": 22, "count": 5}}]}],
+    })
+    c = plan_sweep(spec).coords
+    assert set(c["pinion_speed_rpm"]) == {1500.0} and set(c["pinion_torque"]) == {12.0}
+    assert c["crack_tooth"].dtype.kind == "i" and len(c["crack_tooth"]) == 5
+    assert np.all((c["crack_tooth"] >= 0) & (c["crack_tooth"] <= 22))
+    # Fields the spec leaves out are labelled with the fault class's defaults (RootCrack).
+    assert set(c["crack_depth"]) == {1e-3} and set(c["crack_angle_deg"]) == {45.0}
+    with pytest.raises(GearDesignError, match=r"cases\[0\]\.faults\[0\]\.gear cannot be drawn"):
+        parse_spec({"cases": [{"label": "x", "faults": [
+            {"type": "crack", "gear": {"random": "uniform", "low": 0, "high": 1, "count": 2}}]}]})
