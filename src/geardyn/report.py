@@ -111,7 +111,8 @@ def figure_waveforms(cases: Mapping, revolutions: float = 4.0):
         ax.plot((t[keep] - t_rev) * 1e3, case.signal[keep], color=_color(name), lw=0.6)
         for r in range(int(revolutions) + 1):
             ax.axvline(r / fp * 1e3, color="k", lw=0.6, ls=":")
-        ax.set_ylabel("a [m/s$^2$]")
+        unit = (getattr(case, "units", "") or "signal unit").replace("^2", "$^2$")
+        ax.set_ylabel(f"[{unit}]")
         ax.set_title(case.label, fontsize=9, loc="left")
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("time from a revolution start [ms] (dotted: pinion revolutions)")

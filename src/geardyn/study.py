@@ -324,6 +324,11 @@ class CaseResult:
         return self.analysis.shaft_hz
 
     @property
+    def units(self) -> str:
+        """Unit of the signal (from the sensor quantity of the config)."""
+        return self.config.simulation.units
+
+    @property
     def teeth(self) -> int:
         """Teeth on the analysed shaft."""
         return getattr(self.system.pair, self.shaft).teeth

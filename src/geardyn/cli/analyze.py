@@ -115,6 +115,7 @@ def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Pa
         signal=record.values,
         fs=record.fs,
         time_start=time_start,
+        units=record.units,
     )
     cases = {stem: case}
     paths = [ind, side]
