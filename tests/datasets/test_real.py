@@ -58,6 +58,12 @@ def test_real_labels_reproduce_signals(tiny):
     assert (summary.samples, summary.done, summary.simulations) == (12, 12, 6)
     ds = xr.open_zarr(path).load()
     base = geardyn.reference_system()
+    # Every base parameter is in the store; the seed paper's table: 23/84 teeth, 0.22 kg pinion,
+    # 3.509e-3 kg m^2 gear inertia.
+    stored = __import__("json").loads(ds.attrs["base_system_json"])
+    assert (stored["pair"]["pinion"]["teeth"], stored["pair"]["gear"]["teeth"]) == (23, 84)
+    assert stored["pinion_mass"] == 0.22 and stored["gear_inertia"] == 3.509e-3
+    assert stored["pinion_torque"] == base.pinion_torque
     for i in range(ds.sizes["sample"]):
         s = ds.isel(sample=i)
         system = dataclasses.replace(base, pinion_torque=float(s.pinion_torque),

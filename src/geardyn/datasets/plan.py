@@ -54,11 +54,13 @@ class Task:
 
 @dataclass(frozen=True)
 class Plan:
-    """The expanded sweep: tasks in order and one label column per sample parameter."""
+    """The expanded sweep: tasks in order, one label column per sample parameter, and every
+    parameter of the base system (``GearSystem`` fields, nested) as plain data."""
 
     spec: SweepSpec
     tasks: tuple[Task, ...]
     coords: dict[str, np.ndarray]
+    base_system: dict[str, Any] = dataclasses.field(default_factory=dict)
 
     @property
     def n_samples(self) -> int:
@@ -92,16 +94,27 @@ def _fault_defaults(kind: str) -> dict[str, Any]:
         return {}
 
 
-def _base_operating(spec: SweepSpec) -> dict[str, float]:
-    """The base system's speed, torque and friction (NaN when the dynamics stage is absent)."""
+def _plain(value: Any) -> Any:
+    """A spec object as plain JSON-able data: init fields of dataclasses, lists for tuples."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)
+                if f.init and not f.name.startswith("_")}
+    if isinstance(value, (tuple, list)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def _base(spec: SweepSpec) -> tuple[dict[str, float], dict[str, Any]]:
+    """The base system's speed, torque and friction, and all its parameters as plain data
+    (NaN and {} when the dynamics stage is absent)."""
     given = {**spec.base.get("system", {}), **spec.base.get("operation", {})}
     try:
         from geardyn.config import parse_simulation_config
 
         system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
-        return {k: float(getattr(system, k)) for k in _OPERATING}
     except ImportError:
-        return {k: float(given.get(k, math.nan)) for k in _OPERATING}
+        return {k: float(given.get(k, math.nan)) for k in _OPERATING}, {}
+    return {k: float(getattr(system, k)) for k in _OPERATING}, _plain(system)
 
 
 def plan_sweep(spec: SweepSpec) -> Plan:
@@ -109,7 +122,7 @@ def plan_sweep(spec: SweepSpec) -> Plan:
     axes = {k: _draw(spec, f"axes.{k}", spec.axes[k]) if k in spec.axes else (None,) for k in AXES}
     if "snr_db" not in spec.axes:
         axes["snr_db"] = (math.inf,)
-    base = _base_operating(spec)
+    base, base_system = _base(spec)
     kinds = sorted({f["type"] for case in spec.cases for f in case.faults})
     fault_columns = {kind: tuple(FAULT_TYPES[kind][1]) for kind in kinds}
     defaults = {kind: _fault_defaults(kind) for kind in kinds}
@@ -166,4 +179,4 @@ def plan_sweep(spec: SweepSpec) -> Plan:
             coords[name] = np.array([-1 if v is None else int(v) for v in column], dtype=np.int64)
         else:
             coords[name] = np.array([math.nan if v is None else float(v) for v in column])
-    return Plan(spec, tuple(tasks), coords)
+    return Plan(spec, tuple(tasks), coords, base_system)

@@ -9,7 +9,8 @@ Layout (``xarray.open_zarr(path)``)::
               <indicator> (sample,)      NaN until the sample is done
               status (sample,) int8      0 = pending, 1 = done, 2 = failed
               error (sample,) str        the failure message of a failed sample
-    attrs     spec_toml, spec_hash, geardyn_version, created_utc, title, units
+    attrs     spec_toml, spec_hash, base_system_json (every GearSystem parameter), geardyn_version,
+              created_utc, title
 
 Why it cannot lose or corrupt data: only the parent process writes (workers return arrays), so no
 two writers ever share a chunk; zarr's local store writes every chunk file atomically (temporary
@@ -23,6 +24,7 @@ lock (``flock``) keeps a second run from writing the same store at the same time
 from __future__ import annotations
 
 import datetime as _dt
+import json
 import os
 import shutil
 import time
@@ -83,6 +85,9 @@ def _template(plan: Plan):
         title=spec.name,
         spec_toml=spec.to_toml(),
         spec_hash=spec.hash,
+        # The resolved base system, so that the data stay interpretable when the defaults of
+        # reference_system() change in a later geardyn.
+        base_system_json=json.dumps(plan.base_system, sort_keys=True),
         geardyn_version=__version__,
         created_utc=_dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         conventions="status: 0 pending, 1 done, 2 failed; samples of one combination share the "
