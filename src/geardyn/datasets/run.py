@@ -173,7 +173,7 @@ def _dask(fn, spec, tasks, client) -> Iterator[list]:
         raise
 
 
-def _progress(console, total: int, done: int):
+def _progress(console):
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -262,6 +262,7 @@ def make_dataset(
 
 
 def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console, start):
+    """The body of :func:`make_dataset`, run while holding the store's lock."""
     spec = plan.spec
     writer = StoreWriter(path, spec)
     tasks = _pending_tasks(plan, writer.status, retry_failed)
@@ -287,7 +288,7 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
 
     computed = simulations = 0
     seen_warnings: set[str] = set()
-    bar = _progress(console, total, total - pending) if progress else None
+    bar = _progress(console) if progress else None
     try:
         if bar is not None:
             bar.start()
