@@ -94,7 +94,7 @@ def analyze(
     )
     if out is not None:
         written = _write(out, signal_file.stem, record, analysis, time_start)
-        console.print(f"Wrote {', '.join(str(p) for p in written)}.")
+        console.print(f"Wrote {', '.join(str(p) for p in written)}.", markup=False)
 
 
 def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Path]:

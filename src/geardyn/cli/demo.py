@@ -6,6 +6,7 @@ import time
 from pathlib import Path
 from typing import Annotated
 
+import numpy as np
 import typer
 
 from geardyn.cli._app import QUIET_OPTION, app, make_console
@@ -35,8 +36,29 @@ def progress_bar(console, total: int, description: str):
     return bar, task, progress
 
 
+def print_cases(console, study) -> None:
+    """One line per case: the numbers the claims rest on."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    base = max(study.cases["healthy"].analysis.total_sideband_energy, 1e-300)
+    table = Table(title=escape("Cases: rms, peak [m/s^2]; SB = synchronous sideband energy re "
+                               "healthy; k_min = min TVMS; loss = contact lost"))
+    for col in ("case", "rms", "peak", "NA4", "FM4", "SB dB", "k_min N/m", "loss %"):
+        table.add_column(col, justify="left" if col == "case" else "right")
+    for name, case in study.cases.items():
+        a = case.analysis
+        db = 10 * np.log10(max(a.total_sideband_energy, 1e-300) / base)
+        table.add_row(name, f"{a.rms:.3g}", f"{a.peak:.3g}", f"{a.residual_kurtosis:.2f}",
+                      f"{a.indicators['fm4']:.2f}", f"{db:+.1f}",
+                      f"{np.min(case.stiffness.total):.3g}",
+                      f"{100 * case.contact_loss_fraction:.2f}")
+    console.print(table)
+
+
 def print_claims(console, claims) -> None:
     """The claims table on the terminal, verdicts in colour."""
+    from rich.markup import escape
     from rich.table import Table
 
     table = Table(title="The seed's claims, checked", show_lines=True, expand=True)
@@ -46,7 +68,8 @@ def print_claims(console, claims) -> None:
     table.add_column("verdict", no_wrap=True)
     for claim in claims:
         colour = "green" if claim.holds else "red"
-        table.add_row(claim.case, claim.statement, claim.measured, f"[{colour}]{claim.verdict}[/]")
+        table.add_row(escape(claim.case), escape(claim.statement), escape(claim.measured),
+                      f"[{colour}]{claim.verdict}[/]")
     console.print(table)
 
 
@@ -93,11 +116,15 @@ def demo(
         bar.update(task, description="writing report")
         written = write_study_outputs(study, out)
         bar.advance(task)
+    from rich.markup import escape
+
     for note in study.warnings:
-        console.print(f"[yellow]note[/]: {note}")
+        console.print(f"[yellow]note[/]: {escape(note)}")
+    print_cases(console, study)
     print_claims(console, study.claims)
     held = sum(c.holds for c in study.claims)
     console.print(
         f"{held} of {len(study.claims)} claims hold. Wrote {len(written)} files to "
-        f"{out}/ (open {out / 'report.html'}) in {time.perf_counter() - t0:.1f} s."
+        f"{out}/ (open {out / 'report.html'}) in {time.perf_counter() - t0:.1f} s.",
+        markup=False,
     )

@@ -15,11 +15,12 @@ from geardyn.cli._app import QUIET_OPTION, app, make_console
 
 def print_summary(console, analysis, title: str) -> None:
     """Indicators and mesh-harmonic/sideband figures of one analysis, as two small tables."""
+    from rich.markup import escape
     from rich.table import Table
 
     from geardyn.study import HARMONICS
 
-    table = Table(title=title)
+    table = Table(title=escape(title))
     table.add_column("indicator")
     table.add_column("value", justify="right")
     for name, value in analysis.indicators.items():
@@ -33,7 +34,7 @@ def print_summary(console, analysis, title: str) -> None:
         f"+-1..6 x {analysis.shaft_hz:.4g} Hz (shaft)"
     )
     for col in ("harmonic", "frequency [Hz]", "amplitude", "sideband energy", "SER"):
-        lines.add_column(col, justify="right")
+        lines.add_column(escape(col), justify="right")
     ser = analysis.sidebands.ser
     for i, h in enumerate(HARMONICS):
         lines.add_row(
@@ -106,9 +107,10 @@ def simulate(
     out.mkdir(parents=True, exist_ok=True)
     written = _write_outputs(case, out, csv=csv, plots=plots)
     a = case.analysis
-    print_summary(console, a, f"{name}: {case.fs:g} Hz, {a.rms:.4g} m/s^2 rms")
+    print_summary(console, a, f"{name}: {case.fs:g} Hz, {a.rms:.4g} {case.units} rms")
     console.print(
-        f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s."
+        f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s.",
+        markup=False,
     )
 
 
