@@ -273,10 +273,14 @@ def _fmt(value) -> str:
     return f"{value:.3e}" if isinstance(value, float) else str(value)
 
 
+def _md_cell(value) -> str:
+    return _fmt(value).replace("|", "\\|")  # a bare pipe would end the cell
+
+
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence]) -> str:
     """A GitHub-flavoured Markdown table."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in rows]
+    lines += ["| " + " | ".join(_md_cell(v) for v in row) + " |" for row in rows]
     return "\n".join(lines) + "\n"
 
 

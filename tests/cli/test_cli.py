@@ -3,6 +3,7 @@
 Exit codes: 0 success, 2 bad input with one line on stderr (no traceback), as docs/cli.md says.
 """
 
+import re
 import subprocess
 import sys
 import tomllib
@@ -94,6 +95,8 @@ def test_demo_tables(demo_dir):
     assert len(side) == 4 * 5 * 13 and set(side["case"]) == {"healthy", "crack", "pit", "missing"}
     md = (demo_dir / "claims.md").read_text().splitlines()
     assert len(md) == 2 + 9 and md[0] == "| case | claim | measured | verdict |"
+    for row in md:  # 4 cells each: a "|" inside a cell (e.g. "|a|") must be escaped
+        assert len(re.findall(r"(?<!\\)\|", row)) == 5, row
 
 
 def test_demo_signals_carry_their_metadata(demo_dir):
