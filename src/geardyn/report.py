@@ -191,13 +191,21 @@ def figure_tsa(cases: Mapping):
         sync = case.analysis.tsa
         ax.plot(np.degrees(sync.angle), sync.residual, color=_color(name), lw=0.8)
         ax.axvline(np.degrees(case.analysis.residual_peak_angle), color="k", ls=":", lw=0.8)
+        shaft = getattr(case, "shaft", None)
+        for fault in getattr(case, "faults", ()):
+            if fault.gear == shaft:  # shade where the faulted tooth meshes, in shaft angle
+                pair = case.system.pair
+                mesh = 360.0 / getattr(pair, shaft).teeth
+                ax.axvspan(fault.tooth * mesh, (fault.tooth + pair.contact_ratio) * mesh,
+                           color=_color(name), alpha=0.12, lw=0)
         ax.set_ylabel("residual")
         ax.set_title(f"{case.label}: NA4 = {case.analysis.residual_kurtosis:.2f}", fontsize=9,
                      loc="left")
         ax.grid(alpha=0.3)
     shafts = {getattr(c, "shaft", "shaft") for c in cases.values()}
     shaft = shafts.pop() if len(shafts) == 1 else "shaft"
-    axes[-1, 0].set_xlabel(f"{shaft} angle [deg] (dotted: largest |residual|)")
+    axes[-1, 0].set_xlabel(f"{shaft} angle [deg] (dotted: largest |residual|; shaded: the "
+                           "faulted tooth in mesh)")
     axes[-1, 0].set_xlim(0, 360)
     fig.suptitle(f"Time-synchronous average residual over one {shaft} revolution")
     fig.tight_layout()
