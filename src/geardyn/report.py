@@ -198,7 +198,8 @@ def figure_tsa(cases: Mapping):
                 mesh = 360.0 / getattr(pair, shaft).teeth
                 ax.axvspan(fault.tooth * mesh, (fault.tooth + pair.contact_ratio) * mesh,
                            color=_color(name), alpha=0.12, lw=0)
-        ax.set_ylabel("residual")
+        unit = (getattr(case, "units", "") or "signal unit").replace("^2", "$^2$")
+        ax.set_ylabel(f"residual [{unit}]")
         ax.set_title(f"{case.label}: NA4 = {case.analysis.residual_kurtosis:.2f}", fontsize=9,
                      loc="left")
         ax.grid(alpha=0.3)
