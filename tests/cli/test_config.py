@@ -7,6 +7,8 @@ Expected values come from the seed paper's table (23/84 teeth, m = 2 mm, 0.22/1.
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from geardyn import GearDesignError
 from geardyn.config import (
@@ -210,3 +212,39 @@ def test_unreadable_file_is_bad_input(tmp_path):
 def test_parse_needs_a_mapping():
     with pytest.raises(GearDesignError, match="must be a table"):
         parse_simulation_config([1, 2], "list")  # type: ignore[arg-type]
+
+
+# --- property: any valid config survives to_toml -> parse -----------------------------------
+
+_pos = st.floats(min_value=1e-6, max_value=1e6, allow_nan=False, allow_infinity=False)
+_fault = st.one_of(
+    st.fixed_dictionaries({"type": st.just("crack"), "tooth": st.integers(0, 22),
+                           "depth": st.floats(1e-5, 3e-3), "angle_deg": st.floats(0, 90),
+                           "start": st.floats(0, 1)}),
+    st.fixed_dictionaries({"type": st.just("pit"), "gear": st.sampled_from(["pinion", "gear"]),
+                           "length": _pos, "width": _pos, "depth": _pos}),
+    st.fixed_dictionaries({"type": st.just("missing"), "tooth": st.integers(0, 22)}),
+)
+_config = st.fixed_dictionaries(
+    {},
+    optional={
+        "system": st.fixed_dictionaries({}, optional={
+            "pinion_mass": _pos, "mesh_damping_ratio": st.floats(0, 1),
+            "bearing_stiffness": st.one_of(_pos, st.lists(_pos, min_size=2, max_size=2),
+                                           st.lists(st.lists(_pos, min_size=2, max_size=2),
+                                                    min_size=2, max_size=2))}),
+        "operation": st.fixed_dictionaries({}, optional={"pinion_speed_rpm": st.floats(1, 1e4)}),
+        "faults": st.lists(_fault, max_size=3),
+        "simulation": st.fixed_dictionaries({}, optional={
+            "duration": st.floats(0.01, 10), "snr_db": st.floats(-10, 80),
+            "seed": st.integers(0, 2**31), "sensor_location": st.sampled_from(["pinion", "gear"])}),
+    },
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(_config)
+def test_any_valid_config_round_trips_through_toml(mapping):
+    """Schema-valid mappings (no physics checks at parse time): text form is lossless."""
+    cfg = parse_simulation_config(mapping, "prop.toml")
+    assert parse_simulation_text(cfg.to_toml(), "prop.toml") == cfg
