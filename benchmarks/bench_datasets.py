@@ -5,7 +5,7 @@ Prints, all measured in this process on this machine:
 1. the baseline: ``geardyn.dynamics.simulate`` + noise + indicators in a plain loop, no store;
 2. ``make_dataset`` with 1 and 2 worker processes (Zarr writing included), its ratio to the
    baseline and the scaling from 1 to 2 workers, both with start-up costs (wall time of a
-   whole run) and steady (the marginal rate between a short and a long run);
+   whole run) and steady (after the first result);
 3. the same with noise replicates (several samples per simulation), in samples per second;
 4. the store size per sample, and the size of ``examples/datasets/realistic.toml``'s store:
    extrapolated from (4), or measured with ``--realistic`` (runs the whole example).
@@ -86,19 +86,16 @@ def main() -> None:
         base = baseline(n)
         print(f"baseline: serial simulate + noise + indicators, {n} x 1 s: "
               f"{base:.2f} signal-s/s (one core, no store)")
-        # Fixed costs of a run (store creation, worker start-up) are separated from the steady
-        # rate by two runs of different sizes: marginal rate = extra signal / extra wall time.
-        small = max(2, n // 4)
+        # Start-up costs (store creation, fork server, workers) are separated from the steady
+        # rate by the arrival time of the first result (DatasetSummary.steady_throughput).
         results, steady = {}, {}
         for workers in (1, 2):
-            short, _ = run(_spec(small, 1), workers, tmp)
             summary, size = run(_spec(n, 1), workers, tmp)
-            results[workers] = summary.throughput
-            steady[workers] = (n - small) / max(summary.wall_time - short.wall_time, 1e-9)
+            results[workers], steady[workers] = summary.throughput, summary.steady_throughput
             print(f"make_dataset, {workers} worker(s), {n} x 1 s: {summary.throughput:.2f} "
                   f"signal-s/s in {summary.wall_time:.1f} s (x{summary.throughput / base:.2f} "
-                  f"the baseline); steady (marginal) rate {steady[workers]:.2f} signal-s/s, "
-                  f"fixed costs ~{summary.wall_time - n / steady[workers]:.1f} s")
+                  f"the baseline); first result after {summary.first_result_time:.1f} s, "
+                  f"steady {steady[workers]:.2f} signal-s/s (x{steady[workers] / base:.2f})")
         print(f"scaling 1 -> 2 workers: x{results[2] / results[1]:.2f} with start-up, "
               f"x{steady[2] / steady[1]:.2f} steady (ideal x2.00); target 20 signal-s/s: "
               f"{'met' if max(results[2], steady[2]) >= 20 else 'NOT met'}")

@@ -96,6 +96,9 @@ def test_process_pool_and_dask_give_identical_stores(serial_store, tmp_path):
     pool = tmp_path / "pool.zarr"
     summary = make_dataset(spec(), pool, workers=2, task_function=fakes.fake_task, progress=False)
     assert (summary.samples, summary.computed, summary.failed) == (48, 48, 16)
+    assert (summary.simulations, summary.signal_seconds) == (12, pytest.approx(12 * 0.06))
+    assert 0 < summary.first_result_time < summary.wall_time  # timing fields are consistent
+    assert summary.steady_throughput > 0 and summary.throughput > 0
     # Threaded workers behind a real TCP scheduler: the --scheduler tcp://HOST:PORT path.
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
                       host="127.0.0.1", dashboard_address=None) as cluster:

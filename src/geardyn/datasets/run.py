@@ -47,6 +47,9 @@ class DatasetSummary:
         Seconds spent by this call, including store creation and worker start-up.
     signal_seconds : float
         Seconds of signal simulated by this call (simulations x duration).
+    first_result_time : float
+        Seconds from the start of this call to the first finished simulation (start-up costs
+        plus one simulation); NaN if nothing was computed.
     """
 
     path: Path
@@ -57,11 +60,20 @@ class DatasetSummary:
     simulations: int
     wall_time: float
     signal_seconds: float
+    first_result_time: float = float("nan")
 
     @property
     def throughput(self) -> float:
         """Simulated signal seconds per wall-clock second."""
         return self.signal_seconds / self.wall_time if self.wall_time > 0 else float("nan")
+
+    @property
+    def steady_throughput(self) -> float:
+        """Signal seconds per wall second after the first result: the rate without start-up."""
+        span = self.wall_time - self.first_result_time
+        if self.simulations < 2 or not span > 0:
+            return float("nan")
+        return (self.simulations - 1) * self.signal_seconds / self.simulations / span
 
 
 def _pending_tasks(plan: Plan, status, retry_failed: bool) -> list[Task]:
@@ -287,6 +299,7 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
         results = _process_pool(fn, spec, tasks, min(workers or os.cpu_count() or 1, len(tasks)))
 
     computed = simulations = 0
+    first = float("nan")
     seen_warnings: set[str] = set()
     bar = _progress(console) if progress else None
     try:
@@ -305,6 +318,8 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
                                       stacklevel=2)
             computed += len(task_results)
             simulations += 1
+            if simulations == 1:
+                first = time.perf_counter() - start
             if bar is not None:
                 bar.update(job, advance=len(task_results))
     finally:
@@ -321,4 +336,5 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
         path=path, samples=total, done=int((status == DONE).sum()),
         failed=int((status == FAILED).sum()), computed=computed, simulations=simulations,
         wall_time=time.perf_counter() - start, signal_seconds=simulations * spec.duration,
+        first_result_time=first,
     )
