@@ -308,3 +308,16 @@ def test_sensor_keys_set_the_saved_quantity_and_unit(tmp_path, capsys):
     # the mean mesh force T_p / R_bp = 20 N m / 21.613 mm = 925 N loads the gear bearing
     # (1e8 N/m, reference_system) along the line of action: a mean deflection of 9.25 um
     assert abs(np.mean(rec.values)) == pytest.approx(925.4 / 1e8, rel=0.05)
+
+
+def test_simulate_several_configs_checks_all_first(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[operation]\npinion_speed_rpm = -5\n")
+    args = ["simulate", str(EXAMPLES / "pit.toml"), str(bad), "--out", str(tmp_path / "o")]
+    assert main(args) == 2
+    assert "operation.pinion_speed_rpm must be in (0, 100000]" in _error_line(capsys)
+    assert not (tmp_path / "o").exists()  # nothing simulated before every config was checked
+    args = ["simulate", str(EXAMPLES / "pit.toml"), str(EXAMPLES / "missing.toml"), "--out",
+            str(tmp_path / "o"), "--duration", "0.2", "--no-plots", "--quiet"]
+    assert main(args) == 0
+    assert {p.name for p in (tmp_path / "o").iterdir()} == {"pit.nc", "missing.nc"}

@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 
+from geardyn._errors import GearDesignError
 from geardyn.cli._app import QUIET_OPTION, app, make_console
 
 
@@ -49,10 +50,11 @@ def print_summary(console, analysis, title: str) -> None:
 
 @app.command()
 def simulate(
-    config: Annotated[
-        Path,
+    configs: Annotated[
+        list[Path],
         typer.Argument(
-            help="TOML config (see docs/cli.md; an empty file = the healthy reference rig)."
+            help="TOML config(s) (see docs/cli.md; an empty file = the healthy reference rig).",
+            metavar="CONFIG.toml",
         ),
     ],
     out: Annotated[
@@ -69,9 +71,10 @@ def simulate(
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write figures and report.html."),
     quiet: bool = QUIET_OPTION,
 ) -> None:
-    """Simulate one gear pair from a TOML config and save the signal with its analysis.
+    """Simulate gear pairs from TOML configs and save each signal with its analysis.
 
-    Writes OUT/<name>.nc (NetCDF-3: acceleration, mesh force, transmission error, contact loss,
+    All configs are checked before the first simulation starts. For each, writes
+    OUT/<name>.nc (NetCDF-3: the sensor signal, mesh force, transmission error, contact loss,
     with fs, case, frequencies and the full config as attributes), and unless --no-plots
     <name>_tvms.png, <name>_waveform.png, <name>_spectrum.png, <name>_zoom_2fm.png,
     <name>_tsa.png and <name>_report.html; <name> is the config file's stem.
@@ -81,37 +84,47 @@ def simulate(
         geardyn simulate examples/crack.toml --out runs
 
         geardyn simulate my_rig.toml --duration 2 --snr-db 20 --csv --out runs
+
+        geardyn simulate examples/*.toml --duration 0.5 --no-plots --out runs
     """
     from geardyn.config import load_simulation_config, parse_simulation_config
     from geardyn.study import run_case
 
     console = make_console(quiet)
-    cfg = load_simulation_config(config)
     overrides = {
         k: v for k, v in (("duration", duration), ("fs", fs), ("snr_db", snr_db)) if v is not None
     }
-    if overrides:  # re-validate through the schema, so the limits are the config's
-        data = cfg.to_dict()
-        data["simulation"] = {**data.get("simulation", {}), **overrides}
-        cfg = dataclasses.replace(
-            parse_simulation_config(data, source=cfg.source + " (+ options)"), source=cfg.source
-        )
-    cfg.build()  # every spec checked before the progress bar starts
-    name = config.stem
-    t0 = time.perf_counter()
+    stems = [c.stem for c in configs]
+    if len(set(stems)) != len(stems):
+        raise GearDesignError(f"configs must have distinct file names (outputs are named after "
+                              f"them); got {', '.join(map(str, configs))}")
+    loaded = []
+    for config in configs:  # every config and spec checked before any simulation starts
+        cfg = load_simulation_config(config)
+        if overrides:  # re-validated through the schema, so the limits are the config's
+            data = cfg.to_dict()
+            data["simulation"] = {**data.get("simulation", {}), **overrides}
+            cfg = dataclasses.replace(
+                parse_simulation_config(data, source=cfg.source + " (+ options)"),
+                source=cfg.source,
+            )
+        cfg.build()
+        loaded.append((config.stem, cfg))
     from geardyn.cli.demo import progress_bar
 
-    bar, task, progress = progress_bar(console, 3, "starting")
-    with bar:
-        case = run_case(name, cfg, label=name, progress=progress)
     out.mkdir(parents=True, exist_ok=True)
-    written = _write_outputs(case, out, csv=csv, plots=plots)
-    a = case.analysis
-    print_summary(console, a, f"{name}: {case.fs:g} Hz, {a.rms:.4g} {case.units} rms")
-    console.print(
-        f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s.",
-        markup=False,
-    )
+    for name, cfg in loaded:
+        t0 = time.perf_counter()
+        bar, _, progress = progress_bar(console, 3, "starting")
+        with bar:
+            case = run_case(name, cfg, label=name, progress=progress)
+        written = _write_outputs(case, out, csv=csv, plots=plots)
+        a = case.analysis
+        print_summary(console, a, f"{name}: {case.fs:g} Hz, {a.rms:.4g} {case.units} rms")
+        console.print(
+            f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s.",
+            markup=False,
+        )
 
 
 def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
