@@ -49,8 +49,9 @@ def test_signal_projects_bearing_motion_on_a_direction(system, tvms):
     assert np.allclose(r.signal(), r.acceleration[1], rtol=0, atol=1e-12 * scale)
     a45 = r.signal(45.0, location="gear", quantity="velocity")
     assert np.allclose(a45, (r.velocity[3] + r.velocity[4]) / math.sqrt(2), rtol=1e-12)
-    with pytest.raises(GearDesignError, match="location must be one of 'pinion', 'gear'"):
-        r.signal(location="housing")
+    with pytest.raises(GearDesignError, match="location must be one of 'pinion', 'gear', "
+                                              "'housing'; got 'casing'"):
+        r.signal(location="casing")
     with pytest.raises(GearDesignError, match="quantity must be one of"):
         r.signal(quantity="jerk")
 

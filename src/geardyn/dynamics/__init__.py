@@ -1,9 +1,11 @@
 """6-DOF dynamics of a spur gear pair: ``GearSystem`` -> ``simulate`` -> ``Response``.
 
 ``model`` holds the validated system spec and the linearised model, ``simulate`` the run
-preparation, batch runs and the result type, ``_kernels`` every numba kernel.
+preparation, batch runs and the result type, ``housing`` the housing transfer path (the bearing
+forces through a rigid housing on its mounts), ``_kernels`` every numba kernel.
 """
 
+from geardyn.dynamics.housing import Housing, bearing_force, housing_acceleration
 from geardyn.dynamics.model import DOF_NAMES, GearSystem, reference_system
 from geardyn.dynamics.simulate import (
                                        Response,
@@ -14,5 +16,6 @@ from geardyn.dynamics.simulate import (
                                        static_deflection,
 )
 
-__all__ = ["DOF_NAMES", "GearSystem", "Response", "SimulationDivergedError", "mesh_table",
-           "reference_system", "simulate", "simulate_batch", "static_deflection"]
+__all__ = ["DOF_NAMES", "GearSystem", "Housing", "Response", "SimulationDivergedError",
+           "bearing_force", "housing_acceleration", "mesh_table", "reference_system", "simulate",
+           "simulate_batch", "static_deflection"]

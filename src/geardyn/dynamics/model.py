@@ -17,6 +17,7 @@ import scipy.linalg
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_in_range, require_positive
+from geardyn.dynamics.housing import Housing
 
 __all__ = ["DOF_NAMES", "GearSystem", "reference_system"]
 
@@ -82,6 +83,9 @@ class GearSystem:
         Clearance between the back flanks along the line of action [m], >= 0. ``0`` (default)
         means the back flanks are not modelled: separated teeth fly freely (the seed's model);
         ``b > 0`` adds back-side contact when y < -b.
+    housing : Housing, optional
+        The gearbox housing on its mounts (``geardyn.dynamics.housing.Housing``), driven one-way
+        by the bearing forces; needed for ``Response.signal(location="housing")``. Default None.
 
     Notes
     -----
@@ -108,6 +112,7 @@ class GearSystem:
     pinion_torque: float = 20.0
     pinion_speed_rpm: float = 1800.0
     backlash: float = 0.0
+    housing: Any = None
 
     def __post_init__(self):
         for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
@@ -130,6 +135,9 @@ class GearSystem:
         set_(self, "pinion_speed_rpm",
              require_in_range("pinion_speed_rpm", self.pinion_speed_rpm, 0.0, 1e5, low_open=True))
         set_(self, "backlash", require_in_range("backlash", self.backlash, 0.0, 1e-3))
+        if self.housing is not None and not isinstance(self.housing, Housing):
+            raise GearDesignError(f"housing must be a geardyn.dynamics.housing.Housing or None; "
+                                  f"got {type(self.housing).__name__}")
 
     # -- derived quantities (SI) ---------------------------------------------------------------
     @property
@@ -252,6 +260,14 @@ def reference_system(**overrides) -> GearSystem:
       centre distance (0.05-0.2 mm). It only matters when the teeth separate: after the
       missing-tooth impact the pinion rebounds onto its back flanks instead of flying freely
       through the gear teeth.
+    - Housing (the seed gives none; it only says the signals were measured on the housing):
+      ``Housing(20.0, mount_frequency_hz=300.0, damping_ratio=0.05)``. 20 kg: a cast-iron shell
+      around a 107 mm centre distance, about 300 x 200 x 150 mm with 8 mm walls (0.27 m^2 x
+      8 mm x 7200 kg/m^3 = 15.5 kg) plus covers and bearing seats. 300 Hz: the rigid-body mode
+      of a small gearbox bolted or stiffly mounted on a bedplate lies at a few hundred Hz, below
+      the mesh frequency (690 Hz), so the mesh harmonics are heard above the mount resonance.
+      zeta = 0.05: a bolted joint with some damping. The mass ratio (0.22 + 1.90) / 20 = 0.11
+      sets the error of the one-way coupling (docs/dynamics.md).
 
     Parameters
     ----------
@@ -278,6 +294,7 @@ def reference_system(**overrides) -> GearSystem:
         bearing_damping=((c_p, c_p), (c_g, c_g)),
         mesh_damping_ratio=0.07, friction_coefficient=0.05,
         pinion_torque=20.0, pinion_speed_rpm=1800.0, backlash=0.1e-3,
+        housing=Housing(20.0, mount_frequency_hz=300.0, damping_ratio=0.05),
     )
     values.update(overrides)
     return GearSystem(**values)

@@ -532,7 +532,8 @@ class Response:
 
     def signal(self, direction_deg: float | None = None, location: str = "pinion",
                quantity: str = "acceleration") -> np.ndarray:
-        """The sensor signal: a bearing's motion projected on one direction of the x-y plane.
+        """The sensor signal: a bearing's or the housing's motion projected on one direction of
+        the x-y plane.
 
         Parameters
         ----------
@@ -540,8 +541,9 @@ class Response:
             Direction of the sensor axis from the x axis (friction direction) towards the y axis
             (line of action) [deg]. Default 90: along the line of action, the radial direction
             in which the mesh force loads the bearing.
-        location : {"pinion", "gear"}
-            Which bearing.
+        location : {"pinion", "gear", "housing"}
+            Which bearing (the gear body on it), or the housing (``housing_acceleration``:
+            needs ``system.housing``; acceleration only).
         quantity : {"acceleration", "velocity", "displacement"}
             [m/s^2, m/s, m].
 
@@ -549,14 +551,40 @@ class Response:
         -------
         ndarray (n,)
         """
-        location = require_choice("location", location, ("pinion", "gear"))
+        location = require_choice("location", location, ("pinion", "gear", "housing"))
         quantity = require_choice("quantity", quantity, ("acceleration", "velocity",
                                                          "displacement"))
         angle = math.radians(90.0 if direction_deg is None else
                              require_real("direction_deg", direction_deg))
-        data = getattr(self, quantity)
-        x, y = (data[0], data[1]) if location == "pinion" else (data[3], data[4])
+        if location == "housing":
+            if quantity != "acceleration":
+                raise GearDesignError(f"quantity must be 'acceleration' for location 'housing' "
+                                      f"(an accelerometer on the housing); got {quantity!r}")
+            x, y = self.housing_acceleration()
+        else:
+            data = getattr(self, quantity)
+            x, y = (data[0], data[1]) if location == "pinion" else (data[3], data[4])
         return math.cos(angle) * x + math.sin(angle) * y
+
+    def housing_acceleration(self) -> np.ndarray:
+        """Housing acceleration (2, n) in x and y [m/s^2], from the bearing forces of this record.
+
+        One-way: the housing (``system.housing``) is driven by the sum of the bearing forces
+        k_b u + c_b u' and does not act back on the 6 DOF. The record is treated as periodic
+        (``geardyn.dynamics.housing.housing_acceleration``): exact when it spans whole periods
+        of the mesh table (whole pinion revolutions; the hunting period for a gear fault).
+        """
+        from geardyn.dynamics.housing import bearing_force, housing_acceleration
+
+        if self.system.housing is None:
+            raise GearDesignError(
+                "location 'housing' needs a housing on the system; got system.housing = None. "
+                "Give one (GearSystem(..., housing=geardyn.dynamics.Housing(20.0, "
+                "mount_frequency_hz=300.0))) and simulate again, or apply "
+                "geardyn.dynamics.housing_acceleration to bearing_force(system, "
+                "response.displacement, response.velocity) of this record")
+        force = bearing_force(self.system, self.displacement, self.velocity)
+        return housing_acceleration(force, self.fs, self.system.housing)
 
     def to_xarray(self):
         """An ``xarray.Dataset`` with dims ("dof", "time"), the nominal pinion angle as a second
@@ -575,6 +603,10 @@ class Response:
         coords = {"time": ("time", self.time, {"units": "s"}), "dof": dof,
                   "dof_unit": ("dof", list(DOF_UNITS)),
                   "pinion_angle": ("time", self.pinion_angle, {"units": "rad"})}
+        if self.system.housing is not None:
+            data["housing_acceleration"] = (("housing_direction", "time"),
+                                            self.housing_acceleration(), {"units": "m/s^2"})
+            coords["housing_direction"] = ("housing_direction", ["x", "y"])
         ds = xr.Dataset(data, coords=coords)
         ds.attrs.update(fs=self.fs, start_time=self.start_time, time_step=self.time_step,
                         pinion_speed_rpm=self.system.pinion_speed_rpm,

@@ -1,0 +1,198 @@
+r"""The gearbox housing: a rigid mass on its mounts, driven by the two bearing forces.
+
+The seed's signals were "simulated and measured radially on the gearbox housing". The 6-DOF
+model gives the motion of the gear bodies on bearings fixed to the ground; a housing
+accelerometer sees that motion only through the forces the bearings pass on,
+
+.. math:: F_b = \sum_{i = p, g} (k_{b,i} u_i + c_{b,i} \dot u_i)    \qquad (u = x, y),
+
+filtered by the housing's own dynamics. Here the housing is one rigid body of mass M on
+isotropic mounts (stiffness k_h, damping c_h) in x and y:
+
+.. math:: M \ddot u_h + c_h \dot u_h + k_h u_h = F_b(t).
+
+**One-way coupling.** The housing motion is not fed back into the 6 DOF. Written in the gears'
+motion relative to the housing, the neglected term is the base excitation -m_i u_h'' of each gear,
+so the error is of the order of the mass ratio (m_p + m_g) / M, amplified near the modes it
+shifts: the gearbox's rigid-body mode on its mounts (the gears ride on the housing below their
+own bearing resonances, so the true mode has the mass M + m_p + m_g) and the gear-on-bearing
+modes (the gear sees its bearing in series with the housing). Above the gear-on-bearing modes the
+gears are decoupled from the housing and the error falls quickly. ``docs/dynamics.md`` gives the
+measured error against a two-way coupled 8-DOF model (``tests/dynamics/test_housing.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_finite_array, require_in_range
+
+__all__ = ["Housing", "bearing_force", "housing_acceleration"]
+
+
+@dataclass(frozen=True)
+class Housing:
+    r"""A rigid gearbox housing on isotropic mounts (x and y of the 6-DOF frame).
+
+    Parameters
+    ----------
+    mass : float
+        Mass M of the housing itself (shell, covers, bearing outer rings; not the gears) [kg],
+        in (0, 1e4].
+    mount_stiffness : float, optional
+        Mount stiffness k_h per direction [N/m], in (0, 1e12]. Give this or
+        ``mount_frequency_hz``, not both.
+    mount_frequency_hz : float, optional
+        Undamped natural frequency sqrt(k_h / M) / (2 pi) of the housing on its mounts [Hz], in
+        (0, 1e5]; sets ``mount_stiffness = M (2 pi f)^2``.
+    damping_ratio : float
+        Modal damping ratio zeta of the housing on its mounts [-], in [0, 1]; default 0.05.
+        c_h = 2 zeta sqrt(k_h M).
+
+    Notes
+    -----
+    After construction both fields hold the mount (k_h and sqrt(k_h / M) / 2 pi). Both may be
+    given only if they agree (as ``dataclasses.replace`` passes them); to change the mass, pass
+    the mount value you mean to keep and ``None`` for the other.
+    """
+
+    mass: float
+    mount_stiffness: float | None = None
+    mount_frequency_hz: float | None = None
+    damping_ratio: float = 0.05
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        mass = require_in_range("housing mass", self.mass, 0.0, 1e4, low_open=True)
+        set_(self, "mass", mass)
+        stiffness, frequency = self.mount_stiffness, self.mount_frequency_hz
+        if stiffness is None and frequency is None:
+            raise GearDesignError("Housing needs mount_stiffness [N/m] or mount_frequency_hz [Hz]; "
+                                  "got neither")
+        if frequency is not None:
+            frequency = require_in_range("housing mount_frequency_hz", frequency, 0.0, 1e5,
+                                         low_open=True)
+        if stiffness is not None:
+            stiffness = require_in_range("housing mount_stiffness", stiffness, 0.0, 1e12,
+                                         low_open=True)
+        if frequency is not None:
+            from_frequency = mass * (2.0 * math.pi * frequency) ** 2
+            # both given (e.g. by dataclasses.replace): they must describe the same mount
+            if stiffness is not None and abs(stiffness - from_frequency) > 1e-9 * stiffness:
+                raise GearDesignError(
+                    "Housing: give mount_stiffness or mount_frequency_hz, not two that disagree; "
+                    f"got mount_stiffness={stiffness!r} N/m and mount_frequency_hz={frequency!r}"
+                    f" Hz, which with mass {mass!r} kg means {from_frequency:.6g} N/m")
+            stiffness = from_frequency
+        set_(self, "mount_stiffness", stiffness)
+        set_(self, "mount_frequency_hz", math.sqrt(stiffness / mass) / (2.0 * math.pi))
+        set_(self, "damping_ratio",
+             require_in_range("housing damping_ratio", self.damping_ratio, 0.0, 1.0))
+
+    @property
+    def mount_damping(self) -> float:
+        """c_h = 2 zeta sqrt(k_h M) [N s/m]."""
+        return 2.0 * self.damping_ratio * math.sqrt(self.mount_stiffness * self.mass)
+
+    def accelerance(self, frequency_hz) -> np.ndarray:
+        r"""Acceleration per unit force of the housing at a frequency, H(f) [m/s^2/N].
+
+        Parameters
+        ----------
+        frequency_hz : float or array
+            f [Hz].
+
+        Returns
+        -------
+        complex ndarray, the shape of ``frequency_hz``
+
+        Notes
+        -----
+        .. math:: H(\omega) = \frac{-\omega^2}{k_h - M \omega^2 + i \omega c_h}
+
+        (e^{i omega t} convention). H(0) = 0: a static force does not accelerate the housing;
+        H -> 1/M far above the mount frequency.
+        """
+        omega = 2.0 * math.pi * np.asarray(frequency_hz, dtype=float)
+        return -omega**2 / (self.mount_stiffness - self.mass * omega**2
+                            + 1j * omega * self.mount_damping)
+
+
+def bearing_force(system, displacement, velocity) -> np.ndarray:
+    r"""Sum of the two bearing forces on the housing, per direction [N].
+
+    Parameters
+    ----------
+    system : GearSystem
+        For the bearing stiffness and damping.
+    displacement, velocity : ndarray (6, n)
+        The 6-DOF state in the order ``DOF_NAMES`` [m, rad; m/s, rad/s].
+
+    Returns
+    -------
+    ndarray (2, n)
+        Rows x, y (friction direction, line of action) [N].
+
+    Notes
+    -----
+    .. math:: F_{b,u} = k_{pu} u_p + c_{pu} \dot u_p + k_{gu} u_g + c_{gu} \dot u_g
+
+    The force a bearing spring passes to the housing is +k u when the gear body is displaced by
+    u (the spring pulls the housing along). The mesh force is internal: quasi-statically the two
+    bearing forces cancel (-F on the pinion, +F on the gear), and F_b is what remains of the gear
+    bodies' inertia, -(m_p u_p'' + m_g u_g'').
+    """
+    (k_px, k_py), (k_gx, k_gy) = system.bearing_stiffness
+    (c_px, c_py), (c_gx, c_gy) = system.bearing_damping
+    q, v = np.asarray(displacement), np.asarray(velocity)  # complex phasors work too
+    f_x = k_px * q[0] + c_px * v[0] + k_gx * q[3] + c_gx * v[3]
+    f_y = k_py * q[1] + c_py * v[1] + k_gy * q[4] + c_gy * v[4]
+    return np.stack([f_x, f_y])
+
+
+def housing_acceleration(bearing_force, fs: float, housing: Housing) -> np.ndarray:
+    r"""Steady-state housing acceleration for a periodic record of the bearing force [m/s^2].
+
+    Parameters
+    ----------
+    bearing_force : array (..., n)
+        Force on the housing, time on the last axis [N] (e.g. (2, n) from ``bearing_force``).
+    fs : float
+        Sampling rate [Hz].
+    housing : Housing
+
+    Returns
+    -------
+    ndarray, the shape of ``bearing_force``
+        Housing acceleration [m/s^2], per row.
+
+    Notes
+    -----
+    The record is taken as one period of a periodic steady state: each DFT bin k (frequency
+    k fs / n) is multiplied by the continuous accelerance ``housing.accelerance``. For a
+    band-limited periodic record -- the anti-aliased 6-DOF record over whole periods of its mesh
+    table (whole pinion revolutions; the hunting period for a gear fault) -- this is the exact
+    steady-state response: no frequency warping (bilinear), no aliasing of the feedthrough 1/M
+    (impulse invariance), and no start-up transient of the lightly damped mount mode, which a
+    causal filter started from rest would leave for ~7 / (zeta omega_h) (60 dB). A record that is
+    not periodic wraps around: its end acts as the past of its start, leaving a transient at the
+    start of the size of the first mesh harmonics' housing response, decaying as
+    exp(-zeta omega_h t). The Nyquist bin (even n) keeps Re(H): a real signal has a real
+    Nyquist coefficient.
+    """
+    force = require_finite_array("bearing_force", bearing_force)
+    if force.ndim == 0 or force.shape[-1] < 2:
+        raise GearDesignError(f"bearing_force must have at least 2 samples on its last axis; "
+                              f"got shape {force.shape}")
+    fs = require_in_range("fs", fs, 0.0, 1e8, low_open=True)
+    if not isinstance(housing, Housing):
+        raise GearDesignError(f"housing must be a geardyn Housing; got {type(housing).__name__}")
+    n = force.shape[-1]
+    gain = housing.accelerance(np.fft.rfftfreq(n, 1.0 / fs))
+    if n % 2 == 0:
+        gain[-1] = gain[-1].real
+    return np.fft.irfft(np.fft.rfft(force, axis=-1) * gain, n=n, axis=-1)
