@@ -488,6 +488,27 @@ def _ser_top(analysis) -> int:
     return HARMONICS[int(np.nanargmax(sers))]
 
 
+def _modes_text(case: CaseResult) -> str:
+    """``; modes at ... kHz`` of the linearised system at the mean stiffness, when available."""
+    try:
+        modes = case.system.natural_frequencies_hz(case.stiffness.mean)
+    except (AttributeError, TypeError, ValueError):
+        return ""
+    listed = ", ".join(f"{f / 1e3:.2f}" for f in modes)
+    return f"; the rig's modes (mean stiffness): {listed} kHz"
+
+
+def _excitation_top(case: CaseResult) -> int:
+    """Harmonic with the largest shaft-order sidebands in the TVMS itself (the excitation)."""
+    k = case.stiffness
+    revs = int(k.revolutions)
+    amp = np.abs(np.fft.rfft(k.total)) * 2 / k.total.size
+    z = case.system.pair.pinion.teeth
+    energy = [sum(amp[(h * z + sgn * o) * revs] ** 2 for sgn in (-1, 1) for o in ORDERS)
+              for h in HARMONICS]
+    return HARMONICS[int(np.argmax(energy))]
+
+
 def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
     """Check each claim of the seed on the four cases; see :data:`CLAIM_THRESHOLDS`."""
     th = CLAIM_THRESHOLDS
@@ -539,7 +560,8 @@ def check_claims(cases: Mapping[str, CaseResult]) -> tuple[Claim, ...]:
         f"synchronous (TSA) sideband energy {gain:+.1f} dB vs healthy; per harmonic 1..5: "
         + ", ".join(f"{_db(v / max(e0.sum(), 1e-300)):+.1f}" for v in e)
         + f" dB re healthy total; strongest around {strongest} f_m (relative to its harmonic, "
-        f"TSA SER: around {_ser_top(A['crack'])} f_m)",
+        f"TSA SER: around {_ser_top(A['crack'])} f_m; in the TVMS itself, the excitation: "
+        f"around {_excitation_top(c)} f_m){_modes_text(c)}",
         bool(gain > 0 and strongest == 2)))
 
     # Pit: sidebands much weaker than for the crack.
