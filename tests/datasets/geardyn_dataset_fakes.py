@@ -1,4 +1,4 @@
-"""Cheap deterministic task functions for testing the dataset machinery without the physics.
+"""Cheap deterministic task functions (and a store comparison) for the dataset tests.
 
 Importable by name (tests/datasets is put on sys.path by conftest.py) so that spawned worker
 processes and Dask workers can unpickle them.
@@ -9,6 +9,7 @@ import os
 import time
 
 import numpy as np
+import xarray as xr
 
 from geardyn.datasets import SampleResult, noise_rng
 
@@ -60,3 +61,21 @@ def counting_task(spec, task):
         raise KeyboardInterrupt
     CALLS.append((task.index, tuple(s[0] for s in task.samples)))
     return fake_task(spec, task)
+
+
+# --- comparing stores ----------------------------------------------------------------
+
+
+def arrays(path):
+    """Every variable and coordinate of a store, loaded, and its attributes but the timestamp."""
+    ds = xr.open_zarr(path).load()
+    attrs = {k: v for k, v in ds.attrs.items() if k != "created_utc"}
+    return {name: ds[name].values for name in ds.variables}, attrs
+
+
+def assert_same_store(a, b):
+    (va, aa), (vb, ab) = arrays(a), arrays(b)
+    assert aa == ab and va.keys() == vb.keys()
+    for name in va:
+        assert va[name].dtype == vb[name].dtype, name
+        assert np.array_equal(va[name], vb[name], equal_nan=va[name].dtype.kind == "f"), name

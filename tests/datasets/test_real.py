@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from test_store import assert_same_store
+from geardyn_dataset_fakes import assert_same_store
 
 import geardyn
 from geardyn.datasets import (

@@ -10,6 +10,7 @@ import geardyn_dataset_fakes as fakes
 import numpy as np
 import pytest
 import xarray as xr
+from geardyn_dataset_fakes import assert_same_store
 
 import geardyn
 from geardyn import GearDesignError
@@ -27,21 +28,6 @@ SPEC = {
 
 def spec(**dataset):
     return parse_spec({**SPEC, "dataset": {**SPEC["dataset"], **dataset}})
-
-
-def arrays(path):
-    """Every variable and coordinate of a store, loaded, and its attributes but the timestamp."""
-    ds = xr.open_zarr(path).load()
-    attrs = {k: v for k, v in ds.attrs.items() if k != "created_utc"}
-    return {name: ds[name].values for name in ds.variables}, attrs
-
-
-def assert_same_store(a, b):
-    (va, aa), (vb, ab) = arrays(a), arrays(b)
-    assert aa == ab and va.keys() == vb.keys()
-    for name in va:
-        assert va[name].dtype == vb[name].dtype, name
-        assert np.array_equal(va[name], vb[name], equal_nan=va[name].dtype.kind == "f"), name
 
 
 @pytest.fixture(scope="module")
