@@ -39,7 +39,7 @@ def dataset(
 
         geardyn dataset examples/datasets/small.toml --out small.zarr
 
-        geardyn dataset big.toml --out big.zarr --scheduler tcp://10.0.0.5:8786
+        geardyn dataset big.toml --out big.zarr --scheduler tcp://scheduler-host:8786
     """
     from geardyn.datasets import load_spec, make_dataset
 
