@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from geardyn import GearDesignError
 from geardyn.dynamics.housing import Housing, bearing_force, housing_acceleration
@@ -24,7 +25,10 @@ FS = 51200.0
 
 @pytest.fixture(scope="module")
 def healthy(system):
-    """The reference healthy run, 1 s = 30 pinion revolutions (a periodic record)."""
+    """The reference healthy run, 1 s = 30 pinion revolutions (a periodic record), with the
+    seed's contact model (F = k_m(t) y), for which docs/dynamics.md gives the figures."""
+    if "contact" in {f.name for f in dataclasses.fields(system)}:  # the extended-contact change
+        system = dataclasses.replace(system, contact="geometric")
     return simulate(system, 1.0)
 
 
@@ -47,7 +51,7 @@ def test_sdof_matches_the_closed_form_steady_state_from_100_hz_to_20_khz():
         phi = math.atan2(c * w, k - m * w**2)
         exact = -(w**2) * amplitude * np.cos(w * t + 0.3 - phi)
         worst = max(worst, np.max(np.abs(a - exact)) / (w**2 * amplitude))
-    # the brief asks < 0.5 %; for a periodic record the DFT method is exact: measured 2e-14
+    # required < 0.5 %; for a periodic record the DFT method is exact: measured 7.5e-12
     assert worst < 1e-9
 
 
@@ -137,18 +141,49 @@ def test_one_way_coupling_error_is_of_the_order_of_the_mass_ratio(system):
     one, two = _one_way_and_two_way(system, heavy, mesh, harmonics[:4])
     heavy_error = np.abs(one[1] - two[1]) / np.abs(two[1])
     assert errors["y"][:4].max() / heavy_error.max() == pytest.approx(2.0, rel=0.25)
+    # the mechanism at the mount: below their bearing modes the gears ride on the housing, so the
+    # coupled gearbox mode is at f_h sqrt(M / (M + m_p + m_g)) = 285.3 Hz (measured 284.5)
+    m8, _, k8 = _eight_dof(system, housing, 4.048e8)
+    modes = np.sqrt(np.clip(scipy.linalg.eigh(k8, m8, eigvals_only=True), 0, None)) / (2 * math.pi)
+    total = housing.mass + system.pinion_mass + system.gear_mass
+    riding = housing.mount_frequency_hz * math.sqrt(housing.mass / total)
+    assert modes[1] == pytest.approx(riding, rel=0.005)
+
+
+def _lines(signal, f_m, harmonics):
+    """Amplitudes of the mesh harmonics; 1 s record at 1 Hz bins: k f_m falls on bin 690 k."""
+    spectrum = 2 * np.abs(np.fft.rfft(signal)) / signal.size
+    return spectrum[np.round(harmonics * f_m).astype(int)]
+
+
+def test_housing_over_bearing_line_ratio_is_the_sdof_transfer_path(system, healthy):
+    # Above the run, independent of the mesh (TVMS, contact model): along y each gear body is an
+    # SDOF on its bearing driven by -F (pinion) and +F (gear), so per harmonic
+    # y_p = -F / D_p, y_g = F / D_g with D = k_b - m w^2 + i w c_b, and the housing line over the
+    # bearing line is |H_h(w) ((k_p + i w c_p) y_p + (k_g + i w c_g) y_g)| / |w^2 y_p|.
+    harmonics = np.arange(1, 30)
+    ratio = (_lines(healthy.signal(location="housing"), 690.0, harmonics)
+             / _lines(healthy.signal(), 690.0, harmonics))
+    (_, k_p), (_, k_g) = system.bearing_stiffness
+    (_, c_p), (_, c_g) = system.bearing_damping
+    w = 2 * math.pi * 690.0 * harmonics
+    z_p, z_g = k_p + 1j * w * c_p, k_g + 1j * w * c_g
+    y_p = -1.0 / (z_p - system.pinion_mass * w**2)
+    y_g = 1.0 / (z_g - system.gear_mass * w**2)
+    k_h, c_h, m_h = (system.housing.mount_stiffness, system.housing.mount_damping,
+                     system.housing.mass)
+    expected = np.abs(-(w**2) / (k_h - m_h * w**2 + 1j * w * c_h) * (z_p * y_p + z_g * y_g)
+                      / (w**2 * y_p))
+    # measured within 0.1 % at all 29 harmonics (RK4 phase error at the top); 0.198 at 2 f_m
+    # falling to 6.19e-4 at 20 f_m: the bearing forces fall as 1 / f^2 above the bearing modes
+    assert np.max(np.abs(ratio / expected - 1)) < 0.01
+    assert ratio[19] / ratio[1] == pytest.approx(0.00312, rel=0.02)
 
 
 def test_housing_signal_peaks_at_a_low_mesh_harmonic_unlike_the_bearing(system, healthy):
-    f_m = system.mesh_frequency_hz
     harmonics = np.arange(1, 37)  # up to 24.8 kHz < fs / 2
-
-    def lines(signal):  # 1 s record at 1 Hz bins: k f_m falls on bin 690 k
-        spectrum = 2 * np.abs(np.fft.rfft(signal)) / signal.size
-        return spectrum[np.round(harmonics * f_m).astype(int)]
-
-    bearing = lines(healthy.signal())
-    housing = lines(healthy.signal(location="housing"))
+    bearing = _lines(healthy.signal(), system.mesh_frequency_hz, harmonics)
+    housing = _lines(healthy.signal(location="housing"), system.mesh_frequency_hz, harmonics)
     # the bearing signal is the mesh force over the pinion mass above the gear-on-bearing
     # modes: largest line 20 f_m = 13.8 kHz, 360 m/s^2 (docs/dynamics.md, measured)
     assert harmonics[bearing.argmax()] == 20
