@@ -17,7 +17,12 @@ import pytest
 import scipy.linalg
 
 from geardyn import GearDesignError
-from geardyn.dynamics.housing import Housing, bearing_force, housing_acceleration
+from geardyn.dynamics.housing import (
+    Housing,
+    bearing_force,
+    gear_interface_stiffness,
+    housing_acceleration,
+)
 from geardyn.dynamics.simulate import simulate
 
 FS = 51200.0
@@ -154,6 +159,37 @@ def _lines(signal, f_m, harmonics):
     """Amplitudes of the mesh harmonics; 1 s record at 1 Hz bins: k f_m falls on bin 690 k."""
     spectrum = 2 * np.abs(np.fft.rfft(signal)) / signal.size
     return spectrum[np.round(harmonics * f_m).astype(int)]
+
+
+def test_two_way_correction_reproduces_the_8_dof_model(system):
+    # blocked force F_b of the 6-DOF phasor, through housing_acceleration(gears=...), as a
+    # periodic time record; truth: the hand-built 8-DOF model at the same constant stiffness
+    housing, k_mesh = system.housing, 4.048e8
+    r_p, r_g = system.pinion_base_radius, system.gear_base_radius
+    n = 51200
+    t = np.arange(n) / FS
+    m6, c6, k6 = system.linear_matrices(k_mesh)
+    m8, c8, k8 = _eight_dof(system, housing, k_mesh)
+    for excitation in (np.array([0.0, -1.0, -r_p, 0.0, 1.0, r_g]),
+                       np.array([1.0, 0.0, 0.0, -1.0, 0.0, 0.0])):
+        for f in (150.0, 284.0, 690.0, 1380.0, 2760.0, 13800.0):  # 284 Hz: the coupled mount mode
+            w = 2 * math.pi * f
+            q6 = np.linalg.solve(k6 - w**2 * m6 + 1j * w * c6, excitation)
+            force = bearing_force(system, q6, 1j * w * q6)
+            record = np.real(force[:, None] * np.exp(1j * w * t))
+            a = housing_acceleration(record, FS, housing, gears=system, mesh_stiffness=k_mesh)
+            q8 = np.linalg.solve(k8 - w**2 * m8 + 1j * w * c8, np.concatenate([excitation, [0, 0]]))
+            exact = np.real(-(w**2) * q8[6:, None] * np.exp(1j * w * t))
+            # exact for the linear model (substructuring with the blocked force): measured < 4e-10
+            assert np.max(np.abs(a - exact)) < 1e-7 * np.max(np.abs(exact))
+    # far below their bearing modes the gears follow the housing rigidly: Z_s = -(m_p + m_g) w^2
+    # (their inertia), to O((f / 1127 Hz)^2) = 8e-5 at 10 Hz; no x-y coupling without friction
+    w = 2 * math.pi * 10.0
+    z_low = gear_interface_stiffness(system, [10.0], k_mesh)[0]
+    riding = -(system.pinion_mass + system.gear_mass) * w**2
+    assert z_low[0, 0].real == pytest.approx(riding, rel=1e-3)
+    assert z_low[1, 1].real == pytest.approx(riding, rel=1e-3)
+    assert abs(z_low[0, 1]) < 1e-12 * abs(riding)
 
 
 def test_housing_over_bearing_line_ratio_is_the_sdof_transfer_path(system, healthy):

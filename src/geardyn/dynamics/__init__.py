@@ -5,7 +5,12 @@ preparation, batch runs and the result type, ``housing`` the housing transfer pa
 forces through a rigid housing on its mounts), ``_kernels`` every numba kernel.
 """
 
-from geardyn.dynamics.housing import Housing, bearing_force, housing_acceleration
+from geardyn.dynamics.housing import (
+    Housing,
+    bearing_force,
+    gear_interface_stiffness,
+    housing_acceleration,
+)
 from geardyn.dynamics.model import DOF_NAMES, GearSystem, reference_system
 from geardyn.dynamics.simulate import (
                                        Response,
@@ -17,5 +22,5 @@ from geardyn.dynamics.simulate import (
 )
 
 __all__ = ["DOF_NAMES", "GearSystem", "Housing", "Response", "SimulationDivergedError",
-           "bearing_force", "housing_acceleration", "mesh_table", "reference_system", "simulate",
-           "simulate_batch", "static_deflection"]
+           "bearing_force", "gear_interface_stiffness", "housing_acceleration", "mesh_table",
+           "reference_system", "simulate", "simulate_batch", "static_deflection"]

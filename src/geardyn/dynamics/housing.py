@@ -19,6 +19,9 @@ own bearing resonances, so the true mode has the mass M + m_p + m_g) and the gea
 modes (the gear sees its bearing in series with the housing). Above the gear-on-bearing modes the
 gears are decoupled from the housing and the error falls quickly. ``docs/dynamics.md`` gives the
 measured error against a two-way coupled 8-DOF model (``tests/dynamics/test_housing.py``).
+``housing_acceleration(..., gears=system, mesh_stiffness=k)`` corrects it for the model
+linearised at a constant mesh stiffness (``gear_interface_stiffness``, the blocked-force
+formulation of substructuring).
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ import numpy as np
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_finite_array, require_in_range
 
-__all__ = ["Housing", "bearing_force", "housing_acceleration"]
+__all__ = ["Housing", "bearing_force", "gear_interface_stiffness", "housing_acceleration"]
 
 
 @dataclass(frozen=True)
@@ -154,7 +157,55 @@ def bearing_force(system, displacement, velocity) -> np.ndarray:
     return np.stack([f_x, f_y])
 
 
-def housing_acceleration(bearing_force, fs: float, housing: Housing) -> np.ndarray:
+def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.ndarray:
+    r"""Dynamic stiffness of the gears on their bearings seen from the housing, Z_s (n_f, 2, 2).
+
+    The force the bearings pass to the housing per unit rigid displacement of the housing
+    (x, y), with the gears free to move, at a constant mesh stiffness (the 6-DOF model
+    linearised in contact, friction left out; ``GearSystem.linear_matrices``) [N/m].
+
+    Parameters
+    ----------
+    system : GearSystem
+    frequency_hz : array (n_f,)
+        f [Hz], > 0 (at 0 the gears follow the housing rigidly and Z_s = 0).
+    mesh_stiffness : float
+        Constant mesh stiffness k [N/m], e.g. the mean of the TVMS.
+
+    Returns
+    -------
+    complex ndarray (n_f, 2, 2)
+        Rows and columns x, y.
+
+    Notes
+    -----
+    With D = K - w^2 M + i w C the 6-DOF dynamic stiffness (bearings to a fixed housing), B the
+    bearings' k_b + i w c_b on (x_p, y_p, x_g, y_g) and E (6, 2) the map from the housing's
+    (x, y) to those DOFs, a housing displacement u moves the gears by q = D^-1 B E u, and
+
+    .. math:: Z_s = E^T B E - E^T B D^{-1} B E .
+
+    The two-way coupled housing then obeys (Z_h + Z_s) u = F_b with F_b the bearing force of the
+    fixed-housing (6-DOF) run -- the blocked force of substructuring -- exactly for the linear
+    model; ``housing_acceleration(..., gears=...)`` uses it.
+    """
+    freq = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    mass, damping, stiffness = system.linear_matrices(mesh_stiffness)
+    (k_px, k_py), (k_gx, k_gy) = system.bearing_stiffness
+    (c_px, c_py), (c_gx, c_gy) = system.bearing_damping
+    e = np.zeros((6, 2))
+    e[[0, 3], 0] = 1.0  # housing x moves the bases of the x bearings
+    e[[1, 4], 1] = 1.0
+    k_b = np.array([k_px, k_py, 0.0, k_gx, k_gy, 0.0])
+    c_b = np.array([c_px, c_py, 0.0, c_gx, c_gy, 0.0])
+    w = 2.0 * math.pi * freq[:, None, None]
+    be = (k_b[:, None] + 1j * w * c_b[:, None]) * e           # (n_f, 6, 2)
+    dynamic = stiffness - w**2 * mass + 1j * w * damping      # (n_f, 6, 6)
+    return e.T @ be - np.swapaxes(be, 1, 2) @ np.linalg.solve(dynamic, be)
+
+
+def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
+                         mesh_stiffness: float | None = None) -> np.ndarray:
     r"""Steady-state housing acceleration for a periodic record of the bearing force [m/s^2].
 
     Parameters
@@ -164,6 +215,12 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing) -> np.ndarr
     fs : float
         Sampling rate [Hz].
     housing : Housing
+    gears : GearSystem, optional
+        Two-way correction: the housing carries these gears on their bearings, linearised at
+        ``mesh_stiffness`` (``gear_interface_stiffness``); ``bearing_force`` must then be (2, n),
+        rows x, y. Default None: one-way, each row driven alone.
+    mesh_stiffness : float, optional
+        [N/m], required with ``gears`` (e.g. the mean of the TVMS).
 
     Returns
     -------
@@ -192,7 +249,26 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing) -> np.ndarr
     if not isinstance(housing, Housing):
         raise GearDesignError(f"housing must be a geardyn Housing; got {type(housing).__name__}")
     n = force.shape[-1]
-    gain = housing.accelerance(np.fft.rfftfreq(n, 1.0 / fs))
+    freq = np.fft.rfftfreq(n, 1.0 / fs)
+    spectrum = np.fft.rfft(force, axis=-1)
+    if gears is None:
+        gain = housing.accelerance(freq)
+        if n % 2 == 0:
+            gain[-1] = gain[-1].real
+        return np.fft.irfft(spectrum * gain, n=n, axis=-1)
+    if force.shape != (2, n):
+        raise GearDesignError(f"bearing_force must be (2, n), rows x and y, with gears; got "
+                              f"shape {force.shape}")
+    if mesh_stiffness is None:
+        raise GearDesignError("mesh_stiffness [N/m] is needed with gears (e.g. the mean of the "
+                              "TVMS); got None")
+    omega = 2.0 * math.pi * freq[1:]  # DC: no acceleration, as one-way
+    z_h = housing.mount_stiffness - housing.mass * omega**2 + 1j * omega * housing.mount_damping
+    total = (gear_interface_stiffness(gears, freq[1:], mesh_stiffness)
+             + z_h[:, None, None] * np.eye(2))
+    u = np.linalg.solve(total, spectrum[:, 1:].T[:, :, None])[:, :, 0].T
+    accel = np.zeros_like(spectrum)
+    accel[:, 1:] = -(omega**2) * u
     if n % 2 == 0:
-        gain[-1] = gain[-1].real
-    return np.fft.irfft(np.fft.rfft(force, axis=-1) * gain, n=n, axis=-1)
+        accel[:, -1] = accel[:, -1].real
+    return np.fft.irfft(accel, n=n, axis=-1)
