@@ -16,6 +16,7 @@ Schema (all values SI, as everywhere in geardyn)::
     [gears.*.material]  youngs_modulus, poisson_ratio, density
     [system]            pinion_mass, gear_mass, pinion_inertia, gear_inertia, bearing_stiffness,
                         bearing_damping, mesh_damping_ratio, friction_coefficient, backlash, ...
+    [system.housing]    mass, mount_stiffness | mount_frequency_hz, damping_ratio
     [operation]         pinion_speed_rpm, pinion_torque
     [[faults]]          type = "crack" | "pit" | "missing", plus that fault's fields
     [stiffness]         revolutions, points_per_mesh, root = "trochoid" | "simplified",
@@ -84,6 +85,12 @@ _SYSTEM_KEYS: dict[str, tuple] = {
     "friction_coefficient": ("real", 0.0, 0.5, "["),
     "backlash": _NONNEG,
 }
+_HOUSING_KEYS: dict[str, tuple] = {  # geardyn.dynamics.housing.Housing
+    "mass": _POS,
+    "mount_stiffness": _POS,
+    "mount_frequency_hz": _POS,
+    "damping_ratio": ("real", 0.0, 1.0, "["),
+}
 _OPERATION_KEYS: dict[str, tuple] = {
     "pinion_speed_rpm": ("real", 0.0, 1e5, "("),
     "pinion_torque": _NONNEG,
@@ -100,7 +107,7 @@ _SIMULATION_KEYS: dict[str, tuple] = {
     "settle": _NONNEG,
     "snr_db": ("real", -60.0, 200.0, "["),
     "seed": ("int", 0, None, "["),
-    "sensor_location": ("str", ("pinion", "gear")),
+    "sensor_location": ("str", ("housing", "pinion", "gear")),
     "sensor_direction_deg": ("real", -360.0, 360.0, "["),
     "sensor_quantity": ("str", ("acceleration", "velocity", "displacement")),
 }
@@ -224,8 +231,9 @@ class SimulationSettings:
         Signal-to-noise ratio of added white Gaussian noise [dB]; None = no noise.
     seed : int
         Seed of the noise generator (the same seed gives the same signal).
-    sensor_location : {"pinion", "gear"}
-        Bearing whose housing motion is the signal (the seed: radial, on the housing).
+    sensor_location : {"housing", "pinion", "gear"}
+        Where the accelerometer is: on the housing (default; the seed measured "radially on
+        the gearbox housing"; acceleration only), or on a gear's bearing.
     sensor_direction_deg : float or None
         Sensor axis from the x (friction) towards the y (line of action) axis [deg]; None = 90,
         along the line of action.
@@ -238,7 +246,7 @@ class SimulationSettings:
     settle: float | None = None
     snr_db: float | None = None
     seed: int = 0
-    sensor_location: str = "pinion"
+    sensor_location: str = "housing"
     sensor_direction_deg: float | None = None
     sensor_quantity: str = "acceleration"
 
@@ -318,6 +326,10 @@ class SimulationConfig:
             base_system = _reference()
         pair = self.build_pair(base_system.pair)
         kwargs = {**self.system, **self.operation}
+        if "housing" in kwargs:
+            with _context(self.source, "system.housing"):
+                kwargs["housing"] = _build_housing(getattr(base_system, "housing", None),
+                                                   kwargs["housing"])
         if pair is not base_system.pair:
             kwargs["pair"] = pair
         if not kwargs:
@@ -403,9 +415,13 @@ def parse_simulation_config(mapping: Mapping[str, Any],
             f"gears.{name}.material", table.get("material", {}), _MATERIAL_KEYS, source)
 
     system_extra = _class_fields("geardyn.dynamics.model", "GearSystem",
-                                 exclude=("pair", *_OPERATION_KEYS))
-    system = _check_table("system", mapping.get("system", {}), _SYSTEM_KEYS, source,
-                          extra=system_extra)
+                                 exclude=("pair", "housing", *_OPERATION_KEYS))
+    system_table = mapping.get("system", {})
+    system = _check_table("system", system_table, _SYSTEM_KEYS, source, extra=system_extra,
+                          subtables=("housing",))
+    if isinstance(system_table, Mapping) and "housing" in system_table:
+        system["housing"] = _check_table("system.housing", system_table["housing"],
+                                         _HOUSING_KEYS, source)
     operation = _check_table("operation", mapping.get("operation", {}), _OPERATION_KEYS, source)
     stiffness = _check_table("stiffness", mapping.get("stiffness", {}), _STIFFNESS_KEYS, source)
     sim = _check_table("simulation", mapping.get("simulation", {}), _SIMULATION_KEYS, source)
@@ -481,6 +497,19 @@ class _context:
         if exc_type is TypeError:  # e.g. a field the installed spec class does not take
             raise GearDesignError(self.prefix + str(exc)) from None
         return False
+
+
+def _build_housing(base, over: Mapping[str, Any]):
+    """The reference housing with the given fields (a new mount value replaces the other)."""
+    from geardyn.dynamics.housing import Housing
+
+    fields = dict(over)
+    if base is not None:
+        keep = {"mass": base.mass, "damping_ratio": base.damping_ratio}
+        if "mount_stiffness" not in fields and "mount_frequency_hz" not in fields:
+            keep["mount_frequency_hz"] = base.mount_frequency_hz  # the mount as a frequency
+        fields = {**keep, **fields}
+    return Housing(**fields)
 
 
 def _optional(module: str, name: str):

@@ -6,6 +6,7 @@ Expected values come from the seed paper's table (23/84 teeth, m = 2 mm, 0.22/1.
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -248,3 +249,28 @@ def test_any_valid_config_round_trips_through_toml(mapping):
     """Schema-valid mappings (no physics checks at parse time): text form is lossless."""
     cfg = parse_simulation_config(mapping, "prop.toml")
     assert parse_simulation_text(cfg.to_toml(), "prop.toml") == cfg
+
+
+def test_housing_table_overrides_the_reference_housing():
+    from geardyn import reference_system
+
+    base = reference_system().housing
+    heavier = parse_simulation_text("[system.housing]\nmass = 40.0\n").build().system.housing
+    # the mount is kept as a frequency: k_h scales with the mass, f_h = sqrt(k_h / M) / 2 pi
+    assert heavier.mass == 40.0
+    assert heavier.mount_frequency_hz == pytest.approx(base.mount_frequency_hz, rel=1e-12)
+    assert heavier.mount_stiffness == pytest.approx(2 * base.mount_stiffness, rel=1e-9)
+    stiff = parse_simulation_text("[system.housing]\nmount_stiffness = 1e8\n").build()
+    assert stiff.system.housing.mount_frequency_hz == pytest.approx(
+        np.sqrt(1e8 / base.mass) / (2 * np.pi), rel=1e-12)
+    with pytest.raises(GearDesignError, match=r"unknown key 'system\.housing\.mas'.*'mass'"):
+        parse_simulation_text("[system.housing]\nmas = 1\n")
+    with pytest.raises(GearDesignError, match=r"\[system\.housing\] .*disagree"):
+        parse_simulation_text("[system.housing]\nmount_stiffness = 1e8\n"
+                              "mount_frequency_hz = 3\n").build()
+
+
+def test_sensor_defaults_to_the_housing_as_in_the_seed():
+    settings = parse_simulation_text("").simulation
+    assert (settings.sensor_location, settings.sensor_quantity) == ("housing", "acceleration")
+    assert settings.units == "m/s^2"

@@ -113,7 +113,7 @@ def test_missing_tooth_has_by_far_the_most_sideband_energy(study):
 
 def test_pit_and_crack_sideband_energies_are_comparable_not_much_weaker(study):
     """The seed: pit sidebands "much weaker" than the crack's. Measured in this model: within
-    +-0.3 dB of each other (the pit's stiffness drop is deeper but shorter than the 1 mm crack's),
+    +-0.3 dB of each other, on the housing and on the bearing (the pit's stiffness drop is deeper but shorter than the 1 mm crack's),
     so the claim is reported as not holding; this pins that finding (+-3 dB)."""
     ratio_db = 10 * np.log10(_sbe(study, "pit") / _sbe(study, "crack"))
     assert abs(ratio_db) < 3.0
@@ -125,9 +125,9 @@ def test_every_fault_raises_the_residual_kurtosis(study):
     measures how peaked the residual is, and the measured order (pit > crack, and missing vs
     crack depending on how long the shock rings) is reported in the claims table instead."""
     healthy = _na4(study, "healthy")
-    for name in ("crack", "pit"):  # measured 1.9 x and 2.4 x healthy (0.3 s run)
+    for name in ("crack", "pit"):  # measured 1.8 x and 4.1 x healthy (0.3 s run, housing)
         assert _na4(study, name) > 1.2 * healthy, name
-    # measured 1.3 x (teeth flying free) to 7 x (with back-flank contact) healthy
+    # measured 3.5 x on the housing, 1.3 x to 7 x on the bearing (with or without back flanks)
     assert _na4(study, "missing") > healthy
 
 
