@@ -160,24 +160,32 @@ def figure_spectra(cases: Mapping, f_max: float | None = None):
 
 
 def figure_zoom(cases: Mapping, harmonic: int = 2, orders: int = 8):
-    """Linear amplitude spectrum around ``harmonic`` x f_m, +-``orders`` f_p, sidebands marked."""
+    """Flat-top spectrum around ``harmonic`` x f_m +- ``orders`` f_p, in dB re that harmonic
+    (how sidebands are read in diagnostics), the +-1..6 f_p sidebands marked."""
     plt = _plt()
     fig, axes = plt.subplots(len(cases), 1, figsize=(9, 1.9 * len(cases) + 0.6), sharex=True,
                              squeeze=False)
     for ax, (name, case) in zip(axes[:, 0], cases.items(), strict=True):
         a = case.analysis
+        table = a.sidebands
         centre = harmonic * a.mesh_hz
         lo, hi = centre - orders * a.shaft_hz, centre + orders * a.shaft_hz
-        spec = a.sidebands.spectrum  # flat-top: amplitudes are right
+        spec = table.spectrum  # flat-top: amplitudes are right
         keep = (spec.frequency_hz >= lo) & (spec.frequency_hz <= hi)
-        ax.plot(spec.frequency_hz[keep], spec.amplitude[keep], color=_color(name), lw=0.8)
-        _mark_lines(ax, a, a.sidebands.harmonics, False, lo, hi)
-        ax.set_ylabel("amplitude")
+        ref = a.harmonic_amplitude[list(table.harmonics).index(harmonic)]
+        level = 20 * np.log10(np.maximum(spec.amplitude[keep], 1e-300) / ref)
+        ax.plot(spec.frequency_hz[keep], level, color=_color(name), lw=0.8)
+        ax.axvline(centre, color="k", lw=0.7, ls="--", alpha=0.6)
+        side = (table.harmonic == harmonic) & (table.order != 0)
+        ax.plot(table.frequency_hz[side], table.relative_db[side], "v", ms=3.5,
+                color="tab:orange", label="f_p sidebands")
+        ax.set_ylim(-120, max(10.0, float(np.max(level)) + 5))
+        ax.set_ylabel(f"dB re {harmonic} f_m")
         ax.set_title(case.label, fontsize=9, loc="left")
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel(f"frequency [Hz] around {harmonic} f_m (markers: +-k f_p)")
     axes[-1, 0].set_xlim(lo, hi)
-    fig.suptitle(f"Zoom around {harmonic} f_m (flat-top)")
+    fig.suptitle(f"Zoom around {harmonic} f_m (flat-top, dB re the harmonic)")
     fig.tight_layout()
     return fig
 
@@ -491,7 +499,7 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
         ("Spectra", figure_spectra(cases), "spectra.png",
          "Dashed: mesh harmonics k f_m; triangles: the +-1..6 f_p sidebands read by the analysis."),
         ("Zoom around 2 f_m", figure_zoom(cases), "zoom_2fm.png",
-         "Flat-top spectrum, linear amplitude, around the second mesh harmonic."),
+         "Flat-top spectrum around the second mesh harmonic, in dB re that harmonic."),
         ("Sideband energy per harmonic", figure_sideband_energy(cases), "sideband_energy.png",
          "The seed: crack sidebands strongest around 2 f_m; pit much weaker than crack."),
         ("TSA residual", figure_tsa(cases), "tsa_residual.png",
