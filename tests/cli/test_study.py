@@ -93,7 +93,9 @@ def test_missing_tooth_shocks_once_per_revolution(study):
     a, h = study.cases["missing"].analysis, study.cases["healthy"].analysis
     assert a.peak > CLAIM_THRESHOLDS["missing_shock_ratio"] * h.peak
     assert a.periodic_fraction == 1.0
-    assert a.dominance > 10 * h.dominance
+    # stands out from the rest of the revolution (measured 6 x to 120 x, depending on the
+    # contact model: extended contact bridges part of the missing tooth's gap)
+    assert a.dominance > CLAIM_THRESHOLDS["dominance"] * h.dominance
     assert h.dominance == pytest.approx(1.0, rel=0.2)  # every mesh alike when healthy
 
 
@@ -111,12 +113,13 @@ def test_missing_tooth_has_by_far_the_most_sideband_energy(study):
         assert _sbe(study, name) * 100 < _sbe(study, "missing"), name  # > +20 dB
 
 
-def test_pit_and_crack_sideband_energies_are_comparable_not_much_weaker(study):
-    """The seed: pit sidebands "much weaker" than the crack's. Measured in this model: within
-    +-0.3 dB of each other, on the housing and on the bearing (the pit's stiffness drop is deeper but shorter than the 1 mm crack's),
-    so the claim is reported as not holding; this pins that finding (+-3 dB)."""
+def test_pit_sidebands_are_not_much_weaker_than_the_crack_s(study):
+    """The seed: pit sidebands "much weaker" than the crack's (read: <= -6 dB). Measured in this
+    model: -0.3 to +3.9 dB depending on the sensor and contact model (the pit's stiffness drop
+    is deeper but shorter than the 1 mm crack's), so the claim is reported as not holding; this
+    pins that finding."""
     ratio_db = 10 * np.log10(_sbe(study, "pit") / _sbe(study, "crack"))
-    assert abs(ratio_db) < 3.0
+    assert ratio_db > CLAIM_THRESHOLDS["pit_vs_crack_sideband_db"] + 2.0
     assert not study.claims[3].holds  # the pit claim says so
 
 
