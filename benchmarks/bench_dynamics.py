@@ -76,7 +76,8 @@ def main():
     # like for like: the same point samples at fs as solve_ivp's t_eval, no DAQ filter
     t_points, _ = best_of(3, lambda: simulate(system, 1.0, stiffness=tvms, anti_alias=False))
     print(f"our RK4 error vs step/8 reference: {our_error:.2e} (RMS of y_p acceleration)")
-    compiled = {name: getattr(K, name) for name in ("accel", "table_position", "table_value")}
+    compiled = {name: getattr(K, name) for name in ("accel", "accel_extended", "accel_any",
+                                                     "table_position", "table_value")}
     for name, kernel in compiled.items():  # an all-Python baseline: no compiled code inside
         setattr(K, name, kernel.py_func)
     try:

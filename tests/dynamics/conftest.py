@@ -66,7 +66,16 @@ def constant_stiffness(pair, k=3.0e8, n=256, position=None):
 
 @pytest.fixture(scope="session")
 def system():
-    return reference_system()
+    """The reference rig in the geometric contact model (F = k_m(t) y on [A, E]): the model
+    whose closed forms and measured figures the verification tests check; the synthetic
+    records above (fixed positions, rectangular waves) belong to it."""
+    return reference_system(contact="geometric")  # the default, said explicitly
+
+
+@pytest.fixture(scope="session")
+def extended_system():
+    """The reference rig with extended (corner) contact."""
+    return reference_system(contact="extended")
 
 
 @pytest.fixture(scope="session")

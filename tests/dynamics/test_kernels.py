@@ -11,10 +11,11 @@ from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.simulate import _allocate, _plan
 
 
-@pytest.fixture
-def short_plan(system, tables):
-    tvms = tables.rectangular_wave(system.pair, points_per_mesh=16)
-    return _plan(system, 0.002, (), 51200.0, 0.0, tvms, None, False, None)
+@pytest.fixture(params=["geometric", "extended"])
+def short_plan(request, system, extended_system, tables):
+    chosen = system if request.param == "geometric" else extended_system
+    tvms = tables.rectangular_wave(chosen.pair, points_per_mesh=16)
+    return _plan(chosen, 0.002, (), 51200.0, 0.0, tvms, None, False, None)
 
 
 def _run(integrate, plan):
@@ -28,6 +29,10 @@ def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
     status_c, *compiled = _run(K.integrate, short_plan)
     # the pure-Python path: every kernel it calls replaced by its Python source too
     monkeypatch.setattr(K, "accel", K.accel.py_func)
+    monkeypatch.setattr(K, "accel_extended", K.accel_extended.py_func)
+    monkeypatch.setattr(K, "accel_any", K.accel_any.py_func)
+    monkeypatch.setattr(K, "integrate_geometric", K.integrate_geometric.py_func)
+    monkeypatch.setattr(K, "integrate_extended", K.integrate_extended.py_func)
     monkeypatch.setattr(K, "_runaway", K._runaway.py_func)
     monkeypatch.setattr(K, "table_value", K.table_value.py_func)
     monkeypatch.setattr(K, "table_position", K.table_position.py_func)
@@ -45,6 +50,7 @@ def test_static_state_is_an_equilibrium_of_the_right_hand_side(short_plan):
                          short_plan.table.shape[0], a)
     assert state == K.CONTACT_DRIVE
     # accelerations vanish at the static deflection, against F / m_p ~ 4e3 m/s^2 scale
+    # (extended: the least-squares refinement of pair_table.static_state_extended)
     scale = force / short_plan.params[K.P_M_P]
     assert np.max(np.abs(a)) < 1e-9 * scale
 

@@ -36,7 +36,14 @@ P_T_P, P_T_G, P_BACKLASH, P_OMEGA, P_PERIOD = 16, 17, 18, 19, 20
 # derived by ``derive_params`` (reciprocals and rigid-mode weights, to keep divisions out of rhs)
 P_INV_M_P, P_INV_M_G, P_INV_I_P, P_INV_I_G = 21, 22, 23, 24
 P_RIGID_P, P_RIGID_G, P_INV_R_P, P_INV_R_G = 25, 26, 27, 28
-N_PARAMS = 29
+# contact model: 0 = geometric (the total-stiffness table), 1 = extended (per-pair curves)
+P_MODE = 29
+# extended contact (``simulate.pair_table``): rows of the packed table, pair kinematics
+P_EXT_MAP, P_EXT_N_PAIRS, P_EXT_POINTS, P_EXT_N_LOC = 30, 31, 32, 33
+P_EXT_S0, P_EXT_H, P_EXT_OFFSET, P_LOA, P_PITCH = 34, 35, 36, 37, 38
+P_N_ANGLE, P_N_GEOM = 39, 40
+N_PARAMS = 41
+MODE_GEOMETRIC, MODE_EXTENDED = 0.0, 1.0
 
 # mesh table rows
 TAB_K, TAB_A, TAB_BP, TAB_BG = 0, 1, 2, 3
@@ -196,10 +203,143 @@ def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_ta
     return a0, a1, a2, a3, a4, a5, force, state
 
 
+@njit(cache=True, inline="always")
+def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
+    """``accel`` with each tooth pair's own gap: corner contact before A and after E.
+
+    Same arguments as ``accel`` (``n_table``, the packed table's length, is not needed).
+
+    Notes
+    -----
+    Pair i (contact position s_i, stiffness K_i, no-load gap e_i >= 0, both interpolated on
+    the pair's own curve, so they follow it through slot changes) carries the elastic force
+    f_i = K_i max(0, y - e_i): e_i = 0 on the path of contact [A, E], the corner gap outside
+    (``geardyn.geometry.contact.no_load_gap``). With f = sum f_i over the loaded pairs,
+
+        F = max(f + c_m y', 0)        while some pair is compressed (f > 0),
+        F = k(phi) (y + b) + c_m y'   (<= 0) on the back flank for y < -b, as in ``accel``,
+
+    so the mesh damper acts only while a pair carries load, as in the geometric model, and the
+    friction of pair i uses its own share f_i / f of F. With every e_i = 0 this is ``accel``'s
+    model (per-pair instead of tabulated load shares).
+
+    Packed ``table`` layout (rows of 8): the geometric table (``params[P_N_GEOM]`` rows, for
+    the back flank), then one row per pair of the record (column 0: the first row of its
+    curve), then the curves: row j of a curve holds (K, e, K', e') at local node j and at
+    node j + 1 (slopes per node step), so one pair costs one cache line.
+    """
+    r_p = params[P_R_P]
+    r_g = params[P_R_G]
+    y = x1 - x4 + r_p * x2 - r_g * x5
+    dy = w1 - w4 + r_p * w2 - r_g * w5
+    n_angle = params[P_N_ANGLE]
+    u = params[P_OMEGA] * t * (n_angle / params[P_PERIOD])
+    u -= math.floor(u / n_angle) * n_angle
+    v = u + params[P_EXT_OFFSET]  # local node index of pair 0
+    base = math.floor(v)
+    frac = v - base
+    f2 = frac * frac
+    g = 1.0 - frac
+    g2 = g * g
+    h00 = (1.0 + 2.0 * frac) * g2
+    h10 = frac * g2
+    h01 = f2 * (3.0 - 2.0 * frac)
+    h11 = -f2 * g
+    points = int(params[P_EXT_POINTS])
+    n_loc = int(params[P_EXT_N_LOC])
+    n_pairs = int(params[P_EXT_N_PAIRS])
+    map_row = int(params[P_EXT_MAP])
+    s0 = params[P_EXT_S0]
+    step = params[P_EXT_H]
+    length = params[P_LOA]
+    pitch = params[P_PITCH]
+    j0 = int(base)
+    # pair k sits at local node v - k points: the pairs whose curve covers v
+    k_hi = j0 // points
+    k_lo = -((n_loc - 2 - j0) // points)  # ceil((j0 - (n_loc - 2)) / points)
+    elastic = 0.0
+    share_a = 0.0
+    share_p = 0.0
+    share_g = 0.0
+    for k in range(k_lo, k_hi + 1):
+        jj = j0 - k * points
+        row = int(table[map_row + k % n_pairs, 0]) + jj
+        k_pair = (h00 * table[row, 0] + h10 * table[row, 2] + h01 * table[row, 4]
+                  + h11 * table[row, 6])
+        if k_pair <= 0.0:
+            continue
+        gap = (h00 * table[row, 1] + h10 * table[row, 3] + h01 * table[row, 5]
+               + h11 * table[row, 7])
+        if y > gap:
+            f = k_pair * (y - gap)
+            elastic += f
+            s = s0 + (jj + frac) * step
+            # sliding reverses at the pitch point (``simulate.mesh_table``)
+            if s > pitch:
+                share_a += f
+                share_p += f * s
+                share_g += f * (length - s)
+            elif s < pitch:
+                share_a -= f
+                share_p -= f * s
+                share_g -= f * (length - s)
+    c_mesh = params[P_C_MESH]
+    backlash = params[P_BACKLASH]
+    force = 0.0
+    state = CONTACT_LOST
+    if elastic > 0.0:
+        force = max(elastic + c_mesh * dy, 0.0)
+        if force > 0.0:
+            state = CONTACT_DRIVE
+    elif backlash > 0.0 and y < -backlash:
+        n_geom = int(params[P_N_GEOM])
+        i, fr = table_position(n_geom, params[P_PERIOD], params[P_OMEGA] * t)
+        j = i + 1 if i + 1 < n_geom else 0
+        b2 = fr * fr
+        c = 1.0 - fr
+        c2 = c * c
+        k_mesh = table_value(table, TAB_K, i, j, (1.0 + 2.0 * fr) * c2, fr * c2,
+                             b2 * (3.0 - 2.0 * fr), -b2 * c)
+        if k_mesh > 0.0:
+            force = min(k_mesh * (y + backlash) + c_mesh * dy, 0.0)
+            if force < 0.0:
+                state = CONTACT_BACK
+    friction = 0.0
+    moment_p = 0.0
+    moment_g = 0.0
+    mu = params[P_MU]
+    if mu != 0.0 and force > 0.0:
+        mu_f = mu * force / elastic
+        friction = mu_f * share_a
+        moment_p = -mu_f * share_p
+        moment_g = mu_f * share_g
+    inv_m_p = params[P_INV_M_P]
+    inv_m_g = params[P_INV_M_G]
+    a0 = (friction - params[P_C_PX] * w0 - params[P_K_PX] * x0) * inv_m_p
+    a1 = (-force - params[P_C_PY] * w1 - params[P_K_PY] * x1) * inv_m_p
+    a3 = (-friction - params[P_C_GX] * w3 - params[P_K_GX] * x3) * inv_m_g
+    a4 = (force - params[P_C_GY] * w4 - params[P_K_GY] * x4) * inv_m_g
+    a_p = (params[P_T_P] - force * r_p + moment_p) * params[P_INV_I_P]
+    a_g = (-params[P_T_G] + force * r_g + moment_g) * params[P_INV_I_G]
+    rigid = params[P_RIGID_P] * a_p + params[P_RIGID_G] * a_g
+    a2 = a_p - rigid * params[P_INV_R_P]
+    a5 = a_g - rigid * params[P_INV_R_G]
+    return a0, a1, a2, a3, a4, a5, force, state
+
+
+@njit(cache=True, inline="always")
+def accel_any(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
+    """``accel`` or ``accel_extended`` by ``params[P_MODE]`` (a branch the CPU predicts)."""
+    if params[P_MODE] != MODE_GEOMETRIC:
+        return accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table,
+                              n_table)
+    return accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
+
+
 @njit(cache=True)
 def rhs(t, q, v, params, table, n_table, a):
-    """``accel`` on arrays: fills ``a`` (6,) and returns (mesh force, contact state)."""
-    a[0], a[1], a[2], a[3], a[4], a[5], force, state = accel(
+    """``accel_any`` on arrays: fills ``a`` (6,) and returns (mesh force, contact state)."""
+    a[0], a[1], a[2], a[3], a[4], a[5], force, state = accel_any(
         t, q[0], q[1], q[2], q[3], q[4], q[5], v[0], v[1], v[2], v[3], v[4], v[5],
         params, table, n_table)
     return force, state
@@ -214,6 +354,22 @@ def _runaway(x, w, a):
 @njit(cache=True)
 def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
               out_q, out_v, out_a, out_force, out_loss):
+    """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
+
+    The contact model (``params[P_MODE]``) is chosen once per run: ``integrate_geometric``
+    (``accel``) or ``integrate_extended`` (``accel_extended``), each with its right-hand side
+    inlined, so neither pays for the other.
+    """
+    if params[P_MODE] != MODE_GEOMETRIC:
+        return integrate_extended(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
+                                  out_q, out_v, out_a, out_force, out_loss)
+    return integrate_geometric(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
+                               out_q, out_v, out_a, out_force, out_loss)
+
+
+@njit(cache=True)
+def integrate_geometric(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
+                        out_q, out_v, out_a, out_force, out_loss):
     """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
 
     Stores ``n_store`` samples, the first at ``t0`` [s]: displacement, velocity and acceleration
@@ -274,6 +430,89 @@ def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
         n0, n1, n2, n3, n4, n5 = (w0 + dt * c0, w1 + dt * c1, w2 + dt * c2,
                                   w3 + dt * c3, w4 + dt * c4, w5 + dt * c5)
         d0, d1, d2, d3, d4, d5, force, state = accel(
+            t + dt, x0 + dt * m0, x1 + dt * m1, x2 + dt * m2, x3 + dt * m3, x4 + dt * m4,
+            x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        x0 += sixth * (w0 + 2.0 * (k0 + m0) + n0)
+        x1 += sixth * (w1 + 2.0 * (k1 + m1) + n1)
+        x2 += sixth * (w2 + 2.0 * (k2 + m2) + n2)
+        x3 += sixth * (w3 + 2.0 * (k3 + m3) + n3)
+        x4 += sixth * (w4 + 2.0 * (k4 + m4) + n4)
+        x5 += sixth * (w5 + 2.0 * (k5 + m5) + n5)
+        w0 += sixth * (a0 + 2.0 * (b0 + c0) + d0)
+        w1 += sixth * (a1 + 2.0 * (b1 + c1) + d1)
+        w2 += sixth * (a2 + 2.0 * (b2 + c2) + d2)
+        w3 += sixth * (a3 + 2.0 * (b3 + c3) + d3)
+        w4 += sixth * (a4 + 2.0 * (b4 + c4) + d4)
+        w5 += sixth * (a5 + 2.0 * (b5 + c5) + d5)
+    return status
+
+
+@njit(cache=True)
+def integrate_extended(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
+                       out_q, out_v, out_a, out_force, out_loss):
+    """``integrate_geometric`` with ``accel_extended``: the same loop, line for line (a
+    separate function so that each right-hand side is inlined into its own loop; a function
+    argument would not be inlined and costs about 25 %).
+
+    Stores ``n_store`` samples, the first at ``t0`` [s]: displacement, velocity and acceleration
+    (6, n_store), the mesh force (n_store,) and a contact-loss flag (n_store,) that is set when
+    no mesh force was transmitted at any right-hand-side evaluation since the previous sample.
+    Returns the status vector (code, sample, dof).
+
+    The state lives in scalars, not arrays, so that it stays in registers (twice as fast):
+    x, w = displacements and velocities; stage velocities k, m, n and accelerations a, b, c, d;
+    sq, sv = the RK4 weighted sums.
+    """
+    x0, x1, x2, x3, x4, x5 = q0[0], q0[1], q0[2], q0[3], q0[4], q0[5]
+    w0, w1, w2, w3, w4, w5 = v0[0], v0[1], v0[2], v0[3], v0[4], v0[5]
+    status = np.zeros(3, dtype=np.int64)
+    lost = False
+    h = 0.5 * dt
+    sixth = dt / 6.0
+    n_steps = (n_store - 1) * n_sub
+    for step in range(n_steps + 1):
+        t = t0 + step * dt  # from the step count: no round-off drift over long runs
+        a0, a1, a2, a3, a4, a5, force, state = accel_extended(
+            t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        if step % n_sub == 0:
+            s = step // n_sub
+            state_now = ((x0, w0, a0), (x1, w1, a1), (x2, w2, a2),
+                         (x3, w3, a3), (x4, w4, a4), (x5, w5, a5))
+            for d in range(6):
+                x, w, a = state_now[d]
+                out_q[d, s] = x
+                out_v[d, s] = w
+                out_a[d, s] = a
+                if _runaway(x, w, a):
+                    status[0] = 1
+                    status[1] = s
+                    status[2] = d
+                    return status
+            out_force[s] = force
+            out_loss[s] = lost
+            lost = False
+            if step == n_steps:
+                break
+        # stage 2 at t + dt/2 from the stage-1 slopes (w, a)
+        k0, k1, k2, k3, k4, k5 = (w0 + h * a0, w1 + h * a1, w2 + h * a2,
+                                  w3 + h * a3, w4 + h * a4, w5 + h * a5)
+        b0, b1, b2, b3, b4, b5, force, state = accel_extended(
+            t + h, x0 + h * w0, x1 + h * w1, x2 + h * w2, x3 + h * w3, x4 + h * w4,
+            x5 + h * w5, k0, k1, k2, k3, k4, k5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        # stage 3 at t + dt/2 from the stage-2 slopes (k, b)
+        m0, m1, m2, m3, m4, m5 = (w0 + h * b0, w1 + h * b1, w2 + h * b2,
+                                  w3 + h * b3, w4 + h * b4, w5 + h * b5)
+        c0, c1, c2, c3, c4, c5, force, state = accel_extended(
+            t + h, x0 + h * k0, x1 + h * k1, x2 + h * k2, x3 + h * k3, x4 + h * k4,
+            x5 + h * k5, m0, m1, m2, m3, m4, m5, params, table, n_table)
+        lost = lost or state == CONTACT_LOST
+        # stage 4 at t + dt from the stage-3 slopes (m, c)
+        n0, n1, n2, n3, n4, n5 = (w0 + dt * c0, w1 + dt * c1, w2 + dt * c2,
+                                  w3 + dt * c3, w4 + dt * c4, w5 + dt * c5)
+        d0, d1, d2, d3, d4, d5, force, state = accel_extended(
             t + dt, x0 + dt * m0, x1 + dt * m1, x2 + dt * m2, x3 + dt * m3, x4 + dt * m4,
             x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table, n_table)
         lost = lost or state == CONTACT_LOST

@@ -16,13 +16,15 @@ import numpy as np
 import scipy.linalg
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_in_range, require_positive
+from geardyn._validate import require_choice, require_in_range, require_positive
 from geardyn.dynamics.housing import Housing
 
 __all__ = ["DOF_NAMES", "GearSystem", "reference_system"]
 
 DOF_NAMES = ("x_p", "y_p", "theta_p", "x_g", "y_g", "theta_g")
 DOF_UNITS = ("m", "m", "rad", "m", "m", "rad")
+
+CONTACT_MODELS = ("geometric", "extended")
 
 BearingValues = tuple[tuple[float, float], tuple[float, float]]
 
@@ -83,6 +85,14 @@ class GearSystem:
         Clearance between the back flanks along the line of action [m], >= 0. ``0`` (default)
         means the back flanks are not modelled: separated teeth fly freely (the seed's model);
         ``b > 0`` adds back-side contact when y < -b.
+    contact : {"geometric", "extended"}
+        Tooth-contact model. ``"extended"``: each pair carries K_i max(0, y - e_i), with e_i
+        its no-load gap (``geardyn.geometry.contact.no_load_gap``): 0 on the path of contact,
+        the corner gap before A and after E, so pairs engage early and leave late under load
+        (``docs/dynamics.md``: the missing-tooth shock falls 170-fold, the 20 f_m line 3.6-fold).
+        ``"geometric"`` (default for now): the seed's F = k_m(t) y with pairs only on [A, E],
+        bit for bit the model before extended contact (the claims and dataset figures of
+        ``geardyn.study`` and ``geardyn.datasets`` are measured with it).
     housing : Housing, optional
         The gearbox housing on its mounts (``geardyn.dynamics.housing.Housing``), driven one-way
         by the bearing forces; needed for ``Response.signal(location="housing")``. Default None.
@@ -113,6 +123,7 @@ class GearSystem:
     pinion_speed_rpm: float = 1800.0
     backlash: float = 0.0
     housing: Any = None
+    contact: str = "geometric"
 
     def __post_init__(self):
         for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
@@ -135,6 +146,7 @@ class GearSystem:
         set_(self, "pinion_speed_rpm",
              require_in_range("pinion_speed_rpm", self.pinion_speed_rpm, 0.0, 1e5, low_open=True))
         set_(self, "backlash", require_in_range("backlash", self.backlash, 0.0, 1e-3))
+        set_(self, "contact", require_choice("contact", self.contact, CONTACT_MODELS))
         if self.housing is not None and not isinstance(self.housing, Housing):
             raise GearDesignError(f"housing must be a geardyn.dynamics.housing.Housing or None; "
                                   f"got {type(self.housing).__name__}")

@@ -104,6 +104,9 @@ def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
         raise GearDesignError(f"stiffness.pair_stiffness and pair_position must be (n_slots, {n});"
                               f" got {k_pairs.shape} and {s_pairs.shape}")
     in_contact = np.isfinite(s_pairs) & (k_pairs > 0.0)
+    gap = getattr(stiffness, "pair_gap", None)
+    if gap is not None:  # a record with extension zones: the geometric model uses [A, E] only
+        in_contact &= np.nan_to_num(np.asarray(gap, dtype=float), nan=1.0) == 0.0
     k_pairs = np.where(in_contact, k_pairs, 0.0)
     s_pairs = np.where(in_contact, s_pairs, 0.0)
     sign = np.sign(s_pairs - float(pair.pitch_point_position))
@@ -178,10 +181,13 @@ def _static_state(system: GearSystem, table_column: np.ndarray) -> np.ndarray:
 def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> np.ndarray:
     """Static deflection (6,) [m, rad] at pinion angle 0, the default initial state of ``simulate``.
 
-    In contact, y = T_p / (R_p k(0)) when friction is zero (the static transmission error).
+    In contact, y = T_p / (R_p k(0)) when friction is zero (the static transmission error) in
+    the geometric model; the extended model adds the pairs whose corner gap y closes.
     """
     if stiffness is None:
         stiffness = _compute_stiffness(system, faults)
+    if system.contact == "extended":
+        return _plan(system, 1e-3, faults, 51200.0, 0.0, stiffness, None, False, None).q0
     table, _ = mesh_table(stiffness, system.pair)
     return _static_state(system, table[:4, 0])
 
@@ -279,6 +285,14 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
                                   f"shape {state.shape}")
         q0, v0 = state[0].copy(), state[1].copy()
     kernel_table = np.ascontiguousarray(table.T)  # angle-major: one angle per cache line
+    if system.contact == "extended":
+        from geardyn.dynamics.pair_table import pair_table, static_state_extended
+
+        kernel_table, entries = pair_table(stiffness, system.pair, kernel_table)
+        for index, value in entries.items():
+            params[index] = value
+        if initial_state is None:
+            q0 = static_state_extended(system, params, kernel_table, q0)
     return _Plan(system, faults, params, kernel_table, q0, v0, t0, dt, n_sub, n_skip, n_store,
                  n_out, oversample, fir, fs, start_time)
 

@@ -23,10 +23,13 @@ import numpy as np
 from geardyn._validate import require_finite_array, require_int
 
 __all__ = [
+    "DEFAULT_GAP_LIMIT",
     "MeshGrid",
     "contact_positions",
+    "extension_limits",
     "gear_contact_radius",
     "mesh_grid",
+    "no_load_gap",
     "pinion_contact_radius",
 ]
 
@@ -107,7 +110,8 @@ class MeshGrid:
     pair_index: np.ndarray
 
 
-def mesh_grid(pair, revolutions: int = 1, points_per_mesh: int = 200) -> MeshGrid:
+def mesh_grid(pair, revolutions: int = 1, points_per_mesh: int = 200,
+              extension: tuple[int, int] = (0, 0)) -> MeshGrid:
     """Uniform-angle contact kinematics over whole pinion revolutions (see :class:`MeshGrid`).
 
     Parameters
@@ -117,9 +121,15 @@ def mesh_grid(pair, revolutions: int = 1, points_per_mesh: int = 200) -> MeshGri
         Pinion revolutions covered, >= 1.
     points_per_mesh : int
         Angle steps per mesh period 2 pi / z_p, >= 4.
+    extension : (int, int)
+        Grid steps added before A and after the last step on [A, E] (corner-contact zones,
+        see :func:`no_load_gap`); (0, 0) = the path of contact only. ``positions`` then starts
+        ``extension[0]`` steps before A.
     """
     revolutions = require_int("revolutions", revolutions, 1, 100_000)
     points = require_int("points_per_mesh", points_per_mesh, 4, 1_000_000)
+    before = require_int("extension[0]", extension[0], 0, 10 * points)
+    after = require_int("extension[1]", extension[1], 0, 10 * points)
     start, end, r_bp, period = _limits(pair)
     z_p = pair.pinion.teeth
     step = period / points
@@ -128,11 +138,15 @@ def mesh_grid(pair, revolutions: int = 1, points_per_mesh: int = 200) -> MeshGri
     # last position index still on the line (guard against round-off at an exact endpoint)
     last = int(math.floor((end - start) / (r_bp * step) * (1 + 1e-12)))
     positions = np.minimum(start + r_bp * step * np.arange(last + 1), end)
-    n_slots = last // points + 1
-    oldest = -((last - i) // points)  # ceil((i - last) / points) with integer arithmetic
+    if before or after:
+        positions = np.concatenate([start + r_bp * step * np.arange(-before, 0), positions,
+                                    start + r_bp * step * np.arange(last + 1, last + 1 + after)])
+    top = last + after  # highest position index relative to A
+    n_slots = (top + before) // points + 1
+    oldest = -((top - i) // points)  # ceil((i - top) / points) with integer arithmetic
     k = oldest[None, :] + np.arange(n_slots)[:, None]
     j = i[None, :] - k * points
-    j = np.where((j >= 0) & (j <= last), j, -1)
+    j = np.where((j >= -before) & (j <= top), j + before, -1)
     return MeshGrid(angle=i * step, positions=positions, position_index=j, pair_index=k)
 
 

@@ -14,8 +14,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice
-from geardyn.geometry.contact import gear_contact_radius, mesh_grid, pinion_contact_radius
+from geardyn._validate import require_choice, require_in_range
+from geardyn.geometry.contact import (
+    extension_limits,
+    gear_contact_radius,
+    mesh_grid,
+    no_load_gap,
+    pinion_contact_radius,
+)
 from geardyn.stiffness.hertz import hertz_stiffness
 from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS, tooth_compliance
 
@@ -43,16 +49,30 @@ class MeshStiffness:
         k_m, sum of the pair stiffnesses [N/m].
     pair_stiffness : ndarray, shape (n_slots, n)
         K of the j-th pair in contact counted from the one nearest the end of the line of
-        action [N/m]; 0 where the slot is empty (or its pair has a missing tooth).
+        action [N/m]; 0 where the slot is empty (or its pair has a missing tooth). In the
+        extension zones (``extension_gap > 0``) the stiffness of the pair's nearest end point,
+        A or E, for its corner contact.
     pair_position : ndarray, shape (n_slots, n)
-        Contact position from T1 [m]; NaN where the slot is empty. A pair with a missing
-        tooth keeps the position where it would touch.
+        Contact position from T1 [m] (roll-angle relation); NaN where the slot is empty. A pair
+        with a missing tooth keeps the position where it would touch.
     pinion_tooth, gear_tooth : ndarray of int, shape (n_slots, n)
         Teeth of the pair in each slot, -1 where empty.
     pairs_in_contact : ndarray of int, shape (n,)
         Number of pairs carrying load (a missing tooth's pair carries none).
     elasticity : str
         ``"plane_strain"`` or ``"plane_stress"``.
+    pair_gap : ndarray, shape (n_slots, n)
+        No-load gap e of each slot's pair [m] (``geardyn.geometry.contact.no_load_gap``): 0 on
+        the path of contact [A, E], e(s) > 0 in the extension zones, NaN where empty. The pair
+        carries load only once the mesh compression y exceeds it.
+    extension_gap : float
+        The largest gap of the extension zones included in the slots [m]; 0: the path of
+        contact only (then ``pair_gap`` is 0 wherever a slot is occupied).
+
+    Notes
+    -----
+    ``total`` and ``pairs_in_contact`` are the geometric TVMS, on the path of contact only,
+    whatever ``extension_gap``: pairs in the extension zones touch only under load.
     """
 
     pair: object
@@ -67,6 +87,13 @@ class MeshStiffness:
     gear_tooth: np.ndarray
     pairs_in_contact: np.ndarray
     elasticity: str = "plane_strain"
+    pair_gap: np.ndarray | None = None
+    extension_gap: float = 0.0
+
+    def __post_init__(self):
+        if self.pair_gap is None:  # a record of the path of contact only
+            gap = np.where(np.isfinite(self.pair_position), 0.0, np.nan)
+            object.__setattr__(self, "pair_gap", gap)
 
     @property
     def mean(self) -> float:
@@ -92,8 +119,10 @@ class MeshStiffness:
             "pair_position": (("slot", "angle"), self.pair_position, {"units": "m"}),
             "pinion_tooth": (("slot", "angle"), self.pinion_tooth),
             "gear_tooth": (("slot", "angle"), self.gear_tooth),
+            "pair_gap": (("slot", "angle"), self.pair_gap, {"units": "m"}),
         }
         attrs = {"root": self.root, "elasticity": self.elasticity,
+                 "extension_gap": self.extension_gap,
                  "revolutions": self.revolutions, "faults": repr(self.faults)}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -107,6 +136,7 @@ class MeshStiffness:
             columns[f"pair_position_{j}"] = self.pair_position[j]
             columns[f"pinion_tooth_{j}"] = self.pinion_tooth[j]
             columns[f"gear_tooth_{j}"] = self.gear_tooth[j]
+            columns[f"pair_gap_{j}"] = self.pair_gap[j]
         return pd.DataFrame(columns, index=pd.Index(self.angle, name="angle"))
 
 
@@ -147,7 +177,7 @@ def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str
 
 def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_POINTS_PER_MESH,
                    faults=(), root: str = "trochoid",
-                   elasticity: str = "plane_strain") -> MeshStiffness:
+                   elasticity: str = "plane_strain", extension_gap: float = 0.0) -> MeshStiffness:
     r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
 
     Parameters
@@ -164,6 +194,10 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
         Root model (see :func:`geardyn.tooth_compliance`); faults need ``"trochoid"``.
     elasticity : {"plane_strain", "plane_stress"}
         See :func:`geardyn.tooth_compliance`.
+    extension_gap : float
+        Include in the slots the pairs outside the path of contact whose no-load gap e(s) is
+        at most this [m], in [0, 1e-3] (``geardyn.geometry.contact.DEFAULT_GAP_LIMIT`` = 200 um
+        is what the dynamics use); 0 (default): the path of contact only.
 
     Returns
     -------
@@ -179,12 +213,32 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     being unknown to each other. A ``MissingTooth`` makes each of its pairs carry 0.
     Independent pair stiffnesses are summed; the coupling of neighbouring loaded teeth through
     the gear body is not modelled (REFERENCES section 8: about 20 % too stiff in double contact).
+
+    **Extension zones** (``extension_gap > 0``): before A the gear's tip corner meets the pinion
+    flank, after E the pinion's tip corner the gear flank, once the mesh compression closes
+    the gap e(s). Such a pair is given the stiffness of its nearest end point (A or E, with
+    its own faults): an approximation -- a corner contact is softer in Hertz terms than the
+    involute contact it replaces, and its load point moves beyond the tip (before A along the
+    pinion flank below the active profile) -- accepted because these pairs carry load only
+    over the small part of the zone where y > e, next to A and E.
     """
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
+    extension_gap = require_in_range("extension_gap", extension_gap, 0.0, 1e-3)
     faults = tuple(faults)
-    grid = mesh_grid(pair, revolutions, points_per_mesh)
-    s = grid.positions
+    points = int(points_per_mesh)
+    extension = (0, 0)
+    if extension_gap > 0.0:
+        before, after = extension_limits(pair, extension_gap)
+        step = pair.pinion.base_radius * 2.0 * math.pi / pair.pinion.teeth / max(points, 1)
+        last_in = float(mesh_grid(pair, 1, max(points, 4)).positions[-1])
+        extension = (int(math.floor((pair.contact_start_position - before) / step)),
+                     int(math.floor((after - last_in) / step)))
+    grid = mesh_grid(pair, revolutions, points_per_mesh, extension)
+    # stiffness on the path of contact; an extension position takes its nearest end's
+    first = extension[0]
+    s_all = grid.positions
+    s = s_all[first: s_all.size - extension[1]]
     r_pinion, r_gear = pinion_contact_radius(pair, s), gear_contact_radius(pair, s)
     options = {"root": root, "elasticity": elasticity}
     healthy = {"pinion": tooth_compliance(pair.pinion, r_pinion, **options).total,
@@ -193,7 +247,9 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     k_position = 1.0 / (1.0 / _hertz(pair, width) + healthy["pinion"] + healthy["gear"])
 
     occupied = grid.position_index >= 0
-    j = np.where(occupied, grid.position_index, 0)
+    j_all = np.where(occupied, grid.position_index, 0)
+    j = np.clip(j_all - first, 0, s.size - 1)
+    on_path = occupied & (j_all - first == j)
     stiffness = np.where(occupied, k_position[j], 0.0)
     k = grid.pair_index
     z_p, z_g = pair.pinion.teeth, pair.gear.teeth
@@ -205,12 +261,16 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
                                   "gear": gear_tooth}, stiffness, healthy, (r_pinion, r_gear),
                                   width, root, elasticity)
 
+    index = np.arange(s_all.size)
+    gap_at = np.where((index >= first) & (index < first + s.size), 0.0, no_load_gap(pair, s_all))
+    on_path_k = np.where(on_path, stiffness, 0.0)
     return MeshStiffness(
         pair=pair, faults=faults, revolutions=int(revolutions), root=root,
-        angle=grid.angle, total=stiffness.sum(axis=0), pair_stiffness=stiffness,
-        pair_position=np.where(occupied, s[j], np.nan), pinion_tooth=pinion_tooth,
-        gear_tooth=gear_tooth, pairs_in_contact=(stiffness > 0).sum(axis=0),
-        elasticity=elasticity,
+        angle=grid.angle, total=on_path_k.sum(axis=0), pair_stiffness=stiffness,
+        pair_position=np.where(occupied, s_all[j_all], np.nan), pinion_tooth=pinion_tooth,
+        gear_tooth=gear_tooth, pairs_in_contact=(on_path_k > 0).sum(axis=0),
+        elasticity=elasticity, pair_gap=np.where(occupied, gap_at[j_all], np.nan),
+        extension_gap=float(extension_gap),
     )
 
 

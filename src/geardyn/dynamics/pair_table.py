@@ -1,0 +1,176 @@
+r"""Per-pair contact curves for the extended-contact kernel (``GearSystem.contact="extended"``).
+
+The geometric model reads one table of the total stiffness k_m(phi). With corner contact each
+pair has its own gap e_i, so the force sum_i K_i max(0, y - e_i) needs each pair's K and e
+separately, continuous along that pair's life (which the slots of a ``MeshStiffness`` are
+not: slot 0 changes pair whenever one leaves). This module rebuilds, from a record's slots,
+one curve per distinct pair over a local grid in the contact position s:
+
+- on the path of contact [A, E], K_i(s) from the record (faults included, a missing tooth's
+  pairs 0) and e = 0;
+- before A and after E, out to where e reaches ``gap_limit``, the pair's own end stiffness
+  K_i(A) or K_i(E) (the approximation documented in ``geardyn.stiffness.tvms``) and the corner
+  gap e(s) of ``geardyn.geometry.contact.no_load_gap``;
+- one padding node at each end (K = 0, e = 1 m) so that the kernel never reads past a curve.
+
+Pair k of the record (pinion tooth k mod z_p, gear tooth k mod z_g) sits at
+s_k = s_A + r_bp (phi - 2 pi k / z_p); on the record's uniform grid with ``points`` steps per
+mesh period that is local node ``i - k points + offset`` at angle index i, so all pairs share
+the interpolation weights of one angle. Healthy pairs share one curve; only pairs with a
+faulted tooth get their own.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn.dynamics import _kernels as K
+from geardyn.geometry.contact import DEFAULT_GAP_LIMIT, extension_limits, no_load_gap
+
+__all__ = ["pair_table"]
+
+EMPTY_GAP = 1.0  # [m] gap of the padding nodes: no compression ever reaches it
+
+
+def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
+               gap_limit: float = DEFAULT_GAP_LIMIT) -> tuple[np.ndarray, dict]:
+    """The packed kernel table of the extended contact model and its parameter entries.
+
+    Parameters
+    ----------
+    stiffness : MeshStiffness or duck-typed equivalent
+        ``angle`` (n,), ``pair_stiffness``, ``pair_position`` (n_slots, n) following the
+        roll-angle relation on a uniform grid with a whole number of steps per mesh period;
+        ``pair_gap`` (optional): slots with a gap > 0 (extension zones) are ignored, the
+        extension is rebuilt here from the geometry.
+    pair : GearPair
+    geometric_table : ndarray (n, 8)
+        The kernel's geometric table (``simulate.mesh_table`` transposed), kept first in the
+        packed table for the back flank.
+    gap_limit : float
+        Largest gap of the extension zones [m].
+
+    Returns
+    -------
+    table : ndarray (rows, 8)
+        Geometric rows, one map row per pair (column 0: first row of its curve), curve rows.
+    entries : dict
+        ``{parameter index: value}`` for the ``P_EXT_*``, ``P_LOA``, ``P_PITCH``,
+        ``P_N_ANGLE``, ``P_N_GEOM`` entries of the parameter vector.
+    """
+    angle = np.asarray(stiffness.angle, dtype=float)
+    n = angle.size
+    z_p = pair.pinion.teeth
+    n_pairs = z_p * int(stiffness.revolutions)
+    if n % n_pairs:
+        raise GearDesignError(
+            f"contact='extended' needs a record with a whole number of angle steps per mesh "
+            f"period; got {n} angles over {n_pairs} mesh periods (use contact='geometric')")
+    points = n // n_pairs
+    r_bp = float(pair.pinion.base_radius)
+    step = r_bp * 2.0 * math.pi * int(stiffness.revolutions) / n  # [m] along the line
+    start = float(pair.contact_start_position)
+    k_slots = np.atleast_2d(np.asarray(stiffness.pair_stiffness, dtype=float))
+    s_slots = np.atleast_2d(np.asarray(stiffness.pair_position, dtype=float))
+    on_path = np.isfinite(s_slots)
+    gap = getattr(stiffness, "pair_gap", None)
+    if gap is not None:
+        on_path &= np.nan_to_num(np.asarray(gap, dtype=float), nan=1.0) == 0.0
+    slot, column = np.nonzero(on_path)
+    s = s_slots[slot, column]
+    node = np.rint((s - start) / step).astype(np.int64)
+    lag = column - node
+    if (s.size == 0 or np.max(np.abs(s - (start + node * step))) > 1e-6 * step
+            or np.any(lag % points) or node.min() < 0):
+        raise GearDesignError(
+            "contact='extended' needs pair positions that follow the roll-angle relation "
+            "s_k = s_A + r_bp (theta - 2 pi k / z_p) (a geardyn.mesh_stiffness record); this "
+            "record's do not (use contact='geometric')")
+    k = (lag // points) % n_pairs
+    last = int(node.max())
+    on_line = np.zeros((n_pairs, last + 1))
+    seen = np.zeros((n_pairs, last + 1), dtype=bool)
+    on_line[k, node] = k_slots[slot, column]
+    seen[k, node] = True
+    if not seen.any(axis=1).all():
+        raise GearDesignError("contact='extended' needs every pair of the record in contact "
+                              "somewhere on the line of action; some never are")
+    # a pair that a record's rounding ends one node early (or starts late) keeps its own end
+    # value there, as in the extension zones: fill each row from its nearest seen node
+    nodes = np.arange(last + 1)
+    first_seen = np.where(seen, nodes, last + 1).min(axis=1)
+    last_seen = np.where(seen, nodes, -1).max(axis=1)
+    fill_from = np.where(seen, nodes, np.maximum.accumulate(np.where(seen, nodes, 0), axis=1))
+    fill_from = np.clip(fill_from, first_seen[:, None], last_seen[:, None])
+    on_line = np.take_along_axis(on_line, fill_from, axis=1)
+
+    before, after = extension_limits(pair, gap_limit)
+    n_before = max(int(math.floor((start - before) / step)), 0)
+    n_after = max(int(math.floor((after - (start + last * step)) / step)), 0)
+    local = np.arange(-n_before, last + n_after + 1)
+    e = no_load_gap(pair, start + local * step)
+    e[n_before: n_before + last + 1] = 0.0
+    if not np.all(np.isfinite(e)):
+        raise GearDesignError("internal: extension positions outside the corner geometry")
+    curves = on_line[:, np.clip(local, 0, last)]
+    # padding nodes: no pair there
+    curves = np.pad(curves, ((0, 0), (1, 1)))
+    e = np.pad(e, 1, constant_values=EMPTY_GAP)
+    unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
+    curve_of_pair = np.asarray(curve_of_pair).ravel()
+    n_loc = e.size
+    e_rows = np.broadcast_to(e, unique.shape)
+    slopes_k = K.monotone_slopes(unique)
+    slopes_e = K.monotone_slopes(e_rows)
+    # row j of a curve: node j and node j + 1 side by side (one cache line per pair)
+    node_values = np.stack([unique, e_rows, slopes_k, slopes_e], axis=-1)  # (c, n_loc, 4)
+    rows = np.concatenate([node_values[:, :-1], node_values[:, 1:]], axis=-1)
+    rows = rows.reshape(-1, 8)
+    n_geom = geometric_table.shape[0]
+    map_rows = np.zeros((n_pairs, 8))
+    map_rows[:, 0] = n_geom + n_pairs + curve_of_pair * (n_loc - 1)
+    table = np.ascontiguousarray(np.vstack([geometric_table, map_rows, rows]))
+    entries = {
+        K.P_MODE: K.MODE_EXTENDED, K.P_EXT_MAP: n_geom, K.P_EXT_N_PAIRS: n_pairs,
+        K.P_EXT_POINTS: points, K.P_EXT_N_LOC: n_loc,
+        K.P_EXT_S0: start - (n_before + 1) * step, K.P_EXT_H: step,
+        K.P_EXT_OFFSET: n_before + 1, K.P_LOA: float(pair.line_of_action_length),
+        K.P_PITCH: float(pair.pitch_point_position), K.P_N_ANGLE: n, K.P_N_GEOM: n_geom,
+    }
+    return table, entries
+
+
+def static_state_extended(system: Any, params: np.ndarray, table: np.ndarray,
+                          q_start: np.ndarray) -> np.ndarray:
+    """Static deflection (6,) at t = 0 of the extended model, from a nearby start.
+
+    The mesh force sum_i K_i max(0, y - e_i) is piecewise linear in q, so the geometric static
+    state (``simulate._static_state``) is refined by least squares on the kernel's own
+    right-hand side at rest: the six generalised forces M a (torques over the base radii, in N)
+    and the rigid-mode constraint phi^T M q = 0 (scaled by k_m / m_e to newtons).
+    """
+    import scipy.optimize
+
+    mass = np.array([system.pinion_mass, system.pinion_mass, system.pinion_inertia,
+                     system.gear_mass, system.gear_mass, system.gear_inertia])
+    r_p, r_g = system.pinion_base_radius, system.gear_base_radius
+    scale = mass / np.array([1.0, 1.0, r_p, 1.0, 1.0, r_g])
+    phi = np.array([0.0, 0.0, 1.0 / r_p, 0.0, 0.0, 1.0 / r_g])
+    k_ref = float(table[: int(params[K.P_N_GEOM]), K.TAB_K].max())
+    weight = k_ref / system.equivalent_mass
+    a = np.empty(6)
+    rest = np.zeros(6)
+    n_rows = table.shape[0]
+
+    def residual(q):
+        K.rhs(0.0, q, rest, params, table, n_rows, a)
+        return np.concatenate([a * scale, [weight * (phi @ (mass * q))]])
+
+    x_scale = np.abs(q_start) + 1e-9
+    solution = scipy.optimize.least_squares(residual, q_start, x_scale=x_scale, method="lm",
+                                            xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    return solution.x
