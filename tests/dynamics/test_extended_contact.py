@@ -67,15 +67,12 @@ def tvms(system):
 def _pair_loads(pair, record, angle, y):
     """Independent per-pair elastic forces K_i max(0, y - e_i) at a nominal pinion angle.
 
-    K_i from the record's slots on [A, E] (the pair's nearest in-path node outside it), e_i
+    K_i from the healthy record's slots on [A, E] (the nearest in-path node outside), e_i
     from the geometry, pairs found by the roll-angle relation s_k = s_A + r_bp (phi - 2 pi k/z_p).
     """
     z_p, r_bp = pair.pinion.teeth, pair.pinion.base_radius
     a, step = pair.contact_start_position, r_bp * (record.angle[1] - record.angle[0])
     before, after = extension_limits(pair, DEFAULT_GAP_LIMIT)
-    healthy = np.nanmax(np.where(np.isfinite(record.pair_position), record.pair_stiffness, 0),
-                        axis=0)  # not used for faults: the records here are healthy
-    del healthy
     nodes = np.rint((record.pair_position - a) / step)
     k_of_node = {}
     for value, node in zip(record.pair_stiffness.ravel(), nodes.ravel(), strict=True):
@@ -296,7 +293,6 @@ def test_undamped_extended_run_conserves_energy_through_corner_contact(extended_
     # (separation; no back flanks): every contact change of the model happens in the run
     free = dataclasses.replace(extended_system, bearing_damping=0.0, mesh_damping_ratio=0.0,
                                friction_coefficient=0.0, pinion_speed_rpm=1e-6, backlash=0.0)
-    pair = free.pair
     q0 = static_deflection(free, tvms)
     v0 = np.array([0.0, 0.0, 6.0 / free.pinion_base_radius, 0.0, 0.0, 0.0])
     drift = []

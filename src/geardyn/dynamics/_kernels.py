@@ -264,6 +264,10 @@ def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, ta
     for k in range(k_lo, k_hi + 1):
         jj = j0 - k * points
         row = int(table[map_row + k % n_pairs, 0]) + jj
+        # the monotone cubic stays between its nodes: a pair whose gap exceeds y at both
+        # nodes is open, skip it without interpolating (most pairs in the extension zones)
+        if y <= min(table[row, 1], table[row, 5]):
+            continue
         k_pair = (h00 * table[row, 0] + h10 * table[row, 2] + h01 * table[row, 4]
                   + h11 * table[row, 6])
         if k_pair <= 0.0:
