@@ -326,3 +326,13 @@ def _energy_drift(free, tvms, r):
     elastic += 0.5 * (stiff[:, None] * compression**2).sum(axis=0)
     energy = kinetic + elastic - free.pinion_torque * q[2] + free.gear_torque * q[5]
     return float(np.max(np.abs(energy - energy[0])) / kinetic.max())
+
+
+def test_batch_mixes_contact_models_and_equals_single_runs(system, extended_system, tvms):
+    # the packed extended table and the geometric one share a padded batch array; each run
+    # picks its loop from its own parameters
+    runs = geardyn.simulate_batch([system, extended_system], 0.005, stiffness=tvms)
+    for r, chosen in zip(runs, (system, extended_system), strict=True):
+        single = simulate(chosen, 0.005, stiffness=tvms)
+        assert np.array_equal(r.acceleration, single.acceleration)
+    assert not np.allclose(runs[0].acceleration, runs[1].acceleration)
