@@ -10,6 +10,10 @@ Array rules (one place where "no Python objects" holds):
   their slopes per table step (``TAB_SLOPE + column``, from ``monotone_slopes``) for the C1 cubic
   Hermite interpolation. Only the first ``n_table`` rows are read, so tables of different
   lengths can share one padded batch array.
+- Extended contact (``params[P_MODE] = MODE_EXTENDED``): the same geometric rows first, then
+  one row per pair and the per-pair curves (``accel_extended``, built by
+  ``geardyn.dynamics.pair_table``); their offsets and sizes live in ``params`` (``P_EXT_*``),
+  so the packed table pads into a batch array like a geometric one.
 - State: ``q`` = (x_p, y_p, theta_p, x_g, y_g, theta_g) [m, m, rad, m, m, rad], ``v`` = dq/dt.
 - Outputs are preallocated by the caller; a kernel returns a status vector
   ``(code, sample, dof)``: code 0 = success, 1 = a non-finite or runaway state at that output
