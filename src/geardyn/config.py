@@ -84,6 +84,7 @@ _SYSTEM_KEYS: dict[str, tuple] = {
     "mesh_damping_ratio": ("real", 0.0, 1.0, "["),
     "friction_coefficient": ("real", 0.0, 0.5, "["),
     "backlash": _NONNEG,
+    "contact": ("str", ("geometric", "extended")),  # the seed's F = k_m y, or corner contact
 }
 _HOUSING_KEYS: dict[str, tuple] = {  # geardyn.dynamics.housing.Housing
     "mass": _POS,

@@ -70,8 +70,10 @@ CLAIM_THRESHOLDS = {
 
 
 def seed_config(name: str, *, duration: float = 1.0, fs: float = 51200.0,
-                snr_db: float | None = None, seed: int = 0) -> SimulationConfig:
-    """The config of one seed case (``"healthy"``, ``"crack"``, ``"pit"``, ``"missing"``)."""
+                snr_db: float | None = None, seed: int = 0,
+                contact: str | None = None) -> SimulationConfig:
+    """The config of one seed case (``"healthy"``, ``"crack"``, ``"pit"``, ``"missing"``);
+    ``contact`` = the tooth-contact model of ``GearSystem`` (None: the reference's)."""
     if name not in SEED_CASES:
         from geardyn._validate import require_choice
 
@@ -79,7 +81,10 @@ def seed_config(name: str, *, duration: float = 1.0, fs: float = 51200.0,
     sim = {"duration": duration, "fs": fs, "seed": seed}
     if snr_db is not None:
         sim["snr_db"] = snr_db
-    return parse_simulation_config({**SEED_CASES[name], "simulation": sim}, source=f"<{name}>")
+    mapping = {**SEED_CASES[name], "simulation": sim}
+    if contact is not None:
+        mapping["system"] = {"contact": contact}
+    return parse_simulation_config(mapping, source=f"<{name}>")
 
 
 # --- analysis ---------------------------------------------------------------------------------
@@ -425,7 +430,8 @@ class Study:
 
 
 def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | None = None,
-              seed: int = 0, progress: Callable[[str, bool], None] | None = None) -> Study:
+              seed: int = 0, contact: str | None = None,
+              progress: Callable[[str, bool], None] | None = None) -> Study:
     """Run the seed study: TVMS, dynamics and analysis of the four cases, then the claims.
 
     ``progress`` is passed to :func:`run_case` (3 steps per case, 12 in all).
@@ -438,7 +444,8 @@ def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | Non
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         for name in SEED_CASES:
-            config = seed_config(name, duration=duration, fs=fs, snr_db=snr_db, seed=seed)
+            config = seed_config(name, duration=duration, fs=fs, snr_db=snr_db, seed=seed,
+                                 contact=contact)
             cases[name] = run_case(name, config, progress=progress)
     notes = tuple(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught))
     claims = check_claims(cases)

@@ -321,3 +321,10 @@ def test_simulate_several_configs_checks_all_first(tmp_path, capsys):
             str(tmp_path / "o"), "--duration", "0.2", "--no-plots", "--quiet"]
     assert main(args) == 0
     assert {p.name for p in (tmp_path / "o").iterdir()} == {"pit.nc", "missing.nc"}
+
+
+def test_demo_contact_option_is_validated_like_the_config(capsys, tmp_path):
+    assert main(["demo", "--contact", "extnded", "--out", str(tmp_path)]) == 2
+    line = _error_line(capsys)
+    assert "system.contact must be one of 'geometric', 'extended'" in line
+    assert "did you mean 'extended'?" in line

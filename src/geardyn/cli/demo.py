@@ -89,6 +89,11 @@ def demo(
     snr_db: float | None = typer.Option(
         None, "--snr-db", help="Add white noise at this SNR [dB] (default: none)."
     ),
+    contact: str | None = typer.Option(
+        None, "--contact",
+        help="Tooth contact: 'geometric' (the seed's F = k_m(t) y) or 'extended' (corner "
+        "contact before and after the path of contact); default: the reference system's.",
+    ),
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Reproduce the seed study: healthy pair, root crack, pit and missing tooth on the pinion.
@@ -104,6 +109,8 @@ def demo(
         geardyn demo --out demo-output
 
         geardyn demo --duration 0.3 --quiet --out /tmp/quick
+
+        geardyn demo --contact extended --snr-db 20 --out demo-extended
     """
     from geardyn.report import write_study_outputs
     from geardyn.study import SEED_CASES, run_study
@@ -112,7 +119,7 @@ def demo(
     t0 = time.perf_counter()
     bar, task, progress = progress_bar(console, 3 * len(SEED_CASES) + 1, "starting")
     with bar:
-        study = run_study(duration, snr_db=snr_db, progress=progress)
+        study = run_study(duration, snr_db=snr_db, contact=contact, progress=progress)
         bar.update(task, description="writing report")
         written = write_study_outputs(study, out)
         bar.advance(task)
