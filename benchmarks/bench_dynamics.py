@@ -5,18 +5,24 @@
    ``scipy.integrate.solve_ivp`` (DOP853), its cost interpolated (log-log) at exactly our error
    against a step/8 reference, timed on a 20 ms window and scaled to 1 s; compared with
    ``simulate`` returning the same point samples, and with the full DAQ-filtered pipeline.
-3. ``simulate_batch`` throughput in signal-seconds per wall-second, all cores vs one.
+3. ``simulate_batch`` throughput in signal-seconds per wall-second (each run read as its sensor
+   signal: the anti-alias filter runs on first access), all cores vs one, and the same runs
+   on a process pool.
 
-Run: ``.venv/bin/python benchmarks/bench_dynamics.py`` (``make bench`` runs every benchmark).
+Run: ``.venv/bin/python benchmarks/bench_dynamics.py [--contact geometric]`` (``make bench``
+runs every benchmark); the default contact model is the library's (extended).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import multiprocessing
 import os
+import sys
 import time
 import warnings
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import scipy.integrate
@@ -51,16 +57,29 @@ def python_rhs(plan):
 
 def main():
     warnings.simplefilter("ignore", geardyn.GearDesignWarning)
-    system = reference_system()
+    # the default contact model (extended); ``--contact geometric`` for the seed's model
+    contact = sys.argv[sys.argv.index("--contact") + 1] if "--contact" in sys.argv else None
+    system = reference_system() if contact is None else reference_system(contact=contact)
+    print(f"contact model: {system.contact}; load average {os.getloadavg()[0]:.2f}")
     tvms = geardyn.mesh_stiffness(system.pair)
     fs = 51200.0
     simulate(system, 0.01, stiffness=tvms)  # load (or compile) the kernels
 
     # 1. one second of signal -------------------------------------------------------------
-    t_sim, response = best_of(5, lambda: simulate(system, 1.0, stiffness=tvms))
-    print(f"simulate, 1 s at 51.2 kHz (settle {response.start_time * 1e3:.1f} ms, "
+    def with_signal(response):  # the filter is lazy: time the sensor signal a user reads
+        response.signal()
+        return response
+
+    def with_all_rows(response):  # every state row filtered (what to_xarray needs)
+        response.displacement, response.velocity, response.acceleration
+        return response
+
+    t_sim, response = best_of(5, lambda: with_signal(simulate(system, 1.0, stiffness=tvms)))
+    print(f"simulate + signal(), 1 s at 51.2 kHz (settle {response.start_time * 1e3:.1f} ms, "
           f"step {response.time_step * 1e6:.3f} us): {t_sim * 1e3:.1f} ms wall "
           f"= {1.0 / t_sim:.1f}x faster than real time")
+    t_rows, _ = best_of(3, lambda: with_all_rows(simulate(system, 1.0, stiffness=tvms)))
+    print(f"  with all 18 state rows filtered: {t_rows * 1e3:.1f} ms = {1.0 / t_rows:.1f}x")
 
     # 2. solve_ivp on the same equations, same accuracy ------------------------------------
     window = 0.02  # s, after the settling time, point samples at fs (no filter on either side)
@@ -74,7 +93,8 @@ def main():
     state0 = np.concatenate([ours.displacement[:, 0], ours.velocity[:, 0]])
     t_eval = ours.start_time + ours.time
     # like for like: the same point samples at fs as solve_ivp's t_eval, no DAQ filter
-    t_points, _ = best_of(3, lambda: simulate(system, 1.0, stiffness=tvms, anti_alias=False))
+    t_points, _ = best_of(3, lambda: with_signal(simulate(system, 1.0, stiffness=tvms,
+                                                          anti_alias=False)))
     print(f"our RK4 error vs step/8 reference: {our_error:.2e} (RMS of y_p acceleration)")
     compiled = {name: getattr(K, name) for name in ("accel", "accel_extended", "accel_any",
                                                      "table_position", "table_value")}
@@ -91,16 +111,39 @@ def main():
           f"{t_points * 1e3:.1f} ms, {per_second / t_points:.0f}x faster\n  -> simulate with the "
           f"anti-alias FIR: {per_second / t_sim:.0f}x faster")
 
-    # 3. batch throughput ------------------------------------------------------------------
+    # 3. batch throughput: threads (prange) and processes, each run read as a sensor signal ---
     n_runs, duration = 8, 0.5
     systems = [dataclasses.replace(system, pinion_torque=10.0 + 2.0 * i) for i in range(n_runs)]
     simulate_batch(systems[:2], 0.01, stiffness=tvms)  # compile the parallel kernel
     cores = os.cpu_count() or 1
-    t_one, _ = best_of(2, lambda: simulate_batch(systems, duration, stiffness=tvms, workers=1))
-    t_all, _ = best_of(2, lambda: simulate_batch(systems, duration, stiffness=tvms))
-    print(f"simulate_batch, {n_runs} x {duration} s: 1 thread {n_runs * duration / t_one:.1f}, "
-          f"all {cores} cores {n_runs * duration / t_all:.1f} signal-seconds per wall-second "
-          f"(speed-up {t_one / t_all:.2f}x)")
+
+    def batch(workers=None):
+        return [r.signal() for r in simulate_batch(systems, duration, stiffness=tvms,
+                                                   workers=workers)]
+
+    t_one, _ = best_of(2, lambda: batch(1))
+    t_all, _ = best_of(2, batch)
+    print(f"simulate_batch + signal(), {n_runs} x {duration} s: 1 thread "
+          f"{n_runs * duration / t_one:.1f}, all {cores} cores {n_runs * duration / t_all:.1f} "
+          f"signal-seconds per wall-second (speed-up {t_one / t_all:.2f}x)")
+    with ProcessPoolExecutor(cores, mp_context=multiprocessing.get_context("spawn")) as pool:
+        list(pool.map(_one_run, [(system, 0.01)] * cores))  # start and load the kernels
+        t_proc, _ = best_of(2, lambda: list(pool.map(_one_run, [(s, duration) for s in systems])))
+    print(f"the same runs on {cores} processes (simulate + signal() each): "
+          f"{n_runs * duration / t_proc:.1f} signal-seconds per wall-second "
+          f"(x{t_one / t_proc:.2f} the 1-thread batch)")
+
+
+def _one_run(args):
+    """One process-pool run: the mesh record is cached per process (as a dataset worker does)."""
+    system, duration = args
+    if system.pair not in _RECORDS:
+        _RECORDS[system.pair] = geardyn.mesh_stiffness(system.pair)
+    warnings.simplefilter("ignore", geardyn.GearDesignWarning)
+    return simulate(system, duration, stiffness=_RECORDS[system.pair]).signal()
+
+
+_RECORDS: dict = {}
 
 
 def _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window):

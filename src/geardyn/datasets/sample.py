@@ -159,11 +159,12 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
     response = simulate(system, spec.duration, faults=faults, fs=spec.fs, settle=spec.settle,
                         stiffness=stiffness)
     n = int(round(spec.duration * spec.fs))
-    clean = {
-        "acceleration": np.asarray(response.signal())[:n],
-        "mesh_force": np.asarray(response.mesh_force)[:n],
-        "transmission_error": np.asarray(response.transmission_error)[:n],
-    }
+    # only what is stored or measured: the response filters each state row on first access
+    # (the sensor signal needs two of its eighteen rows, the transmission error four)
+    clean = {"acceleration": np.asarray(response.signal())[:n]}
+    for name in spec.signals:
+        if name != "acceleration":
+            clean[name] = np.asarray(getattr(response, name))[:n]
     shaft_hz = system.pinion_speed_rpm / 60.0
     teeth = system.pair.pinion.teeth
     results = []

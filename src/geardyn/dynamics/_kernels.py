@@ -46,7 +46,8 @@ P_MODE = 29
 P_EXT_MAP, P_EXT_N_PAIRS, P_EXT_POINTS, P_EXT_N_LOC = 30, 31, 32, 33
 P_EXT_S0, P_EXT_H, P_EXT_OFFSET, P_LOA, P_PITCH = 34, 35, 36, 37, 38
 P_N_ANGLE, P_N_GEOM = 39, 40
-N_PARAMS = 41
+P_EXT_LOOKUP, P_EXT_LOOKUP_ROWS = 41, 42
+N_PARAMS = 43
 MODE_GEOMETRIC, MODE_EXTENDED = 0.0, 1.0
 
 # mesh table rows
@@ -230,7 +231,10 @@ def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, ta
     Packed ``table`` layout (rows of 8): the geometric table (``params[P_N_GEOM]`` rows, for
     the back flank), then one row per pair of the record (column 0: the first row of its
     curve), then the curves: row j of a curve holds (K, e, K', e') at local node j and at
-    node j + 1 (slopes per node step), so one pair costs one cache line.
+    node j + 1 (slopes per node step), so one pair costs one cache line; then, per local node
+    of pair 0 (from ``params[P_EXT_OFFSET]``), ``params[P_EXT_LOOKUP_ROWS]`` rows listing the
+    pairs that can carry load there: (count, curve row, local node, curve row, local node, ...);
+    pairs whose stiffness is 0 at both nodes (a missing tooth's, the padding) are left out.
     """
     r_p = params[P_R_P]
     r_g = params[P_R_G]
@@ -249,25 +253,22 @@ def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, ta
     h10 = frac * g2
     h01 = f2 * (3.0 - 2.0 * frac)
     h11 = -f2 * g
-    points = int(params[P_EXT_POINTS])
-    n_loc = int(params[P_EXT_N_LOC])
-    n_pairs = int(params[P_EXT_N_PAIRS])
-    map_row = int(params[P_EXT_MAP])
     s0 = params[P_EXT_S0]
     step = params[P_EXT_H]
     length = params[P_LOA]
     pitch = params[P_PITCH]
-    j0 = int(base)
-    # pair k sits at local node v - k points: the pairs whose curve covers v
-    k_hi = j0 // points
-    k_lo = -((n_loc - 2 - j0) // points)  # ceil((j0 - (n_loc - 2)) / points)
+    # the pairs whose curve covers local node base (pair k at node base - k points), listed
+    # per node by ``pair_table``: a lookup instead of integer divisions in every evaluation
+    lookup = (int(params[P_EXT_LOOKUP])
+              + (int(base) - int(params[P_EXT_OFFSET])) * int(params[P_EXT_LOOKUP_ROWS]))
     elastic = 0.0
     share_a = 0.0
     share_p = 0.0
     share_g = 0.0
-    for k in range(k_lo, k_hi + 1):
-        jj = j0 - k * points
-        row = int(table[map_row + k % n_pairs, 0]) + jj
+    for slot in range(int(table[lookup, 0])):
+        col = 1 + 2 * slot
+        row = int(table[lookup + col // 8, col % 8])
+        jj = table[lookup + (col + 1) // 8, (col + 1) % 8]
         # the monotone cubic stays between its nodes: a pair whose gap exceeds y at both
         # nodes is open, skip it without interpolating (most pairs in the extension zones)
         if y <= min(table[row, 1], table[row, 5]):

@@ -23,6 +23,7 @@ faulted tooth get their own.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -108,7 +109,7 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     fill_from = np.clip(fill_from, first_seen[:, None], last_seen[:, None])
     on_line = np.take_along_axis(on_line, fill_from, axis=1)
 
-    before, after = extension_limits(pair, gap_limit)
+    before, after = _extension_limits(pair, gap_limit)
     n_before = max(int(math.floor((start - before) / step)), 0)
     n_after = max(int(math.floor((after - (start + last * step)) / step)), 0)
     local = np.arange(-n_before, last + n_after + 1)
@@ -133,15 +134,54 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     n_geom = geometric_table.shape[0]
     map_rows = np.zeros((n_pairs, 8))
     map_rows[:, 0] = n_geom + n_pairs + curve_of_pair * (n_loc - 1)
-    table = np.ascontiguousarray(np.vstack([geometric_table, map_rows, rows]))
+    lookup = _pair_lookup(n, n_before + 1, points, n_pairs, n_loc, map_rows[:, 0],
+                          unique[curve_of_pair])
+    table = np.ascontiguousarray(np.vstack([geometric_table, map_rows, rows, lookup]))
     entries = {
         K.P_MODE: K.MODE_EXTENDED, K.P_EXT_MAP: n_geom, K.P_EXT_N_PAIRS: n_pairs,
         K.P_EXT_POINTS: points, K.P_EXT_N_LOC: n_loc,
         K.P_EXT_S0: start - (n_before + 1) * step, K.P_EXT_H: step,
         K.P_EXT_OFFSET: n_before + 1, K.P_LOA: float(pair.line_of_action_length),
         K.P_PITCH: float(pair.pitch_point_position), K.P_N_ANGLE: n, K.P_N_GEOM: n_geom,
+        K.P_EXT_LOOKUP: n_geom + n_pairs + rows.shape[0],
+        K.P_EXT_LOOKUP_ROWS: lookup.shape[0] // (n + 1),
     }
     return table, entries
+
+
+def _pair_lookup(n, offset, points, n_pairs, n_loc, curve_start, curves):
+    """Per local node j0 of pair 0 (offset .. n + offset): the pairs that can carry load there.
+
+    Pair k sits at local node j0 - k points of its curve; it covers j0 when that node and the
+    next exist (0 <= j0 - k points <= n_loc - 2). Pairs with K = 0 at both nodes (a missing
+    tooth's, the padding) are left out: their monotone cubic is 0 between them. Rows of 8:
+    (count, curve row, local node, ...), padded with zeros to whole rows per node.
+    """
+    j0 = np.arange(offset, n + offset + 1)[:, None]
+    k_lo = -((n_loc - 2 - j0) // points)
+    k = k_lo + np.arange(int((j0 // points - k_lo).max()) + 1)  # (n + 1, most pairs)
+    jj = j0 - k * points
+    valid = k <= j0 // points
+    jj_safe = np.where(valid, jj, 0)
+    loaded = valid & ((curves[k % n_pairs, jj_safe] > 0.0)
+                      | (curves[k % n_pairs, jj_safe + 1] > 0.0))
+    at = np.take_along_axis
+    order = np.argsort(~loaded, axis=1, kind="stable")  # the loaded pairs first, in k order
+    loaded, k, jj = (at(x, order, 1) for x in (loaded, k, jj))
+    entries = np.zeros((j0.shape[0], 1 + 2 * k.shape[1]))
+    entries[:, 0] = loaded.sum(axis=1)
+    entries[:, 1::2] = np.where(loaded, curve_start[k % n_pairs] + jj, 0.0)
+    entries[:, 2::2] = np.where(loaded, jj, 0.0)
+    width = 8 * math.ceil(entries.shape[1] / 8)
+    lookup = np.pad(entries, ((0, 0), (0, width - entries.shape[1])))
+    return lookup.reshape(-1, 8)
+
+
+@lru_cache(maxsize=32)
+def _extension_limits(pair: Any, gap_limit: float) -> tuple[float, float]:
+    """``extension_limits`` (root finding on the corner gap, a few ms) once per gear pair: a
+    dataset reuses one pair for every operating point."""
+    return extension_limits(pair, gap_limit)
 
 
 def static_state_extended(system: Any, params: np.ndarray, table: np.ndarray,

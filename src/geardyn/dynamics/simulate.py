@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numba
@@ -333,30 +334,56 @@ def _allocate(n_runs, n_store):
             np.empty((n_runs, n_store), dtype=np.bool_))
 
 
+class _Channels:
+    """The stored run at ``oversample * fs``, filtered and decimated row by row on demand.
+
+    The DAQ filter costs about as much as the integration when all 18 rows (6 DOF x
+    displacement, velocity, acceleration) are filtered, while a dataset sample needs only the
+    two rows of one sensor signal. Each row is filtered the first time it is read (the same
+    arithmetic as filtering them all: ``fir_decimate`` treats rows independently), then kept.
+    """
+
+    QUANTITIES = ("displacement", "velocity", "acceleration")
+
+    def __init__(self, plan: _Plan, q, v, a):
+        self._raw = dict(zip(self.QUANTITIES, (q, v, a), strict=True))
+        self._fir = plan.fir
+        self._step = plan.oversample
+        self._n_out = plan.n_out
+        self._rows: dict = {}
+
+    def row(self, quantity: str, dof: int) -> np.ndarray:
+        """One DOF's filtered record (n_out,)."""
+        key = (quantity, dof)
+        if key not in self._rows:
+            raw = self._raw[quantity][dof:dof + 1]
+            if self._fir is None:
+                out = raw[0]
+            else:
+                out = K.fir_decimate(raw, self._fir, self._step, np.empty((1, self._n_out)))[0]
+            self._rows[key] = out
+        return self._rows[key]
+
+    def block(self, quantity: str) -> np.ndarray:
+        """All six DOF (6, n_out)."""
+        return np.stack([self.row(quantity, d) for d in range(6)])
+
+
 def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
-    """Anti-alias filter and decimate the stored run into a Response."""
+    """Point-sample the mesh force and the contact flag; the filtering of the state is lazy."""
     start = plan.n_skip
     q, v, a = q[:, start:], v[:, start:], a[:, start:]
     force, loss = force[start:], loss[start:]
     step = plan.oversample
-    if plan.fir is None:
-        half = 0
-        q_out, v_out, a_out = q, v, a
-    else:
-        half = plan.fir.size // 2
-        stacked = np.concatenate([q, v, a])
-        filtered = K.fir_decimate(stacked, plan.fir, step, np.empty((18, plan.n_out)))
-        q_out, v_out, a_out = filtered[:6], filtered[6:12], filtered[12:]
+    half = 0 if plan.fir is None else plan.fir.size // 2
     centre = half + step * np.arange(plan.n_out)
     force_out = force[centre]
     cum = np.concatenate([[0], np.cumsum(loss)])
     loss_out = (cum[centre + 1] - cum[np.maximum(centre + 1 - step, 0)]) > 0
-    r_p, r_g = plan.system.pinion_base_radius, plan.system.gear_base_radius
-    te = q_out[1] - q_out[4] + r_p * q_out[2] - r_g * q_out[5]
-    return Response(time=np.arange(plan.n_out) / plan.fs, displacement=q_out, velocity=v_out,
-                    acceleration=a_out, mesh_force=force_out, transmission_error=te,
+    return Response(time=np.arange(plan.n_out) / plan.fs, mesh_force=force_out,
                     contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
-                    start_time=plan.start_time, time_step=plan.dt)
+                    start_time=plan.start_time, time_step=plan.dt,
+                    _channels=_Channels(plan, q, v, a))
 
 
 # --------------------------------------------------------------------------------------------
@@ -437,8 +464,9 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
 
     Notes
     -----
-    Memory: each run stores 18 rows at 2 fs through its settling time before decimation
-    (about 30 MB per signal-second); split very large batches.
+    Memory: each run stores 18 rows at 2 fs through its settling time (about 30 MB per
+    signal-second), and the responses keep them (views of one batch array) for their lazy
+    anti-alias filter; split very large batches.
     """
     systems = list(systems)
     if not systems:
@@ -507,7 +535,8 @@ class Response:
     time : ndarray (n,)
         Time from the start of the record [s] (the record starts ``start_time`` after t = 0).
     displacement, velocity, acceleration : ndarray (6, n)
-        Per DOF in the order ``DOF_NAMES`` [m, m/s, m/s^2; rad, rad/s, rad/s^2].
+        Per DOF in the order ``DOF_NAMES`` [m, m/s, m/s^2; rad, rad/s, rad/s^2]; anti-alias
+        filtered on first access (``signal`` filters only the two rows it projects).
     mesh_force : ndarray (n,)
         Normal mesh force F [N], point samples (never filtered, so never tensile).
     transmission_error : ndarray (n,)
@@ -527,17 +556,35 @@ class Response:
     """
 
     time: np.ndarray
-    displacement: np.ndarray
-    velocity: np.ndarray
-    acceleration: np.ndarray
     mesh_force: np.ndarray
-    transmission_error: np.ndarray
     contact_loss: np.ndarray
     fs: float
     system: GearSystem
     faults: tuple
     start_time: float
     time_step: float
+    _channels: _Channels = field(repr=False, compare=False)
+
+    # The state is filtered on first access (``_Channels``): a caller that reads one sensor
+    # signal pays for two filtered rows, not eighteen.
+    @cached_property
+    def displacement(self) -> np.ndarray:
+        return self._channels.block("displacement")
+
+    @cached_property
+    def velocity(self) -> np.ndarray:
+        return self._channels.block("velocity")
+
+    @cached_property
+    def acceleration(self) -> np.ndarray:
+        return self._channels.block("acceleration")
+
+    @cached_property
+    def transmission_error(self) -> np.ndarray:
+        row = self._channels.row
+        r_p, r_g = self.system.pinion_base_radius, self.system.gear_base_radius
+        return (row("displacement", 1) - row("displacement", 4)
+                + r_p * row("displacement", 2) - r_g * row("displacement", 5))
 
     @property
     def pinion_angle(self) -> np.ndarray:
@@ -576,8 +623,8 @@ class Response:
                                       f"(an accelerometer on the housing); got {quantity!r}")
             x, y = self.housing_acceleration()
         else:
-            data = getattr(self, quantity)
-            x, y = (data[0], data[1]) if location == "pinion" else (data[3], data[4])
+            first = 0 if location == "pinion" else 3
+            x, y = self._channels.row(quantity, first), self._channels.row(quantity, first + 1)
         return math.cos(angle) * x + math.sin(angle) * y
 
     def housing_acceleration(self) -> np.ndarray:
