@@ -42,8 +42,11 @@ def print_cases(console, study) -> None:
     from rich.table import Table
 
     base = max(study.cases["healthy"].analysis.total_sideband_energy, 1e-300)
-    table = Table(title=escape("Cases: rms, peak [m/s^2]; SB = synchronous sideband energy re "
-                               "healthy; k_min = min TVMS; loss = contact lost"))
+    first = next(iter(study.cases.values()))
+    where = (f"{first.config.simulation.sensor_location} sensor, "
+             f"{getattr(first.system, 'contact', 'geometric')} contact")
+    table = Table(title=escape(f"Cases ({where}): rms, peak [m/s^2]; SB = synchronous sideband "
+                               "energy re healthy; k_min = min TVMS; loss = contact lost"))
     for col in ("case", "rms", "peak", "NA4", "FM4", "SB dB", "k_min N/m", "loss %"):
         table.add_column(col, justify="left" if col == "case" else "right")
     for name, case in study.cases.items():
