@@ -23,6 +23,7 @@ faulted tooth get their own.
 from __future__ import annotations
 
 import math
+import weakref
 from functools import lru_cache
 from typing import Any
 
@@ -35,6 +36,13 @@ from geardyn.geometry.contact import DEFAULT_GAP_LIMIT, extension_limits, no_loa
 __all__ = ["pair_table"]
 
 EMPTY_GAP = 1.0  # [m] gap of the padding nodes: no compression ever reaches it
+
+
+# pair_table per record: a dataset reuses one MeshStiffness for every operating point of a
+# fault combination, and building the table costs ~5 ms of a ~70 ms run. Keyed by the record's
+# identity (records are frozen; a weak reference checks that it is still the same object).
+_TABLES: dict = {}
+_TABLES_MAX = 16
 
 
 def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
@@ -62,7 +70,27 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     entries : dict
         ``{parameter index: value}`` for the ``P_EXT_*``, ``P_LOA``, ``P_PITCH``,
         ``P_N_ANGLE``, ``P_N_GEOM`` entries of the parameter vector.
+
+    Notes
+    -----
+    The table is cached per record (the same object) and shared: the kernels only read it.
     """
+    hit = _TABLES.get(id(stiffness))
+    if hit is not None and hit[0]() is stiffness and hit[1] == (pair, gap_limit):
+        return hit[2], dict(hit[3])
+    table, entries = _pair_table(stiffness, pair, geometric_table, gap_limit)
+    try:
+        ref = weakref.ref(stiffness)
+    except TypeError:  # a record type without weak references: not cached
+        return table, entries
+    while len(_TABLES) >= _TABLES_MAX:
+        _TABLES.pop(next(iter(_TABLES)))
+    _TABLES[id(stiffness)] = (ref, (pair, gap_limit), table, dict(entries))
+    return table, entries
+
+
+def _pair_table(stiffness, pair, geometric_table, gap_limit):
+    """``pair_table`` without the cache."""
     angle = np.asarray(stiffness.angle, dtype=float)
     n = angle.size
     z_p = pair.pinion.teeth
