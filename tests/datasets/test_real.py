@@ -122,16 +122,25 @@ def _cli(*args, **kwargs):
                             start_new_session=True, **kwargs)
 
 
+# Generous limits, not expectations: each CLI run spawns two workers that import geardyn and
+# load the compiled kernels (a new process compiles them if the numba cache is stale), and on
+# the shared, loaded 2-core machine this test once ran past its former 60 s limit. A correct
+# run needs a few seconds (15 s for the whole test at load 1); the limits only bound a hang.
+# The run is still stopped mid-run: the asserts on the exit codes and on done < total check it.
+START_LIMIT = 240.0  # [s] until the first two samples of a run are done
+STOP_LIMIT = 240.0   # [s] for a stopped run to exit
+
+
 def _start_and_stop(args, store, stop_signal, done_before=0):
     """Start the CLI, wait until two more samples are done, send ``stop_signal`` to the job."""
     proc = _cli(*args)
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + START_LIMIT
     while time.monotonic() < deadline and proc.poll() is None:
         if store.exists() and (read_status(store) == DONE).sum() >= done_before + 2:
             break
         time.sleep(0.05)
     os.killpg(proc.pid, stop_signal)  # the whole job: parent and workers, as a terminal does
-    out, err = proc.communicate(timeout=60)
+    out, err = proc.communicate(timeout=STOP_LIMIT)
     return proc.returncode, out, err
 
 
@@ -154,7 +163,7 @@ def test_cli_stopped_by_ctrl_c_and_sigkill_resumes_to_identical_store(tmp_path):
     assert np.all(after_kill[after_int == DONE] == DONE)
     assert (after_kill == DONE).sum() < total
     rerun = _cli(*args)
-    out, err = rerun.communicate(timeout=300)
+    out, err = rerun.communicate(timeout=2 * STOP_LIMIT)  # a whole run, see above
     assert rerun.returncode == 0, err
     pending = int((after_kill == PENDING).sum())
     assert f"({pending} computed now" in out  # finished samples were not recomputed
@@ -195,14 +204,25 @@ def test_examples_parse_with_documented_sizes(name, samples, simulations):
 
 def test_small_example_runs_and_orders_the_seed_faults(tmp_path):
     """examples/datasets/small.toml as a user runs it; every sample done, and the seed's
-    qualitative claim holds in it: the missing tooth gives much stronger impacts (kurtosis of
-    the TSA) than the healthy pair, at both speeds."""
+    qualitative claim holds in it: the missing tooth gives stronger impacts (kurtosis of the
+    TSA) than the healthy, cracked and pitted pairs, at both speeds and both noise levels."""
     path = tmp_path / "small.zarr"
     summary = make_dataset(load_spec(ROOT / "examples" / "datasets" / "small.toml"), path,
                            workers=1, progress=False)
     assert (summary.done, summary.failed) == (40, 0)
     ds = xr.open_zarr(path).load()
     for speed in (1200.0, 1800.0):
-        at = ds.where((ds.pinion_speed_rpm == speed) & (ds.snr_db == 20.0), drop=True)
-        k = at.kurtosis.groupby(at.case).mean()
-        assert float(k.sel(case="missing")) > 2 * float(k.sel(case="healthy")), speed
+        for snr_db in (10.0, 20.0):
+            at = ds.where((ds.pinion_speed_rpm == speed) & (ds.snr_db == snr_db), drop=True)
+            k = at.kurtosis.groupby(at.case).mean()
+            mesh_periodic = max(float(k.sel(case=c)) for c in ("healthy", "crack", "pit"))
+            # An ordering, not a figure of the seed's geometric model (where the 0.9 mm overlap
+            # after the gap made the ratio > 2). With corner contact the arriving pair picks up
+            # the load early, so the once-per-revolution shock is bounded (overlap 2.4 static
+            # deflections, peak ~6x healthy; docs/dynamics.md), and at 1200 rpm the healthy TSA
+            # is itself impulsive (the mesh mode rings after every contact-ratio step: kurtosis
+            # ~12.8), which bounds the ratio from below: measured 1.7-1.8 at 1200 rpm, 6.2-6.4
+            # at 1800 rpm. Crack and pit change k_m by a few percent and stay within 2 % of
+            # healthy. 1.5 keeps the ordering clear of the replicates' noise (the kurtosis
+            # varies by < 8 % between 10 and 20 dB) with ~15 % margin below the worst case.
+            assert float(k.sel(case="missing")) > 1.5 * mesh_periodic, (speed, snr_db)

@@ -69,7 +69,7 @@ def system():
     """The reference rig in the geometric contact model (F = k_m(t) y on [A, E]): the model
     whose closed forms and measured figures the verification tests check; the synthetic
     records above (fixed positions, rectangular waves) belong to it."""
-    return reference_system(contact="geometric")  # the default, said explicitly
+    return reference_system(contact="geometric")  # not the default (extended) any more
 
 
 @pytest.fixture(scope="session")

@@ -43,9 +43,10 @@ def test_geometric_mode_reproduces_the_previous_model_bit_for_bit(system):
 
 
 def test_contact_model_choice_and_unknown_models_are_refused(extended_system):
-    # geometric stays the default until the study / dataset figures are re-measured
-    # (docs/dynamics.md); extended is one field away
-    assert geardyn.reference_system().contact == "geometric"
+    # extended (corner) contact is the default: under load the teeth meet before the path of
+    # contact; geometric (the seed's model) is one field away
+    assert geardyn.reference_system().contact == "extended"
+    assert geardyn.reference_system(contact="geometric").contact == "geometric"
     assert extended_system.contact == "extended"
     with pytest.raises(geardyn.GearDesignError,
                        match="contact must be one of 'geometric', 'extended'; got 'corner'"):

@@ -90,9 +90,9 @@ class GearSystem:
         its no-load gap (``geardyn.geometry.contact.no_load_gap``): 0 on the path of contact,
         the corner gap before A and after E, so pairs engage early and leave late under load
         (``docs/dynamics.md``: the missing-tooth shock falls 170-fold, the 20 f_m line 3.6-fold).
-        ``"geometric"`` (default for now): the seed's F = k_m(t) y with pairs only on [A, E],
-        bit for bit the model before extended contact (the claims and dataset figures of
-        ``geardyn.study`` and ``geardyn.datasets`` are measured with it).
+        Default: physically the teeth meet before the path of contact under load, and without
+        it a missing tooth gives a 0.9 mm overlap and 7e5 m/s^2. ``"geometric"``: the seed's
+        F = k_m(t) y with pairs only on [A, E], bit for bit the model before extended contact.
     housing : Housing, optional
         The gearbox housing on its mounts (``geardyn.dynamics.housing.Housing``), driven one-way
         by the bearing forces; needed for ``Response.signal(location="housing")``. Default None.
@@ -123,7 +123,7 @@ class GearSystem:
     pinion_speed_rpm: float = 1800.0
     backlash: float = 0.0
     housing: Any = None
-    contact: str = "geometric"
+    contact: str = "extended"
 
     def __post_init__(self):
         for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
