@@ -72,3 +72,15 @@ def test_plot_tooth_compliance_draws_the_computed_terms():
     tip = float(tooth_compliance(gear, gear.tip_radius, root="simplified").total)
     assert lines["total (simplified)"].get_ydata()[-1] == pytest.approx(tip * 1e9, rel=1e-12)
     plt.close(fig)
+
+
+def test_cli_revolutions_from_config_and_option(tmp_path):
+    # A config's [stiffness] revolutions is used, and the --revolutions option overrides it:
+    # the CSV has revolutions x z_p x points_per_mesh rows.
+    config = tmp_path / "rig.toml"
+    config.write_text("[stiffness]\nrevolutions = 2\npoints_per_mesh = 10\n")
+    assert main(["tvms", "-c", str(config), "--out", str(tmp_path), "--no-plot", "--quiet"]) == 0
+    assert len(pd.read_csv(tmp_path / "tvms.csv")) == 2 * 23 * 10
+    assert main(["tvms", "-c", str(config), "-r", "3", "--out", str(tmp_path), "--no-plot",
+                 "--quiet"]) == 0
+    assert len(pd.read_csv(tmp_path / "tvms.csv")) == 3 * 23 * 10

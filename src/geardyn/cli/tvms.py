@@ -42,7 +42,9 @@ def tvms(
     name: str = typer.Option("tvms", "--name", help="Stem of the files written."),
     points_per_mesh: int | None = typer.Option(
         None, "--points-per-mesh", "-n", help="Angle steps per mesh period (default 200)."),
-    revolutions: int = typer.Option(1, "--revolutions", "-r", help="Pinion revolutions."),
+    revolutions: int | None = typer.Option(
+        None, "--revolutions", "-r",
+        help="Pinion revolutions (default: the config's [stiffness] revolutions, else 1)."),
     root: str | None = typer.Option(
         None, "--root",
         help="'trochoid' (the real fillet, default) or 'simplified' (tooth from the base circle)."),
@@ -81,9 +83,11 @@ def tvms(
         options["points_per_mesh"] = points_per_mesh
     if root is not None:
         options["root"] = root
+    if revolutions is not None:  # the option wins over the config's [stiffness] revolutions
+        options["revolutions"] = revolutions
     options["elasticity"] = elasticity
-    ms = mesh_stiffness(pair, revolutions=revolutions, faults=faults, **options)
-    healthy = mesh_stiffness(pair, revolutions=revolutions, **options) if faults else None
+    ms = mesh_stiffness(pair, faults=faults, **options)
+    healthy = mesh_stiffness(pair, **options) if faults else None
 
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / f"{name}.csv"
