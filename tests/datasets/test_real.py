@@ -79,7 +79,7 @@ def test_real_labels_reproduce_signals(tiny):
             faults = (geardyn.MissingTooth(gear=str(s.missing_gear.values),
                                            tooth=int(s.missing_tooth)),)
         response = simulate(system, 0.1, faults=faults, fs=51200.0)
-        clean = response.signal()
+        clean = response.signal(location="housing")  # the spec's default sensor, as the seed
         expected = clean if math.isinf(s.snr_db) else add_noise(
             clean, float(s.snr_db), np.random.default_rng(np.random.SeedSequence([5, i])))
         np.testing.assert_array_equal(s.acceleration.values, expected.astype(np.float32))
@@ -92,6 +92,17 @@ def test_real_labels_reproduce_signals(tiny):
     quiet = ds.where(np.isinf(ds.snr_db), drop=True)  # where: works on the string labels too
     k = quiet.kurtosis.groupby(quiet.case).mean()
     assert float(k.sel(case="missing")) > 2 * float(k.sel(case="healthy"))
+
+
+def test_sensor_location_selects_the_response_signal(tmp_path):
+    # The stored "acceleration" is Response.signal at the spec's sensor: the pinion bearing here,
+    # along 90 deg, against an independent simulate() of the same healthy system.
+    spec = parse_spec({"dataset": {"seed": 1, "duration": 0.1, "indicators": [],
+                                   "sensor_location": "pinion", "sensor_direction_deg": 90.0}})
+    make_dataset(spec, tmp_path / "pinion.zarr", workers=1, progress=False)
+    stored = xr.open_zarr(tmp_path / "pinion.zarr").acceleration.values[0]
+    expected = simulate(geardyn.reference_system(), 0.1).signal(90.0, location="pinion")
+    np.testing.assert_array_equal(stored, expected.astype(np.float32))
 
 
 KILL_SPEC = """

@@ -143,6 +143,11 @@ def _with(path, value):
     (("system",), {"pinion_mas": 0.3},
      r"unknown key 'system\.pinion_mas'.*\(did you mean 'pinion_mass'\?\)"),
     (("cases",), [], r"cases must be a non-empty list of cases"),
+    (("dataset", "sensor_location"), "housng",
+     r"dataset\.sensor_location must be one of 'housing', 'pinion', 'gear'; got 'housng' "
+     r"\(did you mean 'housing'\?\)"),
+    (("dataset", "sensor_direction_deg"), 400.0,
+     r"dataset\.sensor_direction_deg must be in \[-360, 360\]; got 400\.0"),
 ])
 def test_bad_spec_refused_with_key_path(path, value, match):
     with pytest.raises(GearDesignError, match=match):

@@ -161,7 +161,8 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
     n = int(round(spec.duration * spec.fs))
     # only what is stored or measured: the response filters each state row on first access
     # (the sensor signal needs two of its eighteen rows, the transmission error four)
-    clean = {"acceleration": np.asarray(response.signal())[:n]}
+    sensor = response.signal(spec.sensor_direction_deg, location=spec.sensor_location)
+    clean = {"acceleration": np.asarray(sensor)[:n]}
     for name in spec.signals:
         if name != "acceleration":
             clean[name] = np.asarray(getattr(response, name))[:n]

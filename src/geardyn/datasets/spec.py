@@ -67,7 +67,10 @@ _DTYPES = ("float32", "float64")
 _BASE_TABLES = ("gears", "system", "operation", "stiffness")
 _TOP_KEYS = ("dataset", "axes", "cases", *_BASE_TABLES)
 _DATASET_KEYS = ("name", "seed", "duration", "fs", "settle", "samples_per_combination",
-                 "signals", "indicators", "dtype")
+                 "signals", "indicators", "dtype", "sensor_location", "sensor_direction_deg")
+# Where the "acceleration" signal is measured: the housing by default, as in the seed and in
+# `geardyn simulate` / `geardyn demo` (see Response.signal).
+_SENSOR_LOCATIONS = ("housing", "pinion", "gear")
 # Bounds of the lowest sampling rate: the indicators use the mesh harmonics up to the third.
 _MIN_HARMONICS_RESOLVED = 3
 _REFERENCE_PINION_TEETH = 23  # the seed's rig, when [gears.pinion] does not say otherwise
@@ -207,6 +210,10 @@ class SweepSpec:
         Among :data:`INDICATORS` (may be empty).
     dtype : {"float32", "float64"}
         Storage type of the signals (float32 halves the store; its 7 digits exceed any sensor's).
+    sensor_location : {"housing", "pinion", "gear"}
+        Where the ``acceleration`` signal is measured (``Response.signal(location=...)``).
+    sensor_direction_deg : float or None
+        Its direction in the x-y plane [deg]; None = along the line of action.
     seed : int
         Root of every random number: random axes and the noise of sample ``i``
         (``SeedSequence([seed, i])``), so the data do not depend on the number of workers.
@@ -228,6 +235,8 @@ class SweepSpec:
     signals: tuple[str, ...] = ("acceleration",)
     indicators: tuple[str, ...] = INDICATORS
     dtype: str = "float32"
+    sensor_location: str = "housing"
+    sensor_direction_deg: float | None = None
     seed: int = 0
     name: str = "geardyn dataset"
     base: Mapping[str, Any] = field(default_factory=dict)
@@ -249,6 +258,12 @@ class SweepSpec:
             "dataset.samples_per_combination", self.samples_per_combination,
             ("int", 1, 1_000_000, "["), src))
         put(self, "dtype", _check_value("dataset.dtype", self.dtype, ("str", _DTYPES), src))
+        put(self, "sensor_location", _check_value("dataset.sensor_location", self.sensor_location,
+                                                  ("str", _SENSOR_LOCATIONS), src))
+        if self.sensor_direction_deg is not None:
+            put(self, "sensor_direction_deg", _check_value(
+                "dataset.sensor_direction_deg", self.sensor_direction_deg,
+                ("real", -360.0, 360.0, "["), src))
         for key, allowed, minimum in (("signals", tuple(SIGNALS), 1),
                                       ("indicators", INDICATORS, 0)):
             names = getattr(self, key)
@@ -363,9 +378,11 @@ class SweepSpec:
         dataset = {"name": self.name, "seed": self.seed, "duration": self.duration, "fs": self.fs,
                    "samples_per_combination": self.samples_per_combination,
                    "signals": list(self.signals), "indicators": list(self.indicators),
-                   "dtype": self.dtype}
+                   "dtype": self.dtype, "sensor_location": self.sensor_location}
         if self.settle is not None:
             dataset["settle"] = self.settle
+        if self.sensor_direction_deg is not None:
+            dataset["sensor_direction_deg"] = self.sensor_direction_deg
         out: dict[str, Any] = {"dataset": dataset}
         out.update(self.base)
         if self.axes:
