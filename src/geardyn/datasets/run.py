@@ -152,9 +152,19 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
         # Stop the running simulations now instead of waiting for them (concurrent.futures has
         # no public way to do this); their samples stay pending and are rerun on resume.
         processes = list((getattr(pool, "_processes", None) or {}).values())
+        result_queue = getattr(pool, "_result_queue", None)
         pool.shutdown(wait=False, cancel_futures=True)
         for process in processes:
             process.terminate()
+        for process in processes:
+            process.join(timeout=10.0)
+        # A worker stopped while it was sending a result leaves half a message in the result
+        # pipe, and the executor's manager thread would wait for the rest forever (blocking the
+        # interpreter's exit: the CLI hung after Ctrl-C). Now that no worker can write, closing
+        # the parent's write end turns that wait into an EOF, which the executor handles as a
+        # broken pool.
+        if result_queue is not None:
+            result_queue._writer.close()
         raise
     pool.shutdown(wait=True)
 
