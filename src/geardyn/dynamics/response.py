@@ -1,0 +1,203 @@
+"""The result of a simulation: ``Response`` (time on the last axis) and its lazily filtered
+state channels."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_choice, require_real
+from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
+
+__all__ = ["Response"]
+
+
+class _Channels:
+    """The stored run at ``oversample * fs``, filtered and decimated row by row on demand.
+
+    The DAQ filter costs about as much as the integration when all 18 rows (6 DOF x
+    displacement, velocity, acceleration) are filtered, while a dataset sample needs only the
+    two rows of one sensor signal. Each row is filtered the first time it is read (the same
+    arithmetic as filtering them all: ``fir_decimate`` treats rows independently), then kept.
+    """
+
+    QUANTITIES = ("displacement", "velocity", "acceleration")
+
+    def __init__(self, plan, q, v, a):
+        self._raw = dict(zip(self.QUANTITIES, (q, v, a), strict=True))
+        self._fir = plan.fir
+        self._step = plan.oversample
+        self._n_out = plan.n_out
+        self._rows: dict = {}
+
+    def row(self, quantity: str, dof: int) -> np.ndarray:
+        """One DOF's filtered record (n_out,)."""
+        key = (quantity, dof)
+        if key not in self._rows:
+            raw = self._raw[quantity][dof:dof + 1]
+            if self._fir is None:
+                out = raw[0]
+            else:
+                out = K.fir_decimate(raw, self._fir, self._step, np.empty((1, self._n_out)))[0]
+            self._rows[key] = out
+        return self._rows[key]
+
+    def block(self, quantity: str) -> np.ndarray:
+        """All six DOF (6, n_out)."""
+        return np.stack([self.row(quantity, d) for d in range(6)])
+
+
+@dataclass(frozen=True)
+class Response:
+    """The simulated vibration, sampled at ``fs``; time on the last axis.
+
+    Attributes
+    ----------
+    time : ndarray (n,)
+        Time from the start of the record [s] (the record starts ``start_time`` after t = 0).
+    displacement, velocity, acceleration : ndarray (6, n)
+        Per DOF in the order ``DOF_NAMES`` [m, m/s, m/s^2; rad, rad/s, rad/s^2]; anti-alias
+        filtered on first access (``signal`` filters only the two rows it projects).
+    mesh_force : ndarray (n,)
+        Normal mesh force F [N], point samples (never filtered, so never tensile).
+    transmission_error : ndarray (n,)
+        Dynamic transmission error y = y_p - y_g + R_p theta_p - R_g theta_g [m]: the mesh
+        compression along the line of action.
+    contact_loss : ndarray (n,) bool
+        True when no mesh force was transmitted (flanks separated, or a zero-stiffness zone) at
+        some time in the sampling interval ending here.
+    fs : float
+        Sampling rate [Hz].
+    system : GearSystem
+    faults : tuple
+    start_time : float
+        Integration time of the first sample [s] (settling time).
+    time_step : float
+        Integration step used [s].
+    """
+
+    time: np.ndarray
+    mesh_force: np.ndarray
+    contact_loss: np.ndarray
+    fs: float
+    system: GearSystem
+    faults: tuple
+    start_time: float
+    time_step: float
+    _channels: _Channels = field(repr=False, compare=False)
+
+    # The state is filtered on first access (``_Channels``): a caller that reads one sensor
+    # signal pays for two filtered rows, not eighteen.
+    @cached_property
+    def displacement(self) -> np.ndarray:
+        return self._channels.block("displacement")
+
+    @cached_property
+    def velocity(self) -> np.ndarray:
+        return self._channels.block("velocity")
+
+    @cached_property
+    def acceleration(self) -> np.ndarray:
+        return self._channels.block("acceleration")
+
+    @cached_property
+    def transmission_error(self) -> np.ndarray:
+        row = self._channels.row
+        r_p, r_g = self.system.pinion_base_radius, self.system.gear_base_radius
+        return (row("displacement", 1) - row("displacement", 4)
+                + r_p * row("displacement", 2) - r_g * row("displacement", 5))
+
+    @property
+    def pinion_angle(self) -> np.ndarray:
+        """Nominal pinion angle [rad] at each sample (0 at the start when settle is whole turns)."""
+        return self.system.omega_pinion * (self.start_time + self.time)
+
+    def signal(self, direction_deg: float | None = None, location: str = "pinion",
+               quantity: str = "acceleration") -> np.ndarray:
+        """The sensor signal: a bearing's or the housing's motion projected on one direction of
+        the x-y plane.
+
+        Parameters
+        ----------
+        direction_deg : float, optional
+            Direction of the sensor axis from the x axis (friction direction) towards the y axis
+            (line of action) [deg]. Default 90: along the line of action, the radial direction
+            in which the mesh force loads the bearing.
+        location : {"pinion", "gear", "housing"}
+            Which bearing (the gear body on it), or the housing (``housing_acceleration``:
+            needs ``system.housing``; acceleration only).
+        quantity : {"acceleration", "velocity", "displacement"}
+            [m/s^2, m/s, m].
+
+        Returns
+        -------
+        ndarray (n,)
+        """
+        location = require_choice("location", location, ("pinion", "gear", "housing"))
+        quantity = require_choice("quantity", quantity, ("acceleration", "velocity",
+                                                         "displacement"))
+        angle = math.radians(90.0 if direction_deg is None else
+                             require_real("direction_deg", direction_deg))
+        if location == "housing":
+            if quantity != "acceleration":
+                raise GearDesignError(f"quantity must be 'acceleration' for location 'housing' "
+                                      f"(an accelerometer on the housing); got {quantity!r}")
+            x, y = self.housing_acceleration()
+        else:
+            first = 0 if location == "pinion" else 3
+            x, y = self._channels.row(quantity, first), self._channels.row(quantity, first + 1)
+        return math.cos(angle) * x + math.sin(angle) * y
+
+    def housing_acceleration(self) -> np.ndarray:
+        """Housing acceleration (2, n) in x and y [m/s^2], from the bearing forces of this record.
+
+        One-way: the housing (``system.housing``) is driven by the sum of the bearing forces
+        k_b u + c_b u' and does not act back on the 6 DOF. The record is treated as periodic
+        (``geardyn.dynamics.housing.housing_acceleration``): exact when it spans whole periods
+        of the mesh table (whole pinion revolutions; the hunting period for a gear fault).
+        """
+        from geardyn.dynamics.housing import bearing_force, housing_acceleration
+
+        if self.system.housing is None:
+            raise GearDesignError(
+                "location 'housing' needs a housing on the system; got system.housing = None. "
+                "Give one (GearSystem(..., housing=geardyn.dynamics.Housing(20.0, "
+                "mount_frequency_hz=300.0))) and simulate again, or apply "
+                "geardyn.dynamics.housing_acceleration to bearing_force(system, "
+                "response.displacement, response.velocity) of this record")
+        force = bearing_force(self.system, self.displacement, self.velocity)
+        return housing_acceleration(force, self.fs, self.system.housing)
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` with dims ("dof", "time"), the nominal pinion angle as a second
+        time coordinate, and units in the attributes."""
+        import xarray as xr
+
+        dof = ("dof", list(DOF_NAMES))
+        data = {
+            "displacement": (("dof", "time"), self.displacement),
+            "velocity": (("dof", "time"), self.velocity),
+            "acceleration": (("dof", "time"), self.acceleration),
+            "mesh_force": ("time", self.mesh_force, {"units": "N"}),
+            "transmission_error": ("time", self.transmission_error, {"units": "m"}),
+            "contact_loss": ("time", self.contact_loss),
+        }
+        coords = {"time": ("time", self.time, {"units": "s"}), "dof": dof,
+                  "dof_unit": ("dof", list(DOF_UNITS)),
+                  "pinion_angle": ("time", self.pinion_angle, {"units": "rad"})}
+        if self.system.housing is not None:
+            data["housing_acceleration"] = (("housing_direction", "time"),
+                                            self.housing_acceleration(), {"units": "m/s^2"})
+            coords["housing_direction"] = ("housing_direction", ["x", "y"])
+        ds = xr.Dataset(data, coords=coords)
+        ds.attrs.update(fs=self.fs, start_time=self.start_time, time_step=self.time_step,
+                        pinion_speed_rpm=self.system.pinion_speed_rpm,
+                        pinion_torque=self.system.pinion_torque,
+                        faults=repr(self.faults))
+        return ds
+
