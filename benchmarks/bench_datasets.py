@@ -58,7 +58,9 @@ def baseline(simulations: int) -> float:
     for torque in _spec(simulations, 1).axes["pinion_torque"]:
         response = simulate(dataclasses.replace(system, pinion_torque=torque), 1.0,
                             stiffness=stiffness)
-        x = add_noise(response.signal(), 20.0, np.random.default_rng(0)).astype(np.float32)
+        # the dataset default sensor: the housing (dataset.sensor_location)
+        x = add_noise(response.signal(location="housing"), 20.0, np.random.default_rng(0))
+        x = x.astype(np.float32)
         indicators(x, 51200.0, 30.0, teeth=23)
     return simulations / (time.perf_counter() - start)
 

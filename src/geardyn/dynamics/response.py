@@ -47,6 +47,21 @@ class _Channels:
             self._rows[key] = out
         return self._rows[key]
 
+    def decimate(self, raw: np.ndarray) -> np.ndarray:
+        """Filter and decimate any rows formed from the stored record (m, n_stored) -> (m, n_out).
+
+        The filter is linear, so a linear combination of state rows (the bearing forces) can be
+        formed at the stored rate and filtered once, instead of filtering every row it uses.
+        """
+        raw = np.ascontiguousarray(raw)
+        if self._fir is None:
+            return raw
+        return K.fir_decimate(raw, self._fir, self._step, np.empty((raw.shape[0], self._n_out)))
+
+    def raw(self, quantity: str) -> np.ndarray:
+        """The stored, unfiltered record (6, n_stored) of one quantity."""
+        return self._raw[quantity]
+
     def block(self, quantity: str) -> np.ndarray:
         """All six DOF (6, n_out)."""
         return np.stack([self.row(quantity, d) for d in range(6)])
@@ -170,7 +185,10 @@ class Response:
                 "mount_frequency_hz=300.0))) and simulate again, or apply "
                 "geardyn.dynamics.housing_acceleration to bearing_force(system, "
                 "response.displacement, response.velocity) of this record")
-        force = bearing_force(self.system, self.displacement, self.velocity)
+        # k u + c u' at the stored rate, then one filtered row per direction (2 rows, not 12)
+        channels = self._channels
+        force = channels.decimate(bearing_force(self.system, channels.raw("displacement"),
+                                                channels.raw("velocity")))
         return housing_acceleration(force, self.fs, self.system.housing)
 
     def to_xarray(self):
