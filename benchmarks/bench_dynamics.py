@@ -71,7 +71,7 @@ def main():
         return response
 
     def with_all_rows(response):  # every state row filtered (what to_xarray needs)
-        response.displacement, response.velocity, response.acceleration
+        response.displacement, response.velocity, response.acceleration  # noqa: B018
         return response
 
     t_sim, response = best_of(5, lambda: with_signal(simulate(system, 1.0, stiffness=tvms)))

@@ -99,13 +99,15 @@ def require_finite_array(name: str, value: object, *, ndim: int | None = None) -
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise GearDesignError(f"{name} must be an array of real numbers; got {type(value).__name__}") from exc
+        raise GearDesignError(
+            f"{name} must be an array of real numbers; got {type(value).__name__}") from exc
     if ndim is not None and array.ndim != ndim:
         raise GearDesignError(f"{name} must be a {ndim}-D array; got shape {array.shape}")
     bad = ~np.isfinite(array)
     if bad.any():
         first = int(np.flatnonzero(bad.ravel())[0])
         raise GearDesignError(
-            f"{name} must be finite everywhere; got {float(array.ravel()[first])!r} at flat index {first}"
+            f"{name} must be finite everywhere; got {float(array.ravel()[first])!r} "
+            f"at flat index {first}"
         )
     return array
