@@ -461,23 +461,32 @@ def _parse_faults(items: Any, source: str) -> tuple[dict, ...]:
     return tuple(out)
 
 
-def load_simulation_config(path: str | Path) -> SimulationConfig:
-    """Read and validate a TOML config file (see the module docstring for the schema)."""
+def read_toml(path: str | Path, kind: str = "config") -> dict:
+    """The tables of a TOML file; an unreadable file or a syntax error is a ``GearDesignError``
+    naming the file (``kind``: what the file is, for the message)."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
-        raise GearDesignError(f"config file {str(path)!r} cannot be read: {exc.strerror}") from None
-    return parse_simulation_text(text, source=path.name)
+        raise GearDesignError(f"{kind} file {str(path)!r} cannot be read: {exc.strerror}") from None
+    return _loads(text, path.name)
+
+
+def _loads(text: str, source: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise GearDesignError(f"{source}: not valid TOML: {exc}") from None
+
+
+def load_simulation_config(path: str | Path) -> SimulationConfig:
+    """Read and validate a TOML config file (see the module docstring for the schema)."""
+    return parse_simulation_config(read_toml(path), source=Path(path).name)
 
 
 def parse_simulation_text(text: str, source: str = "<config>") -> SimulationConfig:
     """Parse TOML text and validate it (TOML syntax errors become ``GearDesignError``)."""
-    try:
-        mapping = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise GearDesignError(f"{source}: not valid TOML: {exc}") from None
-    return parse_simulation_config(mapping, source=source)
+    return parse_simulation_config(_loads(text, source), source=source)
 
 
 # --- helpers ---------------------------------------------------------------------------------

@@ -22,7 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,7 +29,13 @@ from typing import Any
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import suggest
-from geardyn.config import FAULT_TYPES, _check_value, dump_toml, parse_simulation_config
+from geardyn.config import (
+    FAULT_TYPES,
+    _check_value,
+    dump_toml,
+    parse_simulation_config,
+    read_toml,
+)
 
 __all__ = [
     "AXES",
@@ -424,13 +429,4 @@ def parse_spec(mapping: Mapping[str, Any], source: str = "<spec>") -> SweepSpec:
 
 def load_spec(path: str | Path) -> SweepSpec:
     """Read and validate a sweep spec TOML file; syntax errors become ``GearDesignError``."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise GearDesignError(f"spec file {str(path)!r} cannot be read: {exc.strerror}") from None
-    try:
-        mapping = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise GearDesignError(f"{path.name}: not valid TOML: {exc}") from None
-    return parse_spec(mapping, source=path.name)
+    return parse_spec(read_toml(path, kind="spec"), source=Path(path).name)
