@@ -16,11 +16,10 @@ from geardyn.dynamics.simulate import (
     _allocate,
     _plan,
     _raise_if_diverged,
-    _revolutions_for,
     simulate,
     simulate_batch,
 )
-from geardyn.faults import MissingTooth, RootCrack
+from geardyn.faults import MissingTooth, RootCrack, fault_period_revolutions
 
 
 @pytest.fixture(scope="module")
@@ -72,8 +71,8 @@ def test_the_real_mesh_stiffness_path(system, tvms):
     faulted = simulate(system, 0.005, faults=(MissingTooth(),))
     assert faulted.faults == (MissingTooth(),)
     # a gear-tooth fault repeats over the hunting period: 84 / gcd(23, 84) = 84 revolutions
-    assert _revolutions_for(system, (RootCrack(gear="gear"),)) == 84
-    assert _revolutions_for(system, (RootCrack(),)) == 1
+    assert fault_period_revolutions(system.pair, (RootCrack(gear="gear"),)) == 84
+    assert fault_period_revolutions(system.pair, (RootCrack(),)) == 1
 
 
 def test_anti_alias_filter_removes_a_mode_above_nyquist(system, tables):

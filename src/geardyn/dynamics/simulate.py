@@ -35,6 +35,7 @@ from geardyn._validate import (
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.model import DOF_NAMES, GearSystem
 from geardyn.dynamics.response import Response, _Channels
+from geardyn.faults import fault_period_revolutions
 
 __all__ = ["Response", "SimulationDivergedError", "mesh_table", "simulate", "simulate_batch",
            "static_deflection"]
@@ -119,15 +120,6 @@ def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
     return np.ascontiguousarray(table), period
 
 
-def _revolutions_for(system: GearSystem, faults) -> int:
-    """1 pinion revolution, or the hunting period (z_g / gcd(z_p, z_g)) when a gear tooth is
-    faulted, so that the record is periodic."""
-    if any(getattr(f, "gear", "pinion") == "gear" for f in faults):
-        z_p, z_g = system.pair.pinion.teeth, system.pair.gear.teeth
-        return z_g // math.gcd(z_p, z_g)
-    return 1
-
-
 # --------------------------------------------------------------------------------------------
 # parameters, static state, step
 # --------------------------------------------------------------------------------------------
@@ -194,7 +186,7 @@ def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> n
 def _compute_stiffness(system: GearSystem, faults) -> Any:
     from geardyn.stiffness.tvms import mesh_stiffness
 
-    return mesh_stiffness(system.pair, revolutions=_revolutions_for(system, faults),
+    return mesh_stiffness(system.pair, revolutions=fault_period_revolutions(system.pair, faults),
                           faults=tuple(faults))
 
 
@@ -445,7 +437,7 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
     for system, run_faults, run_stiffness in runs:
         run_faults = tuple(run_faults)
         if run_stiffness is None and isinstance(system, GearSystem):
-            key = (system.pair, run_faults, _revolutions_for(system, run_faults))
+            key = (system.pair, run_faults, fault_period_revolutions(system.pair, run_faults))
             if key not in cache:
                 cache[key] = _compute_stiffness(system, run_faults)
             run_stiffness = cache[key]
