@@ -121,6 +121,11 @@ def figure_waveforms(cases: Mapping, revolutions: float = 4.0):
     return fig
 
 
+def _db_re(amplitude, reference):
+    """Level in dB re ``reference``; zero amplitudes become a very low level, not -inf."""
+    return 20 * np.log10(np.maximum(amplitude, 1e-300) / reference)
+
+
 def _mark_lines(ax, analysis, harmonics, db: bool, lo: float, hi: float):
     table = analysis.sidebands
     ref = analysis.spectrum.amplitude.max()
@@ -129,7 +134,7 @@ def _mark_lines(ax, analysis, harmonics, db: bool, lo: float, hi: float):
             ax.axvline(f, color="k", lw=0.7, ls="--", alpha=0.6)
     side = (table.order != 0) & (table.expected_hz >= lo) & (table.expected_hz <= hi)
     amp = table.amplitude[side]
-    y = 20 * np.log10(np.maximum(amp, 1e-300) / ref) if db else amp
+    y = _db_re(amp, ref) if db else amp
     ax.plot(table.frequency_hz[side], y, "v", ms=3.5, color="tab:orange", label="f_p sidebands")
 
 
@@ -144,7 +149,7 @@ def figure_spectra(cases: Mapping, f_max: float | None = None):
         spec = a.spectrum
         keep = spec.frequency_hz <= top
         ref = spec.amplitude.max()
-        level = 20 * np.log10(np.maximum(spec.amplitude[keep], 1e-300) / ref)
+        level = _db_re(spec.amplitude[keep], ref)
         ax.plot(spec.frequency_hz[keep], level, color=_color(name), lw=0.6)
         _mark_lines(ax, a, a.sidebands.harmonics, True, 0.0, top)
         ax.set_ylim(-100, 5)
@@ -173,7 +178,7 @@ def figure_zoom(cases: Mapping, harmonic: int = 2, orders: int = 8):
         spec = table.spectrum  # flat-top: amplitudes are right
         keep = (spec.frequency_hz >= lo) & (spec.frequency_hz <= hi)
         ref = a.harmonic_amplitude[list(table.harmonics).index(harmonic)]
-        level = 20 * np.log10(np.maximum(spec.amplitude[keep], 1e-300) / ref)
+        level = _db_re(spec.amplitude[keep], ref)
         ax.plot(spec.frequency_hz[keep], level, color=_color(name), lw=0.8)
         ax.axvline(centre, color="k", lw=0.7, ls="--", alpha=0.6)
         side = (table.harmonic == harmonic) & (table.order != 0)
