@@ -27,19 +27,25 @@ pytestmark = pytest.mark.filterwarnings("ignore:fillet-foundation fit")
 GOLDEN = Path(__file__).parents[1] / "data" / "geometric_golden.npz"
 
 
-def test_geometric_mode_reproduces_the_previous_model_bit_for_bit(system):
+def test_geometric_mode_reproduces_the_previous_model_to_rounding(system):
     # tests/data/geometric_golden.npz: written by the code before extended contact existed
     # (commit 2828cd6, reference_system(), 40 points per mesh, settle 1/30 s, 4 ms), healthy
-    # and missing tooth; the geometric mode must give the same floats, also from a record
-    # that carries extension slots (they are ignored by the geometric table)
+    # and missing tooth; the geometric mode must give the same floats up to rounding, also from
+    # a record that carries extension slots (they are ignored by the geometric table). The
+    # golden file was written on another CPU: the compiled loop's floating-point contraction
+    # differs by ~1e-14 relative between x86 machines (measured 1.3e-14 on an AMD EPYC), so the
+    # comparison allows 1e-11 of the peak, far below any modelling change (>= 1e-6).
     golden = np.load(GOLDEN)
     for name, faults in (("healthy", ()), ("missing", (MissingTooth(),))):
         for gap in (0.0, DEFAULT_GAP_LIMIT):
             tvms = geardyn.mesh_stiffness(system.pair, faults=faults, points_per_mesh=40,
                                           extension_gap=gap)
             r = simulate(system, 0.004, stiffness=tvms, settle=1 / 30)
-            assert np.array_equal(r.acceleration, golden[f"{name}_acceleration"]), (name, gap)
-            assert np.array_equal(r.mesh_force, golden[f"{name}_force"]), (name, gap)
+            for field, value in (("acceleration", r.acceleration), ("force", r.mesh_force)):
+                expected = golden[f"{name}_{field}"]
+                np.testing.assert_allclose(value, expected, rtol=0,
+                                           atol=1e-11 * np.abs(expected).max(),
+                                           err_msg=f"{name}, gap {gap}, {field}")
 
 
 def test_contact_model_choice_and_unknown_models_are_refused(extended_system):
