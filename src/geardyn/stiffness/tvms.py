@@ -25,9 +25,10 @@ from geardyn.geometry.contact import (
 from geardyn.stiffness.hertz import hertz_stiffness
 from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS, tooth_compliance
 
-__all__ = ["MeshStiffness", "mesh_stiffness", "pair_stiffness_at"]
+__all__ = ["STIFFNESS_MODELS", "MeshStiffness", "mesh_stiffness", "pair_stiffness_at"]
 
 DEFAULT_POINTS_PER_MESH = 200
+STIFFNESS_MODELS = ("pe", "fe")  #: potential energy (the seed's), plane finite elements
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,11 @@ class MeshStiffness:
     extension_gap : float
         The largest gap of the extension zones included in the slots [m]; 0: the path of
         contact only (then ``pair_gap`` is 0 wherever a slot is occupied).
+    model : str
+        Stiffness model that produced the record: ``"pe"`` (potential energy, independent
+        pairs) or ``"fe"`` (plane FE influence coefficients, coupled load sharing:
+        ``geardyn.stiffness.fe.pair``), or another name for a coupled record built from a
+        user's influence tables.
 
     Notes
     -----
@@ -89,6 +95,7 @@ class MeshStiffness:
     elasticity: str = "plane_strain"
     pair_gap: np.ndarray | None = None
     extension_gap: float = 0.0
+    model: str = "pe"
 
     def __post_init__(self):
         if self.pair_gap is None:  # a record of the path of contact only
@@ -121,7 +128,7 @@ class MeshStiffness:
             "gear_tooth": (("slot", "angle"), self.gear_tooth),
             "pair_gap": (("slot", "angle"), self.pair_gap, {"units": "m"}),
         }
-        attrs = {"root": self.root, "elasticity": self.elasticity,
+        attrs = {"root": self.root, "elasticity": self.elasticity, "model": self.model,
                  "extension_gap": self.extension_gap,
                  "revolutions": self.revolutions, "faults": repr(self.faults)}
         return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -175,9 +182,29 @@ def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str
     return 1.0 / (1.0 / _hertz(pair, width) + c_p.total + c_g.total)
 
 
+def extended_grid(pair, revolutions, points_per_mesh, extension_gap):
+    """The mesh grid of a record and its extension steps (before A, after the path).
+
+    Returns ``(grid, (n_before, n_after))``: ``grid.positions[n_before: size - n_after]`` are
+    the positions on the path of contact [A, E]; the others lie in the corner-contact zones,
+    out to where the no-load gap reaches ``extension_gap`` (none when it is 0). Shared by the
+    PE and the coupled (FE) load sharing so that both records have the same slots.
+    """
+    points = int(points_per_mesh)
+    extension = (0, 0)
+    if extension_gap > 0.0:
+        before, after = extension_limits(pair, extension_gap)
+        step = pair.pinion.base_radius * 2.0 * math.pi / pair.pinion.teeth / max(points, 1)
+        last_in = float(mesh_grid(pair, 1, max(points, 4)).positions[-1])
+        extension = (int(math.floor((pair.contact_start_position - before) / step)),
+                     int(math.floor((after - last_in) / step)))
+    return mesh_grid(pair, revolutions, points_per_mesh, extension), extension
+
+
 def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_POINTS_PER_MESH,
                    faults=(), root: str = "trochoid",
-                   elasticity: str = "plane_strain", extension_gap: float = 0.0) -> MeshStiffness:
+                   elasticity: str = "plane_strain", extension_gap: float = 0.0,
+                   model: str = "pe") -> MeshStiffness:
     r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
 
     Parameters
@@ -198,6 +225,12 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
         Include in the slots the pairs outside the path of contact whose no-load gap e(s) is
         at most this [m], in [0, 1e-3] (``geardyn.geometry.contact.DEFAULT_GAP_LIMIT`` = 200 um
         is what the dynamics use); 0 (default): the path of contact only.
+    model : {"pe", "fe"}
+        ``"pe"`` (default): the potential-energy beam on the Sainsot foundation, independent
+        pairs (the seed's model, below). ``"fe"``: plane FE influence coefficients of each
+        whole gear (built once per design and cached on disk) and the coupled load sharing
+        of :mod:`geardyn.stiffness.fe.pair` (neighbouring loaded teeth deflect each other
+        through the body); ``root`` must be ``"trochoid"`` (the FE meshes the real tooth).
 
     Returns
     -------
@@ -224,17 +257,18 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     """
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
+    require_choice("model", model, STIFFNESS_MODELS)
     extension_gap = require_in_range("extension_gap", extension_gap, 0.0, 1e-3)
     faults = tuple(faults)
-    points = int(points_per_mesh)
-    extension = (0, 0)
-    if extension_gap > 0.0:
-        before, after = extension_limits(pair, extension_gap)
-        step = pair.pinion.base_radius * 2.0 * math.pi / pair.pinion.teeth / max(points, 1)
-        last_in = float(mesh_grid(pair, 1, max(points, 4)).positions[-1])
-        extension = (int(math.floor((pair.contact_start_position - before) / step)),
-                     int(math.floor((after - last_in) / step)))
-    grid = mesh_grid(pair, revolutions, points_per_mesh, extension)
+    if model == "fe":
+        if root != "trochoid":
+            raise GearDesignError(f"model='fe' meshes the real tooth: root must be 'trochoid'; "
+                                  f"got {root!r}")
+        from geardyn.stiffness.fe.pair import fe_mesh_stiffness
+
+        return fe_mesh_stiffness(pair, revolutions, points_per_mesh, faults=faults,
+                                 elasticity=elasticity, extension_gap=extension_gap)
+    grid, extension = extended_grid(pair, revolutions, points_per_mesh, extension_gap)
     # stiffness on the path of contact; an extension position takes its nearest end's
     first = extension[0]
     s_all = grid.positions
