@@ -491,6 +491,9 @@ def fe_table_source(*, elasticity="plane_strain", mesh=None):
     starts at the faulted tooth)."""
     from geardyn.stiffness import fe
 
+    if not hasattr(fe, "influence_table"):
+        raise GearDesignError("model='fe' needs the FE core geardyn.stiffness.fe."
+                              "influence_table, which this build does not have; use model='pe'")
     options = {} if mesh is None else {"mesh": mesh}
 
     def table_for(side, gear, needed, faults):
