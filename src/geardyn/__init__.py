@@ -42,6 +42,9 @@ _EXPORTS = {
     "simulate": "geardyn.dynamics.simulate",
     "simulate_batch": "geardyn.dynamics.simulate",
     "Response": "geardyn.dynamics.simulate",
+    # recordings (measured or simulated files)
+    "read_recording": "geardyn.io",
+    "Recording": "geardyn.io",
     # analysis and figures
     "signals": "geardyn.signals",
     "datasets": "geardyn.datasets",

@@ -68,7 +68,7 @@ def test_other_variable_is_read_with_column(tmp_path):
     np.testing.assert_array_equal(rec.values, 2 * x)
     assert rec.units == "N"
     with pytest.raises(
-        GearDesignError, match=r"variable must be one of .*did you mean 'mesh_force'"
+        GearDesignError, match=r"channel must be one of .*did you mean 'mesh_force'"
     ):
         read_signal(path, column="mesh_forse")
 
@@ -85,20 +85,23 @@ def test_csv_written_and_read_back_infers_fs(tmp_path):
 def test_measured_csv_without_time_needs_fs(tmp_path):
     path = tmp_path / "m.csv"
     path.write_text("ch1,ch2\n1.0,2.0\n1.5,2.5\n2.0,3.0\n")
-    with pytest.raises(GearDesignError, match=r"no time column: give the sampling rate \(--fs\)"):
+    with pytest.raises(GearDesignError, match=r"states no sampling rate .*: give it with fs= "
+                                              r"\(--fs\)"):
         read_signal(path)
     rec = read_signal(path, fs=1000.0, column="ch2")
     np.testing.assert_array_equal(rec.values, [2.0, 2.5, 3.0])
     np.testing.assert_array_equal(rec.companions["ch1"], [1.0, 1.5, 2.0])
-    with pytest.raises(GearDesignError, match=r"column must be one of 'ch1', 'ch2'; got 'ch3'"):
+    with pytest.raises(GearDesignError,
+                       match=r"channel must be one of 0 'ch1', 1 'ch2'; got 'ch3'"):
         read_signal(path, fs=1000.0, column="ch3")
 
 
 @pytest.mark.parametrize(
     ("content", "pattern"),
     [
-        ("time,a\n0,1\n0.001,2\n0.003,3\n", "must increase uniformly"),
-        ("1,2\n3,4\n", "first row must name the columns"),
+        # 4 decimals: a sample missing after 0.0022 s is far beyond the column's 1e-4 s
+        ("time,a\n0,1\n0.0011,2\n0.0022,3\n0.0044,3\n", "time column 'time' is not uniform"),
+        ("1,2\n3,4\n", "states no sampling rate"),  # no header: columns ch0, ch1, no rate
         ("time,a\n0,1\n0.001,x\n", "not a numeric CSV table"),
         ("time\n0\n0.001\n", "no signal column"),
         ("time,a\n0,1\n0.001,nan\n", "must be finite"),
@@ -114,9 +117,9 @@ def test_bad_csv_is_bad_input(tmp_path, content, pattern):
 def test_missing_file_and_unknown_suffix(tmp_path):
     with pytest.raises(GearDesignError, match="does not exist"):
         read_signal(tmp_path / "none.nc")
-    other = tmp_path / "x.wav"
-    other.write_bytes(b"RIFF")
-    with pytest.raises(GearDesignError, match=r"suffix must be one of \.nc, \.csv; got '\.wav'"):
+    other = tmp_path / "x.xyz"
+    other.write_bytes(b"\x00RIFF")
+    with pytest.raises(GearDesignError, match=r"binary file of a format geardyn does not read"):
         read_signal(other)
 
 
