@@ -1,13 +1,17 @@
 # Two commands do everything on a fresh machine with Python 3.11 and make:
 #   make demo   create .venv if missing, install geardyn, run the seed study, write demo-output/
 #   make test   the same set-up, then the whole test suite
+# and, for contributors (CI runs all three of test, typecheck, docs):
+#   make typecheck   mypy on src/ (configured in pyproject.toml)
+#   make docs        the documentation site into docs/_build/html (warnings are errors)
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
+DOCS_STAMP := $(VENV)/.installed-docs-stamp
 OUT    ?= demo-output
 
-.PHONY: demo test bench lint clean
+.PHONY: demo test bench lint typecheck docs clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -16,6 +20,10 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP)
+
+$(DOCS_STAMP): pyproject.toml $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[dev,docs]"
+	touch $(DOCS_STAMP)
 
 demo: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/geardyn demo --out $(OUT)
@@ -29,5 +37,14 @@ bench: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
 
+typecheck: $(STAMP)
+	$(BIN)/python -m mypy
+
+# -W --keep-going: every warning (a broken cross-reference, a docstring numpydoc cannot parse,
+# a gallery script that fails) fails the build, and all of them are listed at once.
+docs: $(DOCS_STAMP)
+	MPLBACKEND=Agg $(BIN)/sphinx-build -b html -W --keep-going -q docs docs/_build/html
+	@echo "docs: open docs/_build/html/index.html"
+
 clean:
-	rm -rf $(VENV) $(OUT) .pytest_cache
+	rm -rf $(VENV) $(OUT) .pytest_cache docs/_build docs/api docs/auto_examples

@@ -101,7 +101,7 @@ class SignalAnalysis:
     spectrum : geardyn.signals.Spectrum
         Hann spectrum of the whole record (for plots).
     sidebands : geardyn.signals.SidebandTable
-        Mesh harmonics :data:`HARMONICS` and their +-1..6 shaft-order sidebands (flat-top).
+        Mesh harmonics 1..5 (``HARMONICS``) and their +-1..6 shaft-order sidebands (flat-top).
     harmonic_amplitude : ndarray, shape (n_harmonics,)
         Amplitude of each mesh harmonic.
     sideband_energy : ndarray, shape (n_harmonics,)
@@ -121,15 +121,16 @@ class SignalAnalysis:
     indicators : dict
         Condition indicators (``geardyn.signals.indicators``) by name.
     residual_peak_angle : float
-        Shaft angle of the largest |TSA residual| [rad], 0 = start of a revolution.
+        Shaft angle of the largest absolute TSA residual [rad], 0 = start of a revolution.
     periodic_fraction : float
         Share of revolutions whose largest event starts (first sample at half the revolution's
-        max |signal|) within one mesh period of the median onset angle: 1 for one impact per
-        revolution at a fixed angle. A deterministic periodic signal repeats every revolution,
-        so this alone does not make an impact: see ``dominance``.
+        largest absolute value) within one mesh period of the median onset angle: 1 for one
+        impact per revolution at a fixed angle. A deterministic periodic signal repeats every
+        revolution, so this alone does not make an impact: see ``dominance``.
     dominance : float
-        Median over revolutions of max |signal| / max |signal| farther than a quarter revolution
-        from it: about 1 when every mesh looks alike, >> 1 for one shock per revolution.
+        Median over revolutions of the largest absolute value over the largest one farther than
+        a quarter revolution from it: about 1 when every mesh looks alike, >> 1 for one shock
+        per revolution.
     residual_dominance : float
         The same on the TSA residual: how much the largest residual event stands out.
     rms, peak : float

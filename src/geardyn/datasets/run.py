@@ -246,8 +246,8 @@ def make_dataset(
     client : distributed.Client, optional
         An existing Dask client to use (takes precedence over ``scheduler``).
     task_function : callable, optional
-        ``fn(spec, task) -> list[SampleResult]`` (default :func:`~geardyn.datasets.sample.
-        simulate_task`); must be picklable for process or Dask workers.
+        ``fn(spec, task) -> list[SampleResult]`` (default
+        :func:`~geardyn.datasets.simulate_task`); must be picklable for process or Dask workers.
     retry_failed : bool
         Also recompute samples recorded as failed (by default they are final: the simulation
         is deterministic, so they would fail again).

@@ -121,9 +121,9 @@ def tooth_sections(gear, faults, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 
     Returns
     -------
-    area : ndarray, shape (n_slices, *y.shape)
+    area : ndarray, shape (n_slices, ...)
         Cross-section area of each slice [m^2].
-    inertia : ndarray, shape (n_slices, *y.shape)
+    inertia : ndarray, shape (n_slices, ...)
         Second moment of area of each slice about its own centroid [m^4].
     slice_width : ndarray, shape (n_slices,)
         Slice widths [m]; they sum to the face width. One slice unless the tooth's crack has

@@ -316,7 +316,7 @@ class Gear:
         """Polar half angle psi(R) [rad] of the tooth on the involute at ``radius`` [m].
 
         Defined from the base to the tip circle; below ``form_radius`` the real flank is the
-        fillet. Equation in :func:`geardyn.geometry.involute.involute_half_angle`.
+        fillet. The equation is in the user guide, :doc:`/geometry`.
         """
         radius = self._radius_on_involute(radius)
         return _inv.involute_half_angle(radius, *self._flank.inv_args)[()]
@@ -339,7 +339,7 @@ class Gear:
         """Tooth coordinates (x, y) [m] of the fillet at parameter ``gamma`` [rad].
 
         ``gamma`` in [form_gamma, pi/2]: pi/2 is the root circle, ``form_gamma`` the form point.
-        Equation in :mod:`geardyn.geometry.fillet`.
+        The equations are in the user guide, :doc:`/geometry`.
         """
         gamma = require_finite_array("gamma", gamma)
         f = self._flank
@@ -354,8 +354,8 @@ class Gear:
         """Half thickness x(y) [m] of the tooth at centre-line coordinate ``y`` [m].
 
         Vectorised and exact on both segments: cubic Hermite look-up of the segment parameter on
-        a table uniform in y, then one Newton step on that parameter (rounding-level error;
-        :mod:`geardyn.geometry._inverse`). ``y`` must lie in [root_section_y, tip_point[1]].
+        a table uniform in y, then one Newton step on that parameter (rounding-level error).
+        ``y`` must lie in [root_section_y, tip_point[1]].
 
         Notes
         -----

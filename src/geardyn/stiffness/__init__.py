@@ -1,11 +1,11 @@
-"""Time-varying mesh stiffness by the potential energy method (see docs/stiffness.md).
+"""Time-varying mesh stiffness by the potential energy method (user guide: :doc:`/stiffness`).
 
 - :func:`tooth_compliance` -- bending, shear, axial and fillet-foundation compliance of one
-  tooth at contact radii on its flank (:mod:`~geardyn.stiffness.potential_energy`);
+  tooth at contact radii on its flank;
 - :func:`mesh_stiffness` -> :class:`MeshStiffness` -- the TVMS over pinion rotation, per pair
-  and in total, healthy or faulted (:mod:`~geardyn.stiffness.tvms`);
-- :mod:`~geardyn.stiffness.hertz`, :mod:`~geardyn.stiffness.foundation` -- the contact and
-  gear-body terms; :mod:`~geardyn.stiffness.iso6336` -- the ISO 6336-1 cross-check.
+  and in total, healthy or faulted;
+- :func:`hertz_stiffness`, :func:`foundation_compliance` -- the contact and gear-body terms;
+  :mod:`~geardyn.stiffness.iso6336` -- the ISO 6336-1 cross-check.
 """
 
 from geardyn.stiffness import iso6336
