@@ -175,12 +175,30 @@ def _public_target(target: str) -> str | None:
     return None
 
 
+def _exists_in_geardyn(target: str) -> bool:
+    """A real (if undocumented) module or object of geardyn, e.g. ``geardyn.stiffness.tvms``."""
+    target = target.lstrip("~.")
+    if not target.startswith("geardyn."):
+        return False
+    try:
+        import_module(target)
+        return True
+    except ImportError:
+        module_name, _, name = target.rpartition(".")
+        try:
+            return hasattr(import_module(module_name), name)
+        except ImportError:
+            return False
+
+
 def _resolve_public(app, env, node, contnode):
     if node.get("refdomain") != "py":
         return None
     canonical_name = _public_target(node["reftarget"])
     if canonical_name is None or canonical_name == node["reftarget"]:
-        return None
+        # an internal module or helper that exists has no page: shown as code, not linked; a
+        # name that does not exist at all stays a warning (a typo, or a renamed object)
+        return contnode if _exists_in_geardyn(node["reftarget"]) else None
     domain = env.get_domain("py")
     return domain.resolve_xref(env, node["refdoc"], app.builder, "obj", canonical_name, node,
                                contnode)
