@@ -136,7 +136,8 @@ def test_divergence_names_the_dof_and_the_time(system, tvms):
                          coarse.params, coarse.table, coarse.table.shape[0], q, v, a, force, loss)
     assert status[0] == 1
     with pytest.raises(SimulationDivergedError,
-                       match=r"diverged in (x|y|theta)_(p|g) at t = \d\.\d+e?-?\d* s"):
+                       match=r"diverged in (x|y|theta)_(p|g) at t = \d\.\d+e?-?\d* s of the "
+                             r"record"):
         _raise_if_diverged(status, coarse)
 
 

@@ -52,10 +52,18 @@ def test_a_valid_scenario_passes(pair):
          r"crack tip must stay outside the rim radius 0.01 m"),
         ([SurfacePit(width=20e-3)], r"width must be in \(0, 0.02\) .*got 0.02"),
         ([SurfacePit(face_center=3e-3)], r"face_center must be in \[0.005, 0.015\].*got 0.003"),
+        # the longest pit centred at 24.9 mm: 2 x (arc(25 mm) - arc(24.9 mm)) = 0.23088 mm of
+        # involute arc, arc(r) = (r^2 - r_b^2) / (2 r_b), r_b = 21.6129 mm
         ([SurfacePit(center_radius=24.9e-3)], r"must lie on the active flank, radii "
-                                              r"\[0.0217523, 0.025\] m; it covers"),
-        ([SurfacePit(center_radius=21.7e-3)], r"must lie on the active flank"),
-        ([SurfacePit(center_radius=21.62e-3, length=1e-3)], r"covers \[nan"),  # below r_b
+                                              r"\[0.0217523, 0.025\] m: length must be in "
+                                              r"\(0, 0.0002309\] m at center_radius=0.0249 m; "
+                                              r"got length=0.001, which reaches from r = "),
+        ([SurfacePit(center_radius=21.7e-3)], r"center_radius must be in that range; got "
+                                              r"center_radius=0.0217 m"),
+        # centred on the pitch circle: 2 x (arc(23 mm) - arc(21.7523 mm)) = 2.5835 mm
+        ([SurfacePit(length=20e-3)], r"length must be in \(0, 0.002584\] m at center_radius="
+                                     r"0.023 m \(the pitch radius\); got length=0.02, which "
+                                     r"reaches from below the base circle"),
         ([SurfacePit(depth=1.6e-3)], r"depth must be < 0.001[0-9]* m \(the half-thickness at the "
                                      r"pit's upper edge"),
         ([SurfacePit(), SurfacePit(center_radius=23.5e-3, width=4e-3)], r"overlap both along"),

@@ -138,9 +138,9 @@ def test_specs_are_frozen_hashable_picklable():
 @pytest.mark.parametrize(("kwargs", "message"), [
     (dict(teeth=3), r"teeth must be an integer in \[5, 10000\]; got 3"),
     (dict(teeth=23.0), r"teeth must be an integer; got 23.0"),
-    (dict(module=2.0), r"module must be in \(0, 0.1\] m; got 2.0"),
-    (dict(module=0.0), r"module must be in \(0, 0.1\] m; got 0.0"),
-    (dict(face_width=-1e-3), r"face_width must be in \(0, 2\] m; got -0.001"),
+    (dict(module=2.0), r"module must be in \[1e-05, 0.1\] m; got 2.0"),
+    (dict(module=0.0), r"module must be in \[1e-05, 0.1\] m; got 0.0"),
+    (dict(face_width=-1e-3), r"face_width must be in \[1e-05, 2\] m; got -0.001"),
     (dict(pressure_angle_deg=45), r"pressure_angle_deg must be in \[10, 35\] deg; got 45"),
     (dict(profile_shift=float("nan")), r"profile_shift must be a finite real number; got nan"),
     (dict(addendum_coef=0.0), r"addendum_coef must be in \(0, 2\]; got 0.0"),

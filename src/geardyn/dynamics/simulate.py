@@ -28,14 +28,16 @@ import scipy.signal
 
 from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import (
+    require_bool,
     require_finite_array,
     require_in_range,
+    require_memory,
     require_positive,
 )
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.model import DOF_NAMES, GearSystem
 from geardyn.dynamics.response import Response, _Channels
-from geardyn.faults import fault_period_revolutions
+from geardyn.faults import as_faults, fault_period_revolutions
 
 __all__ = ["Response", "SimulationDivergedError", "mesh_table", "simulate", "simulate_batch",
            "static_deflection"]
@@ -45,6 +47,8 @@ STABLE_OMEGA = 2.0      # largest omega_max * dt accepted for a user step (RK4 l
 OVERSAMPLE = 2          # stored rate / fs when anti-aliasing
 SETTLE_DECAY = math.log(1e3)  # settle until the slowest mode has decayed by 60 dB
 MAX_SETTLE = 1.0        # [s] cap of the default settle
+# q, v, a (6 rows each) and the mesh force as float64, the contact flag as one byte
+_BYTES_PER_STORED_SAMPLE = 19 * 8 + 1
 
 
 class SimulationDivergedError(GearDesignError):
@@ -175,8 +179,7 @@ def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> n
     In contact, y = T_p / (R_p k(0)) when friction is zero (the static transmission error) in
     the geometric model; the extended model adds the pairs whose corner gap y closes.
     """
-    if stiffness is None:
-        stiffness = _compute_stiffness(system, faults)
+    stiffness, faults = _record_for(system, faults, stiffness)
     if system.contact == "extended":
         return _plan(system, 1e-3, faults, 51200.0, 0.0, stiffness, None, False, None).q0
     table, _ = mesh_table(stiffness, system.pair)
@@ -188,6 +191,61 @@ def _compute_stiffness(system: GearSystem, faults) -> Any:
 
     return mesh_stiffness(system.pair, revolutions=fault_period_revolutions(system.pair, faults),
                           faults=tuple(faults))
+
+
+_RECORD_FIELDS = ("angle", "total", "pair_stiffness", "pair_position", "revolutions")
+
+
+def _same_pair(a, b) -> bool:
+    """Same gears and centre distance (a record computed from an equal spec is the same)."""
+    return a is b or (a.pinion == b.pinion and a.gear == b.gear
+                      and math.isclose(a.center_distance, b.center_distance, rel_tol=1e-12))
+
+
+def _record_for(system: GearSystem, faults, stiffness) -> tuple[Any, tuple]:
+    """The mesh record of a run and the faults it carries: the label of the response.
+
+    A response's ``faults`` must be the faults in its signal. So a given record must be of the
+    system's pair, ``faults`` (if any) must be the record's own, and a record with a gear-tooth
+    fault must span whole hunting periods (its table repeats every ``revolutions``); anything
+    else is refused rather than labelled with faults the signal does not have.
+    """
+    faults = as_faults(faults)
+    if stiffness is None:
+        return _compute_stiffness(system, faults), faults
+    missing = [name for name in _RECORD_FIELDS if not hasattr(stiffness, name)]
+    if missing:
+        raise GearDesignError(
+            f"stiffness must be a geardyn.MeshStiffness (from geardyn.mesh_stiffness) or None; "
+            f"got {type(stiffness).__name__} (no {', '.join(missing)})")
+    record_pair = getattr(stiffness, "pair", None)
+    if record_pair is not None and not _same_pair(record_pair, system.pair):
+        raise GearDesignError(
+            f"stiffness must be a record of the system's pair ({_describe(system.pair)}); got a "
+            f"record of {_describe(record_pair)}: compute it with "
+            "geardyn.mesh_stiffness(system.pair, ...)")
+    record_faults = as_faults(getattr(stiffness, "faults", ()), "stiffness.faults")
+    if faults and (len(faults) != len(record_faults) or set(faults) != set(record_faults)):
+        raise GearDesignError(
+            f"faults must be those of the stiffness record ({list(record_faults) or 'none'}) when "
+            f"both are given (the signal comes from the record); got {list(faults)}: pass "
+            "faults=() to "
+            "use the record's, or compute the record with geardyn.mesh_stiffness(pair, "
+            "faults=...)")
+    period = fault_period_revolutions(system.pair, record_faults)
+    revolutions = stiffness.revolutions
+    if isinstance(revolutions, (int, np.integer)) and revolutions % period:
+        raise GearDesignError(
+            f"stiffness.revolutions must be a multiple of {period} (the hunting period: a "
+            f"gear-tooth fault returns once per gear revolution, and the record repeats every "
+            f"stiffness.revolutions); got {revolutions}")
+    return stiffness, record_faults
+
+
+def _describe(pair) -> str:
+    return (f"{pair.pinion.teeth}/{pair.gear.teeth} teeth, module {pair.pinion.module:g} m, "
+            f"face widths {pair.pinion.face_width:g}/{pair.gear.face_width:g} m, centre "
+            f"distance {pair.center_distance:.6g} m")
 
 
 def _fir(fs: float, oversample: int) -> np.ndarray:
@@ -228,11 +286,11 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
         raise GearDesignError(f"system must be a GearSystem; got {type(system).__name__}")
     duration = require_in_range("duration", duration, 0.0, 3600.0, low_open=True)
     fs = require_in_range("fs", fs, 0.0, 1e8, low_open=True)
-    faults = tuple(faults)
-    if stiffness is None:
-        stiffness = _compute_stiffness(system, faults)
-    elif not faults:
-        faults = tuple(getattr(stiffness, "faults", ()) or ())
+    anti_alias = require_bool("anti_alias", anti_alias)
+    if settle is not None:
+        settle = require_in_range("settle", settle, 0.0, 3600.0)
+    _require_run_memory(system, duration, settle, fs, anti_alias)
+    stiffness, faults = _record_for(system, faults, stiffness)
     table, period = mesh_table(stiffness, system.pair)
     k_max, k_mean = float(table[0].max()), float(table[0].mean())
     c_mesh = system.mesh_damping(k_mean)
@@ -288,6 +346,21 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
                  n_out, oversample, fir, fs, start_time)
 
 
+def _require_run_memory(system: GearSystem, duration: float, settle, fs: float,
+                        anti_alias: bool) -> None:
+    """Refuse a run whose stored states cannot fit, before any stiffness or table is made.
+
+    The default settle is at most MAX_SETTLE plus one revolution, so that bound is used for it.
+    """
+    oversample = OVERSAMPLE if anti_alias else 1
+    lead = MAX_SETTLE + 1.0 / system.pinion_rotation_hz if settle is None else settle
+    n_store = (duration + lead) * oversample * fs + 1000.0  # + the FIR's history (< 1000)
+    names = {"duration": duration, "fs": fs} if settle is None else {
+        "duration": duration, "settle": settle, "fs": fs}
+    require_memory("simulate", n_store * _BYTES_PER_STORED_SAMPLE, names,
+                   f"{n_store:.3g} stored states = (settle + duration) x {oversample} x fs")
+
+
 def _default_settle(system: GearSystem, k_mean: float, c_mesh: float) -> float:
     """60 dB decay of the slowest linear mode, in whole pinion revolutions (at least one).
 
@@ -310,9 +383,16 @@ def _raise_if_diverged(status, plan: _Plan):
     if status[0] != 0:
         sample, dof = int(status[1]), int(status[2])
         t = plan.t0 + sample * plan.n_sub * plan.dt
+        # t counts from the start of the settling run; the record's t = 0 is t = start_time
+        if t < plan.start_time:
+            when = (f"during settling, at t = {t:.6g} s (the run starts at t = {plan.t0:.6g} s, "
+                    f"the record at t = {plan.start_time:.6g} s)")
+        else:
+            when = (f"at t = {t - plan.start_time:.6g} s of the record (after "
+                    f"{plan.start_time:.6g} s of settling)")
         raise SimulationDivergedError(
-            f"the integration diverged in {DOF_NAMES[dof]} at t = {t:.6g} s (stored sample "
-            f"{sample}, step {plan.dt:.4g} s): the state left the finite range (|q| < 1 m or rad). "
+            f"the integration diverged in {DOF_NAMES[dof]} {when} (stored sample {sample}, "
+            f"step {plan.dt:.4g} s): the state left the finite range (|q| < 1 m or rad). "
             "Check the time step and the system parameters; if the teeth separated (missing "
             "tooth, deep crack), give GearSystem.backlash so that the back flanks stop the "
             "rebound")

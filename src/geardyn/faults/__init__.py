@@ -7,6 +7,7 @@ validates a scenario against the pair with :func:`check_faults`. See ``docs/faul
 """
 
 from geardyn.faults.check import (
+    as_faults,
     check_faults,
     fault_period_revolutions,
     faults_by_tooth,
@@ -22,6 +23,7 @@ __all__ = [
     "MissingTooth",
     "RootCrack",
     "SurfacePit",
+    "as_faults",
     "check_faults",
     "contact_width",
     "crack_slices",

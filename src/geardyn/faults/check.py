@@ -26,6 +26,7 @@ from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
 from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
 
 __all__ = [
+    "as_faults",
     "check_faults",
     "fault_period_revolutions",
     "faults_by_tooth",
@@ -34,6 +35,33 @@ __all__ = [
 
 _FAULT_TYPES = (RootCrack, SurfacePit, MissingTooth)
 _OVERLAP_TOL = 1e-12  # relative to the face width / tip radius: edges that touch do not overlap
+
+
+def as_faults(faults, name: str = "faults") -> tuple:
+    """The faults of a call as a tuple of fault specs: the one door every public call passes.
+
+    ``None`` and ``()`` mean no fault, one fault spec means that fault; any other sequence must
+    hold fault specs only. Text, dicts and other objects are refused naming ``name`` (text is
+    parsed by :func:`geardyn.faults.parse_fault`, never guessed).
+    """
+    if faults is None:
+        return ()
+    if isinstance(faults, _FAULT_TYPES):
+        return (faults,)
+    if isinstance(faults, (str, bytes)) or not isinstance(faults, Sequence):
+        hint = (" (use geardyn.faults.parse_fault for text such as 'missing:pinion:0')"
+                if isinstance(faults, (str, bytes)) else "")
+        raise GearDesignError(
+            f"{name} must be a RootCrack, SurfacePit, MissingTooth or a list of them; got "
+            f"{type(faults).__name__} {faults!r:.60}{hint}")
+    faults = tuple(faults)
+    for i, fault in enumerate(faults):
+        if not isinstance(fault, _FAULT_TYPES):
+            hint = " (use geardyn.faults.parse_fault for text)" if isinstance(fault, str) else ""
+            raise GearDesignError(
+                f"{name}[{i}] must be a RootCrack, SurfacePit or MissingTooth; got "
+                f"{type(fault).__name__} {fault!r:.60}{hint}")
+    return faults
 
 
 def hunting_period_revolutions(pair) -> int:
@@ -111,11 +139,24 @@ def _check_pit(label: str, gear, active: tuple[float, float], pit: SurfacePit) -
     r_low, r_high = pit_radii(gear, pit)
     a_low, a_high = active
     if not (r_low >= a_low and r_high <= a_high):  # NaN (below the base circle) fails too
+        r_b = float(gear.base_radius)
+        r_c = float(gear.pitch_radius if pit.center_radius is None else pit.center_radius)
+        where = (f"center_radius={r_c:.6g} m" + (" (the pitch radius)" if pit.center_radius is None
+                                                 else ""))
+        if not a_low <= r_c <= a_high:
+            raise GearDesignError(
+                f"{label} must lie on the active flank, radii [{a_low:.6g}, {a_high:.6g}] m: "
+                f"center_radius must be in that range; got {where}")
+
+        def arc(r):  # involute arc length from the base circle [m]
+            return (r * r - r_b * r_b) / (2.0 * r_b)
+
+        longest = 2.0 * min(arc(r_c) - arc(a_low), arc(a_high) - arc(r_c))
+        low = "below the base circle" if math.isnan(r_low) else f"r = {r_low:.6g} m"
         raise GearDesignError(
-            f"{label} must lie on the active flank, radii [{a_low:.6g}, {a_high:.6g}] m; it "
-            f"covers [{r_low:.6g}, {r_high:.6g}] m (center_radius={pit.center_radius!r}, "
-            f"length={pit.length!r})"
-        )
+            f"{label} must lie on the active flank, radii [{a_low:.6g}, {a_high:.6g}] m: length "
+            f"must be in (0, {longest:.4g}] m at {where}; got length={pit.length!r}, which "
+            f"reaches from {low} to r = {r_high:.6g} m")
     h_edge = float(gear.half_thickness(pit_y_range(gear, pit)[1]))
     if pit.depth >= h_edge:
         raise GearDesignError(

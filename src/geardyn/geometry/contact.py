@@ -110,6 +110,10 @@ class MeshGrid:
     pair_index: np.ndarray
 
 
+MAX_REVOLUTIONS = 100_000         #: largest record, in pinion revolutions
+MAX_POINTS_PER_MESH = 1_000_000   #: finest angle grid, in steps per mesh period
+
+
 def mesh_grid(pair, revolutions: int = 1, points_per_mesh: int = 200,
               extension: tuple[int, int] = (0, 0)) -> MeshGrid:
     """Uniform-angle contact kinematics over whole pinion revolutions (see :class:`MeshGrid`).
@@ -126,8 +130,8 @@ def mesh_grid(pair, revolutions: int = 1, points_per_mesh: int = 200,
         see :func:`no_load_gap`); (0, 0) = the path of contact only. ``positions`` then starts
         ``extension[0]`` steps before A.
     """
-    revolutions = require_int("revolutions", revolutions, 1, 100_000)
-    points = require_int("points_per_mesh", points_per_mesh, 4, 1_000_000)
+    revolutions = require_int("revolutions", revolutions, 1, MAX_REVOLUTIONS)
+    points = require_int("points_per_mesh", points_per_mesh, 4, MAX_POINTS_PER_MESH)
     before = require_int("extension[0]", extension[0], 0, 10 * points)
     after = require_int("extension[1]", extension[1], 0, 10 * points)
     start, end, r_bp, period = _limits(pair)

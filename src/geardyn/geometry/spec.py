@@ -80,9 +80,9 @@ class Gear:
     teeth : int
         Number of teeth z, in [5, 10000].
     module : float
-        Module m [m], in (0, 0.1].
+        Module m [m], in [1e-5, 0.1].
     face_width : float
-        Face width W [m], in (0, 2].
+        Face width W [m], in [1e-5, 2].
     pressure_angle_deg : float
         Standard (rack) pressure angle alpha_0 [deg], in [10, 35].
     profile_shift : float
@@ -142,8 +142,10 @@ class Gear:
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731
         set_("teeth", require_int("teeth", self.teeth, 5, 10000))
-        set_("module", _in_range("module", self.module, 0.0, 0.1, "m", low_open=True))
-        set_("face_width", _in_range("face_width", self.face_width, 0.0, 2.0, "m", low_open=True))
+        # 10 um: the finest modules made (ISO 54 stops at 0.05 mm); below, float round-off
+        # in radii of order z m and the stiffness integrals stops meaning anything
+        set_("module", _in_range("module", self.module, 1e-5, 0.1, "m"))
+        set_("face_width", _in_range("face_width", self.face_width, 1e-5, 2.0, "m"))
         set_("pressure_angle_deg", _in_range(
             "pressure_angle_deg", self.pressure_angle_deg, 10.0, 35.0, "deg"))
         set_("profile_shift", require_in_range("profile_shift", self.profile_shift, -2.0, 2.0))

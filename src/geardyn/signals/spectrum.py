@@ -16,7 +16,7 @@ import numpy as np
 from scipy import signal as _sps
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_int, require_positive
+from geardyn._validate import require_choice, require_int, require_memory, require_positive
 from geardyn.signals._checks import as_signal, freeze, require_below_nyquist, require_fs
 
 __all__ = ["Spectrum", "WINDOWS", "envelope_spectrum", "order_spectrum", "spectrum"]
@@ -250,6 +250,8 @@ def spectrum(signal, fs, window: str = "hann", *, nfft: int | None = None, db: b
     fs = require_fs(fs)
     n = x.size
     nfft = n if nfft is None else require_int("nfft", nfft, low=n)
+    # the padded input (8 B), its rfft (16 B per half bin) and the two result arrays
+    require_memory("spectrum", 32.0 * nfft, {"nfft": nfft}, "about 32 B per FFT point")
     db_reference = require_positive("db_reference", db_reference)
     w = _window(window, n)
     amplitude = np.abs(np.fft.rfft(x * w, nfft)) * (2.0 / w.sum())

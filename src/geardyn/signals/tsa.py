@@ -10,7 +10,7 @@ from scipy.interpolate import PchipInterpolator
 from scipy.signal import lfilter
 
 from geardyn._errors import GearDesignError, GearDesignWarning
-from geardyn._validate import require_int, require_positive
+from geardyn._validate import require_int, require_memory, require_positive
 from geardyn.signals._checks import as_signal, freeze, require_below_nyquist, require_fs
 from geardyn.signals.spectrum import Spectrum
 
@@ -294,6 +294,10 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
     if points_per_rev is None:
         points_per_rev = _default_points(samples_per_rev, teeth)
     n_points = require_int("points_per_rev", points_per_rev, low=2 * teeth + 2)
+    # angles, times, spline positions and weights: about a dozen float64 per resampled point
+    require_memory("tsa", 96.0 * revolutions * n_points,
+                   {"points_per_rev": n_points, "revolutions": revolutions},
+                   f"{revolutions * n_points:.3g} resampled points = revolutions x points_per_rev")
     if n_points < samples_per_rev - 1e-6:
         warnings.warn(
             f"points_per_rev={n_points} is below the {samples_per_rev:.1f} samples per "

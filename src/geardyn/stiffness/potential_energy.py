@@ -27,7 +27,8 @@ import numpy as np
 from scipy.optimize import brentq
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_finite_array, require_int
+from geardyn._validate import require_choice, require_finite_array, require_instance, require_int
+from geardyn.geometry.spec import Gear
 from geardyn.stiffness.foundation import foundation_compliance
 
 __all__ = [
@@ -491,6 +492,11 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
        spur gear with tooth root crack," MSc thesis, U. Alberta, 2004.
     .. [2] P. Sainsot, P. Velex and O. Duverger, J. Mech. Des. 126:748-752, 2004.
     """
+    from geardyn.faults import as_faults
+
+    require_instance("gear", gear, Gear, "a geardyn.Gear (one gear; a GearPair has .pinion and "
+                     ".gear)")
+    faults = as_faults(faults)
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
     grid_size = (require_int("gauss_points", gauss_points, 2, 64),
@@ -514,7 +520,7 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
                 "faults are modelled on the real tooth: root must be 'trochoid' with faults; "
                 f"got {root!r}"
             )
-        grid, integrals = _faulted_tooth(gear, tuple(faults), root, grid_size)
+        grid, integrals = _faulted_tooth(gear, faults, root, grid_size)
     else:
         grid, integrals = _healthy_tooth(gear, root, *grid_size)
     result = _compliance_from(gear, grid, integrals, flat, elasticity)

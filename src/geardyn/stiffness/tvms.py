@@ -14,14 +14,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_in_range
+from geardyn._validate import (
+    require_choice,
+    require_in_range,
+    require_instance,
+    require_int,
+    require_memory,
+)
 from geardyn.geometry.contact import (
+    MAX_POINTS_PER_MESH,
+    MAX_REVOLUTIONS,
     extension_limits,
     gear_contact_radius,
     mesh_grid,
     no_load_gap,
     pinion_contact_radius,
 )
+from geardyn.geometry.spec import GearPair
 from geardyn.stiffness.hertz import hertz_stiffness
 from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS, tooth_compliance
 
@@ -29,6 +38,9 @@ __all__ = ["STIFFNESS_MODELS", "MeshStiffness", "mesh_stiffness", "pair_stiffnes
 
 DEFAULT_POINTS_PER_MESH = 200
 STIFFNESS_MODELS = ("pe", "fe")  #: potential energy (the seed's), plane finite elements
+# working memory per angle point and slot: the grid's indices, the stiffness, positions, teeth
+# and gaps of the record plus their temporaries (tracemalloc peak 103 B for the reference pair)
+_BYTES_PER_POINT_AND_SLOT = 110
 
 
 @dataclass(frozen=True)
@@ -255,11 +267,28 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     pinion flank below the active profile) -- accepted because these pairs carry load only
     over the small part of the zone where y > e, next to A and E.
     """
+    from geardyn.faults import as_faults
+
+    require_instance("pair", pair, GearPair, "a geardyn.GearPair (a pinion and a gear)")
+    revolutions = require_int("revolutions", revolutions, 1, MAX_REVOLUTIONS)
+    points = require_int("points_per_mesh", points_per_mesh, 4, MAX_POINTS_PER_MESH)
+    faults = as_faults(faults)
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
     require_choice("model", model, STIFFNESS_MODELS)
     extension_gap = require_in_range("extension_gap", extension_gap, 0.0, 1e-3)
-    faults = tuple(faults)
+    n_points = revolutions * pair.pinion.teeth * points
+    slots = math.ceil(pair.contact_ratio) + (2 if extension_gap > 0.0 else 1)
+    require_memory("mesh_stiffness", float(n_points) * slots * _BYTES_PER_POINT_AND_SLOT,
+                   {"revolutions": revolutions, "points_per_mesh": points},
+                   f"{n_points:.3g} angle points = revolutions x {pair.pinion.teeth} teeth x "
+                   "points_per_mesh")
+    grid, extension = extended_grid(pair, revolutions, points_per_mesh, extension_gap)
+    if faults:
+        from geardyn.faults import check_faults
+
+        check_faults(pair, faults)
+        _require_faults_in_record(pair, faults, grid, revolutions)
     if model == "fe":
         if root != "trochoid":
             raise GearDesignError(f"model='fe' meshes the real tooth: root must be 'trochoid'; "
@@ -268,7 +297,6 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
 
         return fe_mesh_stiffness(pair, revolutions, points_per_mesh, faults=faults,
                                  elasticity=elasticity, extension_gap=extension_gap)
-    grid, extension = extended_grid(pair, revolutions, points_per_mesh, extension_gap)
     # stiffness on the path of contact; an extension position takes its nearest end's
     first = extension[0]
     s_all = grid.positions
@@ -308,6 +336,26 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     )
 
 
+def _require_faults_in_record(pair, faults, grid, revolutions):
+    """A record labelled with a fault must contain it: refuse a faulted tooth that never meshes.
+
+    Gear tooth j enters the mesh first as pair k = j, at pinion angle 2 pi j / z_p, so a record
+    of R revolutions shows it only when R > j / z_p; otherwise its label would disagree with
+    its stiffness.
+    """
+    from geardyn.faults import fault_period_revolutions
+
+    k = grid.pair_index[grid.position_index >= 0]  # the pairs in the record's slots
+    teeth = {"pinion": k % pair.pinion.teeth, "gear": k % pair.gear.teeth}
+    for i, fault in enumerate(faults):
+        if not np.any(teeth[fault.gear] == fault.tooth):
+            raise GearDesignError(
+                f"faults[{i}] ({type(fault).__name__} on {fault.gear} tooth {fault.tooth}) "
+                f"never meshes in a record of revolutions={revolutions}: revolutions must be "
+                f">= {fault.tooth // pair.pinion.teeth + 1} for it to appear (the hunting "
+                f"period {fault_period_revolutions(pair, faults)} for a periodic record)")
+
+
 def _apply_faults(pair, faults, occupied, j, teeth, stiffness, healthy, radii, width, root,
                   elasticity):
     """Recompute the pairs that have a faulted tooth (each faulted tooth integrated once)."""
@@ -316,7 +364,6 @@ def _apply_faults(pair, faults, occupied, j, teeth, stiffness, healthy, radii, w
     if root != "trochoid":
         raise GearDesignError(f"faults are modelled on the real tooth: root must be 'trochoid' "
                               f"when faults are given; got {root!r}")
-    fault_models.check_faults(pair, faults)
     gears = {"pinion": pair.pinion, "gear": pair.gear}
     radius = {"pinion": radii[0], "gear": radii[1]}
     # compliance of each side's tooth in every slot, starting from the healthy one
