@@ -5,20 +5,24 @@ Conventions shared by every command (see ``docs/cli.md``):
 - exit code 0 on success; 2 on bad input (a ``GearDesignError`` or a usage error), printed as one
   line ``geardyn: error: ...`` on stderr with no traceback; 1 on any other failure (one line too;
   set ``GEARDYN_DEBUG=1`` for the traceback); 130 when interrupted;
-- ``--quiet`` (per command, or ``geardyn --quiet CMD``) silences progress and tables, errors are
-  still printed; ``--version``; ``--help`` on every command, with examples.
+- ``--quiet`` (per command, or ``geardyn --quiet CMD``) silences progress, tables and warnings,
+  errors are still printed; ``--version``; ``--help`` on every command, with examples;
+- a warning (``GearDesignWarning``, a numerical one) is printed once per distinct message, as one
+  line ``geardyn: warning: ...`` on stderr, never with the source line that issued it.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import traceback
+import warnings
 
 import click
 import typer
 
-from geardyn._errors import GearDesignError
+from geardyn._errors import GearDesignError, GearDesignWarning
 
 try:  # typer >= 0.20 vendors its own copy of click; catch both families of exceptions
     from typer._click import exceptions as _vendored
@@ -71,11 +75,35 @@ def make_console(quiet: bool = False):
     """A rich console on stdout, silent when this command or the whole run is ``--quiet``."""
     from rich.console import Console
 
+    if quiet:  # the command's own --quiet silences its warnings too
+        _STATE["quiet"] = True
     return Console(quiet=quiet or _STATE["quiet"], highlight=False, soft_wrap=True)
 
 
 def _one_line(text: str) -> str:
     return " ".join(str(text).split())
+
+
+@contextlib.contextmanager
+def _one_line_warnings():
+    """Show each distinct warning once, as one line on stderr, and none under ``--quiet``.
+
+    Python's default would print the file and source line of the ``warnings.warn`` call on two
+    lines, once per code location; a user acts on the message, once.
+    """
+    seen: set[str] = set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        text = _one_line(message)
+        if _STATE["quiet"] or text in seen:
+            return
+        seen.add(text)
+        print(f"geardyn: warning: {text}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", GearDesignWarning)  # deduplicated by message above
+        warnings.showwarning = show
+        yield
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -84,7 +112,8 @@ def main(argv: list[str] | None = None) -> int:
     usage = (click.UsageError, _vendored.UsageError)
     click_error = (click.ClickException, _vendored.ClickException)
     try:
-        result = app(args=argv, prog_name="geardyn", standalone_mode=False)
+        with _one_line_warnings():
+            result = app(args=argv, prog_name="geardyn", standalone_mode=False)
     except GearDesignError as exc:
         print(f"geardyn: error: {_one_line(exc)}", file=sys.stderr)
         return 2

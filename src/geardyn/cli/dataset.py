@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Annotated
 
@@ -41,6 +42,7 @@ def dataset(
 
         geardyn dataset big.toml --out big.zarr --scheduler tcp://scheduler-host:8786
     """
+    from geardyn.cli._paths import output_folder
     from geardyn.datasets import load_spec, make_dataset
 
     if scheduler is not None and dask is not None:
@@ -51,6 +53,7 @@ def dataset(
                               "tcp://HOST:PORT for a running cluster)")
     console = make_console(quiet)
     sweep = load_spec(spec)  # refused here, before any store or worker exists
+    output_folder(out.parent, "--out", create=False)
     console.print(f"{sweep.name}: spec {spec} (hash {sweep.hash[:12]}) -> {out}")
     try:
         summary = make_dataset(sweep, out, workers=workers,
@@ -67,5 +70,20 @@ def dataset(
         f"{summary.wall_time:.1f} s, {summary.throughput:.1f} signal-s/s); "
         f"store {out} {_store_size(Path(out)) / 1e6:.1f} MB"
     )
-    if summary.failed:
-        console.print(f"failed samples: see the 'error' variable of {out} (status == 2)")
+    if summary.failed:  # said on stderr even with --quiet: a failed sample is not a success
+        first = _first_error(Path(out))
+        where = f"the 'error' variable of {out} (status == 2)"
+        if summary.failed == summary.samples:
+            print(f"geardyn: failed: all {summary.samples} samples failed (see {where}); the "
+                  f"first: {first}", file=sys.stderr)
+            raise typer.Exit(1)
+        print(f"geardyn: warning: {summary.failed} of {summary.samples} samples failed (see "
+              f"{where}); the first: {first}", file=sys.stderr)
+
+
+def _first_error(path: Path) -> str:
+    """The first failed sample and its error message, on one line."""
+    from geardyn.datasets.store import first_failure
+
+    failure = first_failure(path)
+    return "?" if failure is None else f"sample {failure[0]}: {' '.join(failure[1].split())}"

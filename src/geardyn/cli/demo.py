@@ -115,10 +115,12 @@ def demo(
 
         geardyn demo --contact extended --snr-db 20 --out demo-extended
     """
+    from geardyn.cli._paths import output_folder
     from geardyn.report import write_study_outputs
     from geardyn.study import SEED_CASES, run_study
 
     console = make_console(quiet)
+    output_folder(out, create=False)  # refused before the study runs
     t0 = time.perf_counter()
     bar, task, progress = progress_bar(console, 3 * len(SEED_CASES) + 1, "starting")
     with bar:

@@ -3,14 +3,24 @@
 from __future__ import annotations
 
 import math
-import sys
-import warnings
 from pathlib import Path
 
 import typer
 
-from geardyn._errors import GearDesignWarning
+from geardyn._errors import GearDesignError
 from geardyn.cli._app import QUIET_OPTION, app, make_console
+
+
+def _csv_path(csv: Path) -> Path:
+    """The profile CSV of ``--csv``: a .csv file, or a folder (an existing one, or no suffix)."""
+    from geardyn.cli._paths import output_folder
+
+    if csv.is_dir() or not csv.suffix:
+        return output_folder(csv, "--csv", create=False) / "profile.csv"
+    if csv.suffix.lower() != ".csv":
+        raise GearDesignError(f"--csv must be a .csv file or a folder; got {str(csv)!r}")
+    output_folder(csv.parent, "--csv", create=False)
+    return csv
 
 
 def _gear_rows(gear):
@@ -60,14 +70,15 @@ def _pair_rows(pair):
 def geometry(
     teeth: int = typer.Option(
         23, "--teeth", "-z", help="Teeth of the pinion (or of the gear with --gear)."),
-    gear_teeth: int = typer.Option(84, "--gear-teeth", help="Teeth of the mating gear (pair)."),
+    gear_teeth: int | None = typer.Option(
+        None, "--gear-teeth", help="Teeth of the mating gear (pair; default 84)."),
     module_mm: float = typer.Option(2.0, "--module-mm", "-m", help="Module [mm]."),
     face_width_mm: float = typer.Option(20.0, "--face-width-mm", help="Face width [mm]."),
     pressure_angle_deg: float = typer.Option(
         20.0, "--pressure-angle-deg", help="Pressure angle [deg]."),
     shift: float = typer.Option(0.0, "--shift", "-x", help="Profile shift coefficient (pinion)."),
-    gear_shift: float = typer.Option(
-        0.0, "--gear-shift", help="Profile shift coefficient of the gear."),
+    gear_shift: float | None = typer.Option(
+        None, "--gear-shift", help="Profile shift coefficient of the gear (pair; default 0)."),
     tip_radius_coef: float = typer.Option(
         0.38, "--tip-radius-coef", help="Cutter tip radius / module."),
     addendum_coef: float = typer.Option(1.0, "--addendum-coef", help="Addendum coefficient h_a*."),
@@ -76,10 +87,12 @@ def geometry(
     center_distance_mm: float | None = typer.Option(
         None, "--center-distance-mm", help="Centre distance [mm] (default: tight mesh)."),
     pair: bool = typer.Option(True, "--pair/--gear", help="A meshing pair (default) or one gear."),
-    out: Path = typer.Option(Path("tooth.png"), "--out", "-o", help="PNG of the tooth (teeth)."),  # noqa: B008
+    out: Path = typer.Option(  # noqa: B008
+        Path("tooth.png"), "--out", "-o",
+        help="Figure of the tooth: a .png/.svg/.pdf file, or a folder (then FOLDER/tooth.png)."),
     csv: Path | None = typer.Option(  # noqa: B008
-        None, "--csv", help="Also write the flank profile; a pair writes STEM_pinion.csv and "
-        "STEM_gear.csv."),
+        None, "--csv", help="Also write the flank profile to this .csv file (or FOLDER/profile"
+        ".csv); a pair writes STEM_pinion.csv and STEM_gear.csv."),
     points: int = typer.Option(400, "--points", help="Points along one flank (plot and CSV)."),
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -105,24 +118,32 @@ def geometry(
     import matplotlib.pyplot as plt
     from rich.table import Table
 
+    from geardyn.cli._paths import figure_path, output_folder
     from geardyn.geometry import Gear, GearPair
     from geardyn.plots.geometry import plot_tooth
 
     console = make_console(quiet)
+    if not pair:  # options of the mate would be silently ignored for one gear
+        given = [f"{option} {value:g}" for option, value in (
+            ("--gear-teeth", gear_teeth), ("--gear-shift", gear_shift),
+            ("--center-distance-mm", center_distance_mm)) if value is not None]
+        if given:
+            raise GearDesignError(
+                f"--gear describes one gear: --gear-teeth, --gear-shift and --center-distance-mm "
+                f"belong to a pair (drop --gear); got {', '.join(given)}")
+    out = figure_path(out, "tooth.png")  # refused before any work
+    csv = None if csv is None else _csv_path(csv)
     common = dict(module=module_mm * 1e-3, face_width=face_width_mm * 1e-3,
                   pressure_angle_deg=pressure_angle_deg, addendum_coef=addendum_coef,
                   dedendum_coef=dedendum_coef, tip_radius_coef=tip_radius_coef)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", GearDesignWarning)
-        pinion = Gear(teeth, profile_shift=shift, **common)
-        gears = {"pinion" if pair else "gear": pinion}
-        if pair:
-            mate = Gear(gear_teeth, profile_shift=gear_shift, **common)
-            mesh = GearPair(pinion, mate, center_distance=None if center_distance_mm is None
-                            else center_distance_mm * 1e-3)
-            gears["gear"] = mate
-    for warning in caught:  # one line each, on stderr, like the errors
-        print(f"geardyn: warning: {warning.message}", file=sys.stderr)
+    pinion = Gear(teeth, profile_shift=shift, **common)
+    gears = {"pinion" if pair else "gear": pinion}
+    if pair:
+        mate = Gear(84 if gear_teeth is None else gear_teeth,
+                    profile_shift=0.0 if gear_shift is None else gear_shift, **common)
+        mesh = GearPair(pinion, mate, center_distance=None if center_distance_mm is None
+                        else center_distance_mm * 1e-3)
+        gears["gear"] = mate
     table = Table(title="gear geometry", title_justify="left")
     table.add_column("quantity")
     table.add_column("unit")
@@ -144,12 +165,12 @@ def geometry(
     for ax, (name, gear) in zip(axes[0], gears.items(), strict=True):
         plot_tooth(gear, ax=ax, points=points)
         ax.set_title(f"{name}: {ax.get_title()}", fontsize=10)
-    out.parent.mkdir(parents=True, exist_ok=True)
+    output_folder(out.parent)
     fig.savefig(out, dpi=150)
     plt.close(fig)
     console.print(f"tooth figure: {out}")
     if csv is not None:
-        csv.parent.mkdir(parents=True, exist_ok=True)
+        output_folder(csv.parent, "--csv")
         for name, gear in gears.items():
             path = csv if not pair else csv.with_name(f"{csv.stem}_{name}{csv.suffix or '.csv'}")
             gear.tooth_profile(points=points).to_csv(path)

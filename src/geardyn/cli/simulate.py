@@ -60,10 +60,11 @@ def simulate(
     out: Annotated[
         Path, typer.Option("--out", "-o", help="Folder to write into (created).")
     ] = Path("."),
+    # no typer min=: NaN passes it with a wrong message; the config schema checks the values
     duration: float | None = typer.Option(
-        None, "--duration", "-d", min=0.0, help="Override simulation.duration [s]."
+        None, "--duration", "-d", help="Override simulation.duration [s]."
     ),
-    fs: float | None = typer.Option(None, "--fs", min=0.0, help="Override simulation.fs [Hz]."),
+    fs: float | None = typer.Option(None, "--fs", help="Override simulation.fs [Hz]."),
     snr_db: float | None = typer.Option(None, "--snr-db", help="Override simulation.snr_db [dB]."),
     csv: bool = typer.Option(
         False, "--csv", help="Also write the signal as CSV (time, acceleration)."
@@ -87,13 +88,15 @@ def simulate(
 
         geardyn simulate examples/*.toml --duration 0.5 --no-plots --out runs
     """
+    from geardyn.cli._paths import output_folder
     from geardyn.config import load_simulation_config, parse_simulation_config
     from geardyn.study import run_case
 
     console = make_console(quiet)
-    overrides = {
-        k: v for k, v in (("duration", duration), ("fs", fs), ("snr_db", snr_db)) if v is not None
-    }
+    options = {"duration": duration, "fs": fs, "snr_db": snr_db}
+    overrides = {k: v for k, v in options.items() if v is not None}
+    given = " ".join(f"--{k.replace('_', '-')} {v!r}" for k, v in overrides.items())
+    output_folder(out, create=False)
     stems = [c.stem for c in configs]
     if len(set(stems)) != len(stems):
         raise GearDesignError(f"configs must have distinct file names (outputs are named after "
@@ -105,14 +108,15 @@ def simulate(
             data = cfg.to_dict()
             data["simulation"] = {**data.get("simulation", {}), **overrides}
             cfg = dataclasses.replace(
-                parse_simulation_config(data, source=cfg.source + " (+ options)"),
+                parse_simulation_config(data, source=f"{cfg.source} with {given}"),
                 source=cfg.source,
             )
-        cfg.build()
+        system = cfg.build()[0]
+        _require_analysable(cfg, system, "--duration" if duration is not None else None)
         loaded.append((config.stem, cfg))
     from geardyn.cli.demo import progress_bar
 
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out)
     for name, cfg in loaded:
         t0 = time.perf_counter()
         bar, _, progress = progress_bar(console, 3, "starting")
@@ -125,6 +129,27 @@ def simulate(
             f"Wrote {', '.join(str(p) for p in written)} in {time.perf_counter() - t0:.1f} s.",
             markup=False,
         )
+
+
+def _require_analysable(cfg, system, option: str | None) -> None:
+    """Refuse, before simulating, a record too short for the analysis that follows it.
+
+    The analysis starts on the first shaft-revolution boundary after the record's start
+    (``settle``; the default settle is whole revolutions) and needs two revolutions from there.
+    """
+    import math
+
+    settings = cfg.simulation
+    shaft_hz = system.pinion_speed_rpm / 60.0
+    settle = 0.0 if settings.settle is None else settings.settle
+    wait = (math.ceil(settle * shaft_hz - 1e-9) - settle * shaft_hz) / shaft_hz
+    needed = wait + 2.0 / shaft_hz
+    if settings.duration < needed * (1.0 - 1e-9):
+        name = f"{option} (simulation.duration)" if option else f"{cfg.source}: simulation.duration"
+        raise GearDesignError(
+            f"{name} must be >= {needed:.4g} s: the analysis needs 2 shaft revolutions at "
+            f"{shaft_hz:g} Hz (pinion_speed_rpm = {system.pinion_speed_rpm:g}) after the first "
+            f"revolution boundary; got {settings.duration!r}")
 
 
 def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:

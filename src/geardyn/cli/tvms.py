@@ -69,12 +69,15 @@ def tvms(
 
         geardyn tvms --root simplified --name simplified --out runs
     """
+    from geardyn.cli._paths import output_file, output_folder
     from geardyn.config import SimulationConfig, load_simulation_config
     from geardyn.faults import parse_fault
     from geardyn.stiffness import iso6336
     from geardyn.stiffness.tvms import mesh_stiffness
 
     console = make_console(quiet)
+    output_folder(out, create=False)  # refused before any work
+    csv_path, png_path = output_file(out, name, ".csv"), output_file(out, name, ".png")
     cfg = load_simulation_config(config) if config is not None else SimulationConfig()
     pair = cfg.build_pair()
     faults = cfg.build_faults() + tuple(parse_fault(text) for text in fault)
@@ -89,8 +92,7 @@ def tvms(
     ms = mesh_stiffness(pair, faults=faults, **options)
     healthy = mesh_stiffness(pair, **options) if faults else None
 
-    out.mkdir(parents=True, exist_ok=True)
-    csv_path = out / f"{name}.csv"
+    output_folder(out)
     ms.to_pandas().to_csv(csv_path)
     written = [csv_path]
     if plot:
@@ -102,7 +104,6 @@ def tvms(
         from geardyn.plots.stiffness import plot_mesh_stiffness
 
         fig = plot_mesh_stiffness(ms, healthy)
-        png_path = out / f"{name}.png"
         fig.savefig(png_path, dpi=120)
         plt.close(fig)
         written.append(png_path)

@@ -38,7 +38,7 @@ from geardyn.datasets.plan import Plan
 from geardyn.datasets.spec import AXES, SIGNALS, SweepSpec
 
 __all__ = ["PENDING", "DONE", "FAILED", "ERROR_WIDTH", "StoreLock", "StoreWriter",
-           "create_or_resume", "read_status"]
+           "create_or_resume", "first_failure", "read_status"]
 
 PENDING, DONE, FAILED = 0, 1, 2
 #: Characters kept of a failure message (strings are fixed-width: see _quiet_zarr).
@@ -227,6 +227,15 @@ class StoreLock:
 def read_status(path: str | Path) -> np.ndarray:
     """Per-sample status (PENDING, DONE, FAILED) of a store."""
     return np.asarray(_open_group(Path(path), "r")["status"][:])
+
+
+def first_failure(path: str | Path) -> tuple[int, str] | None:
+    """(index, error message) of the first failed sample of a store, or None if none failed."""
+    group = _open_group(Path(path), "r")
+    failed = np.flatnonzero(np.asarray(group["status"][:]) == FAILED)
+    if not failed.size:
+        return None
+    return int(failed[0]), str(group["error"][int(failed[0])])
 
 
 class StoreWriter:
