@@ -195,8 +195,9 @@ def require_memory(what: str, nbytes: float, parameters: Mapping[str, object],
 
     The message gives the estimate, the limit, and the parameters that set the size with
     their values (the ones to change), e.g.
-    ``mesh_stiffness needs about 16.7 TB (2.3e+12 angle points) for revolutions=100000,
-    points_per_mesh=1000000; the limit is 12.3 GB: lower revolutions or points_per_mesh``.
+    ``mesh_stiffness would need about 759 TB (2.3e+12 angle points ...), above the limit of
+    12.6 GB (...): lower revolutions or points_per_mesh by a factor of at least 6.01e+04; got
+    revolutions=100000, points_per_mesh=1000000``.
     """
     limit = memory_limit()
     if nbytes <= limit:
@@ -205,6 +206,6 @@ def require_memory(what: str, nbytes: float, parameters: Mapping[str, object],
     names = " or ".join(parameters)
     extra = f" ({detail})" if detail else ""
     raise GearDesignError(
-        f"{what} needs about {format_bytes(nbytes)}{extra} for {given}; the limit is "
-        f"{format_bytes(limit)} (half the memory; {MEMORY_ENV} sets it): lower {names} "
-        f"by a factor of at least {nbytes / limit:.3g}")
+        f"{what} would need about {format_bytes(nbytes)}{extra}, above the limit of "
+        f"{format_bytes(limit)} (half the memory; {MEMORY_ENV} sets it): lower {names} by a "
+        f"factor of at least {nbytes / limit:.3g}; got {given}")

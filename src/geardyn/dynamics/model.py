@@ -8,6 +8,7 @@ of rotation (so the mesh compression is y = y_p - y_g + R_p theta_p - R_g theta_
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -16,7 +17,7 @@ import numpy as np
 import scipy.linalg
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_in_range, require_positive
+from geardyn._validate import require_choice, require_in_range, require_positive, suggest
 from geardyn.dynamics.housing import Housing
 
 __all__ = ["DOF_NAMES", "GearSystem", "reference_system"]
@@ -308,5 +309,10 @@ def reference_system(**overrides) -> GearSystem:
         pinion_torque=20.0, pinion_speed_rpm=1800.0, backlash=0.1e-3,
         housing=Housing(20.0, mount_frequency_hz=300.0, damping_ratio=0.05),
     )
+    fields = [f.name for f in dataclasses.fields(GearSystem) if f.init]
+    for key in overrides:
+        if key not in fields:
+            raise GearDesignError(f"reference_system() takes GearSystem fields: "
+                                  f"{', '.join(fields)}; got {key!r}{suggest(key, fields)}")
     values.update(overrides)
     return GearSystem(**values)

@@ -435,9 +435,10 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
     system : GearSystem
     duration : float
         Length of the returned record [s], in (0, 3600].
-    faults : sequence of fault specs
-        ``RootCrack``, ``SurfacePit``, ``MissingTooth``; used when ``stiffness`` is None
-        (``geardyn.mesh_stiffness`` over 1 revolution, or the hunting period for a gear fault).
+    faults : fault spec or sequence of fault specs
+        ``RootCrack``, ``SurfacePit``, ``MissingTooth`` (None: none); used when ``stiffness``
+        is None (``geardyn.mesh_stiffness`` over 1 revolution, or the hunting period for a
+        gear fault).
     fs : float
         Output sampling rate [Hz]. Default 51.2 kHz (the seed's accelerometer).
     settle : float, optional
@@ -446,7 +447,10 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
         starts at pinion angle 0 (tooth 0 entering the mesh).
     stiffness : MeshStiffness, optional
         A precomputed mesh record (``angle``, ``total``, ``pair_stiffness``, ``pair_position``,
-        ``revolutions``), e.g. to reuse one record for many systems.
+        ``revolutions``), e.g. to reuse one record for many systems. It must be of
+        ``system.pair``; ``faults``, if given too, must be the record's own (the response is
+        labelled with the record's faults, so other faults are refused rather than ignored);
+        a record with a gear-tooth fault must span whole hunting periods.
     time_step : float, optional
         Integration step [s]; default omega_max dt = 0.5. It is shortened to an integer number
         of steps per stored sample; a step with omega_max dt > 2 is refused (GearDesignError).

@@ -230,7 +230,8 @@ def check_faults(pair, faults: Sequence) -> None:
         gear = gears[key[0]]
         where = f"{key[0]} tooth {key[1]}"
         if len(set(group)) < len(group):
-            raise GearDesignError(f"the same fault is listed twice on {where}: {group!r}")
+            raise GearDesignError(f"the same fault is listed twice on {where}: faults must list "
+                                  f"each fault once; got {group!r}")
         if any(isinstance(f, MissingTooth) for f in group):
             if len(group) > 1:
                 raise GearDesignError(

@@ -227,8 +227,9 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
         ``geardyn.faults.hunting_period_revolutions(pair)``).
     points_per_mesh : int
         Angle steps per mesh period 2 pi / z_p (default 200).
-    faults : sequence of RootCrack, SurfacePit, MissingTooth
-        Faults on any teeth of either gear (checked with ``geardyn.faults.check_faults``).
+    faults : RootCrack, SurfacePit, MissingTooth, or a sequence of them
+        Faults on any teeth of either gear (checked with ``geardyn.faults.check_faults``); each
+        faulted tooth must mesh within ``revolutions`` (gear tooth j needs j // z_p + 1).
     root : {"trochoid", "simplified"}
         Root model (see :func:`geardyn.tooth_compliance`); faults need ``"trochoid"``.
     elasticity : {"plane_strain", "plane_stress"}
@@ -350,10 +351,10 @@ def _require_faults_in_record(pair, faults, grid, revolutions):
     for i, fault in enumerate(faults):
         if not np.any(teeth[fault.gear] == fault.tooth):
             raise GearDesignError(
-                f"faults[{i}] ({type(fault).__name__} on {fault.gear} tooth {fault.tooth}) "
-                f"never meshes in a record of revolutions={revolutions}: revolutions must be "
-                f">= {fault.tooth // pair.pinion.teeth + 1} for it to appear (the hunting "
-                f"period {fault_period_revolutions(pair, faults)} for a periodic record)")
+                f"revolutions must be >= {fault.tooth // pair.pinion.teeth + 1} for faults[{i}] "
+                f"({type(fault).__name__} on {fault.gear} tooth {fault.tooth}) to mesh in the "
+                f"record ({fault_period_revolutions(pair, faults)}, the hunting period, for a "
+                f"periodic one); got revolutions={revolutions}, where it never meshes")
 
 
 def _apply_faults(pair, faults, occupied, j, teeth, stiffness, healthy, radii, width, root,

@@ -1,0 +1,375 @@
+"""The bad-input probe: every public entry point refuses bad input the same way.
+
+Each row is one input a hostile but realistic user gives (issue 13 lists where the earlier
+probe found holes). The API must raise ``geardyn.GearDesignError`` (never a raw TypeError,
+AttributeError, MemoryError or a NaN), the CLI must exit 2 with one line on stderr; both must
+name the parameter (the option on the command line) and say what was given ("got ...").
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+import geardyn
+from geardyn import (
+    Gear,
+    GearDesignError,
+    GearPair,
+    Material,
+    MissingTooth,
+    RootCrack,
+    SurfacePit,
+    mesh_stiffness,
+    simulate,
+    simulate_batch,
+    tooth_compliance,
+)
+from geardyn import signals as sg
+from geardyn.faults import check_faults, parse_fault
+
+NAN, INF = math.nan, math.inf
+# a fixed limit, so that the size refusals do not depend on this machine's memory
+LIMIT = "2e9"
+
+
+@pytest.fixture(scope="module")
+def ctx():
+    """Small valid objects the probes spoil one parameter of (built once: a few seconds)."""
+    system = geardyn.reference_system(contact="geometric")
+    pair = system.pair
+    record = mesh_stiffness(pair, points_per_mesh=20)
+    other = GearPair(Gear(30, 2e-3, 0.02), Gear(60, 2e-3, 0.02))
+    fs = 51200.0
+    t = np.arange(int(0.2 * fs)) / fs
+    x = np.sin(2 * np.pi * 690.0 * t) + 0.1 * np.sin(2 * np.pi * 30.0 * t)
+    response = simulate(system, 0.01, stiffness=record, settle=0.0)
+    return SimpleNamespace(system=system, pair=pair, pinion=pair.pinion, record=record,
+                           other_record=mesh_stiffness(other, points_per_mesh=20),
+                           gear_fault_record=mesh_stiffness(
+                               pair, points_per_mesh=8, revolutions=1,
+                               faults=[MissingTooth(gear="gear", tooth=3)]),
+                           x=x, fs=fs, response=response)
+
+
+def _gear(**kw):
+    return Gear(**{"teeth": 23, "module": 2e-3, "face_width": 20e-3, **kw})
+
+
+def _sys(c, **kw):
+    return simulate(dataclasses.replace(c.system, **kw), 0.01, stiffness=c.record, settle=0.0)
+
+
+# (id, call(ctx), text the message must contain: the parameter)
+API = [
+    # --- geometry: Gear, Material, GearPair and their methods
+    ("teeth-too-few", lambda c: _gear(teeth=4), "teeth"),
+    ("teeth-fraction", lambda c: _gear(teeth=23.5), "teeth"),
+    ("teeth-text", lambda c: _gear(teeth="23"), "teeth"),
+    ("teeth-bool", lambda c: _gear(teeth=True), "teeth"),
+    ("teeth-huge", lambda c: _gear(teeth=10**6), "teeth"),
+    ("module-zero", lambda c: _gear(module=0.0), "module"),
+    ("module-1e-300", lambda c: _gear(module=1e-300), "module"),
+    ("module-nan", lambda c: _gear(module=NAN), "module"),
+    ("module-inf", lambda c: _gear(module=INF), "module"),
+    ("module-text", lambda c: _gear(module="2e-3"), "module"),
+    ("module-metres-as-mm", lambda c: _gear(module=2.0), "module"),
+    ("face-width-negative", lambda c: _gear(face_width=-1e-3), "face_width"),
+    ("face-width-1e-300", lambda c: _gear(face_width=1e-300), "face_width"),
+    ("pressure-angle-50", lambda c: _gear(pressure_angle_deg=50.0), "pressure_angle_deg"),
+    ("pressure-angle-radians", lambda c: _gear(pressure_angle_deg=0.349), "pressure_angle_deg"),
+    ("profile-shift-3", lambda c: _gear(profile_shift=3.0), "profile_shift"),
+    ("profile-shift-root-below-0", lambda c: _gear(teeth=5, profile_shift=-1.9), "profile_shift"),
+    ("addendum-zero", lambda c: _gear(addendum_coef=0.0), "addendum_coef"),
+    ("dedendum-below-addendum", lambda c: _gear(dedendum_coef=0.5), "dedendum_coef"),
+    ("tip-radius-negative", lambda c: _gear(tip_radius_coef=-0.1), "tip_radius_coef"),
+    ("tip-radius-beyond-full-round", lambda c: _gear(tip_radius_coef=1.0), "tip_radius_coef"),
+    ("bore-beyond-root", lambda c: _gear(bore_radius=1.0), "bore_radius"),
+    ("material-text", lambda c: _gear(material="steel"), "material"),
+    ("youngs-zero", lambda c: Material(0.0, 0.3, 7850.0), "youngs_modulus"),
+    ("poisson-half", lambda c: Material(206e9, 0.5, 7850.0), "poisson_ratio"),
+    ("density-negative", lambda c: Material(206e9, 0.3, -1.0), "density"),
+    ("pair-of-text", lambda c: GearPair(c.pinion, "gear"), "gear"),
+    ("pair-modules-differ", lambda c: GearPair(c.pinion, _gear(teeth=84, module=3e-3)), "module"),
+    ("centre-distance-too-small", lambda c: GearPair(c.pinion, c.pair.gear, center_distance=0.1),
+     "center_distance"),
+    ("centre-distance-nan", lambda c: GearPair(c.pinion, c.pair.gear, center_distance=NAN),
+     "center_distance"),
+    ("thickness-at-text-radius", lambda c: c.pinion.tooth_thickness("0.023"), "radius"),
+    ("profile-3-points", lambda c: c.pinion.tooth_profile(points=3), "points"),
+    ("half-thickness-nan", lambda c: c.pinion.half_thickness(NAN), "y"),
+    # --- stiffness: mesh_stiffness, tooth_compliance
+    ("mesh-stiffness-of-a-gear", lambda c: mesh_stiffness(c.pinion), "pair"),
+    ("mesh-stiffness-of-text", lambda c: mesh_stiffness("23/84"), "pair"),
+    ("revolutions-zero", lambda c: mesh_stiffness(c.pair, revolutions=0), "revolutions"),
+    ("revolutions-fraction", lambda c: mesh_stiffness(c.pair, revolutions=1.5), "revolutions"),
+    ("revolutions-million", lambda c: mesh_stiffness(c.pair, revolutions=10**6), "revolutions"),
+    ("points-per-mesh-2", lambda c: mesh_stiffness(c.pair, points_per_mesh=2), "points_per_mesh"),
+    ("points-per-mesh-text", lambda c: mesh_stiffness(c.pair, points_per_mesh="200"),
+     "points_per_mesh"),
+    ("tvms-too-big-for-memory", lambda c: mesh_stiffness(c.pair, revolutions=100_000,
+                                                          points_per_mesh=1_000_000),
+     "revolutions"),
+    ("tvms-100000-by-100000", lambda c: mesh_stiffness(c.pair, revolutions=100_000,
+                                                        points_per_mesh=100_000),
+     "points_per_mesh"),
+    ("root-unknown", lambda c: mesh_stiffness(c.pair, root="fillet"), "root"),
+    ("elasticity-unknown", lambda c: mesh_stiffness(c.pair, elasticity="3d"), "elasticity"),
+    ("model-unknown", lambda c: mesh_stiffness(c.pair, model="bem"), "model"),
+    ("extension-gap-negative", lambda c: mesh_stiffness(c.pair, extension_gap=-1e-6),
+     "extension_gap"),
+    ("extension-gap-1-m", lambda c: mesh_stiffness(c.pair, extension_gap=1.0), "extension_gap"),
+    ("faults-text", lambda c: mesh_stiffness(c.pair, faults="missing"), "faults"),
+    ("faults-list-of-text", lambda c: mesh_stiffness(c.pair, faults=["crack:pinion:0"]),
+     "faults[0]"),
+    ("faults-dict", lambda c: mesh_stiffness(c.pair, faults=[{"type": "crack"}]), "faults[0]"),
+    ("faults-number", lambda c: mesh_stiffness(c.pair, faults=3), "faults"),
+    ("fault-tooth-beyond-pinion", lambda c: mesh_stiffness(c.pair, faults=[MissingTooth(tooth=23)]),
+     "tooth"),
+    ("fault-tooth-beyond-gear", lambda c: mesh_stiffness(
+        c.pair, faults=[MissingTooth(gear="gear", tooth=84)]), "tooth"),
+    ("gear-fault-never-meshes", lambda c: mesh_stiffness(
+        c.pair, points_per_mesh=8, faults=[MissingTooth(gear="gear", tooth=40)]), "revolutions"),
+    ("faults-with-simplified-root", lambda c: mesh_stiffness(c.pair, root="simplified",
+                                                              faults=[RootCrack()]), "root"),
+    ("compliance-radius-text", lambda c: tooth_compliance(c.pinion, "0.023"), "contact_radius"),
+    ("compliance-radius-below-form", lambda c: tooth_compliance(c.pinion, 0.001),
+     "contact_radius"),
+    ("compliance-radius-nan", lambda c: tooth_compliance(c.pinion, [0.023, NAN]),
+     "contact_radius"),
+    ("compliance-radius-complex", lambda c: tooth_compliance(c.pinion, np.array([0.023 + 1j])),
+     "contact_radius"),
+    ("compliance-radius-bool", lambda c: tooth_compliance(c.pinion, np.array([True])),
+     "contact_radius"),
+    ("compliance-of-a-pair", lambda c: tooth_compliance(c.pair, 0.023), "gear"),
+    ("compliance-gauss-1", lambda c: tooth_compliance(c.pinion, 0.023, gauss_points=1),
+     "gauss_points"),
+    ("compliance-faults-text", lambda c: tooth_compliance(c.pinion, 0.023, faults="crack"),
+     "faults"),
+    # --- faults
+    ("crack-depth-negative", lambda c: RootCrack(depth=-1e-3), "depth"),
+    ("crack-depth-nan", lambda c: RootCrack(depth=NAN), "depth"),
+    ("crack-angle-100", lambda c: RootCrack(angle_deg=100.0), "angle_deg"),
+    ("crack-start-2", lambda c: RootCrack(start=2.0), "start"),
+    ("crack-on-a-wheel", lambda c: RootCrack(gear="wheel"), "gear"),
+    ("crack-tooth-negative", lambda c: RootCrack(tooth=-1), "tooth"),
+    ("crack-9-mm-through-the-tooth", lambda c: check_faults(c.pair, [RootCrack(depth=9e-3)]),
+     "depth"),
+    ("crack-face-length-beyond-face", lambda c: check_faults(c.pair, [RootCrack(face_length=0.03)]),
+     "face_length"),
+    ("pit-length-zero", lambda c: SurfacePit(length=0.0), "length"),
+    ("pit-wider-than-face", lambda c: check_faults(c.pair, [SurfacePit(width=0.03)]), "width"),
+    ("pit-20-mm-long", lambda c: check_faults(c.pair, [SurfacePit(length=20e-3)]), "length"),
+    ("pit-deeper-than-tooth", lambda c: check_faults(c.pair, [SurfacePit(depth=5e-3)]), "depth"),
+    ("pit-above-the-tip", lambda c: check_faults(c.pair, [SurfacePit(center_radius=0.03)]),
+     "center_radius"),
+    ("missing-tooth-fraction", lambda c: MissingTooth(tooth=1.5), "tooth"),
+    ("fault-listed-twice", lambda c: check_faults(c.pair, [MissingTooth(), MissingTooth()]),
+     "fault"),
+    ("parse-fault-unknown-kind", lambda c: parse_fault("rust:pinion:0"), "rust"),
+    ("parse-fault-tooth-text", lambda c: parse_fault("crack:pinion:x"), "tooth"),
+    ("parse-fault-unknown-key", lambda c: parse_fault("crack:pinion:0:depht=1e-3"), "depht"),
+    # --- dynamics: simulate, simulate_batch, GearSystem, Response
+    ("simulate-text-system", lambda c: simulate("reference", 0.01), "system"),
+    ("duration-zero", lambda c: simulate(c.system, 0.0, stiffness=c.record), "duration"),
+    ("duration-negative", lambda c: simulate(c.system, -1.0, stiffness=c.record), "duration"),
+    ("duration-nan", lambda c: simulate(c.system, NAN, stiffness=c.record), "duration"),
+    ("duration-text", lambda c: simulate(c.system, "0.1", stiffness=c.record), "duration"),
+    ("duration-a-day", lambda c: simulate(c.system, 86400.0, stiffness=c.record), "duration"),
+    ("duration-too-big-for-memory", lambda c: simulate(c.system, 3600.0, stiffness=c.record),
+     "duration"),
+    ("fs-zero", lambda c: simulate(c.system, 0.01, fs=0.0, stiffness=c.record), "fs"),
+    ("fs-inf", lambda c: simulate(c.system, 0.01, fs=INF, stiffness=c.record), "fs"),
+    ("settle-negative", lambda c: simulate(c.system, 0.01, settle=-1.0, stiffness=c.record),
+     "settle"),
+    ("anti-alias-no", lambda c: simulate(c.system, 0.01, anti_alias="no", stiffness=c.record),
+     "anti_alias"),
+    ("anti-alias-zero", lambda c: simulate(c.system, 0.01, anti_alias=0, stiffness=c.record),
+     "anti_alias"),
+    ("simulate-faults-text", lambda c: simulate(c.system, 0.01, faults="missing"), "faults"),
+    ("simulate-stiffness-text", lambda c: simulate(c.system, 0.01, stiffness="abc"), "stiffness"),
+    ("simulate-record-of-another-pair", lambda c: simulate(c.system, 0.01,
+                                                           stiffness=c.other_record), "stiffness"),
+    ("simulate-faults-beside-a-healthy-record", lambda c: simulate(
+        c.system, 0.01, stiffness=c.record, faults=[MissingTooth()]), "faults"),
+    ("simulate-gear-fault-record-not-hunting", lambda c: simulate(
+        c.system, 0.01, stiffness=c.gear_fault_record), "stiffness.revolutions"),
+    ("time-step-unstable", lambda c: simulate(c.system, 0.01, stiffness=c.record, time_step=1e-3),
+     "time_step"),
+    ("initial-state-shape", lambda c: simulate(c.system, 0.01, stiffness=c.record,
+                                               initial_state=np.zeros(6)), "initial_state"),
+    ("batch-empty", lambda c: simulate_batch([], 0.01), "systems"),
+    ("batch-records-count", lambda c: simulate_batch([c.system, c.system], 0.01,
+                                                     stiffness=[c.record]), "stiffness"),
+    ("batch-workers-zero", lambda c: simulate_batch([c.system], 0.01, stiffness=c.record,
+                                                    settle=0.0, workers=0), "workers"),
+    ("pinion-mass-negative", lambda c: _sys(c, pinion_mass=-1.0), "pinion_mass"),
+    ("mesh-damping-2", lambda c: _sys(c, mesh_damping_ratio=2.0), "mesh_damping_ratio"),
+    ("friction-negative", lambda c: _sys(c, friction_coefficient=-0.1), "friction_coefficient"),
+    ("speed-zero", lambda c: _sys(c, pinion_speed_rpm=0.0), "pinion_speed_rpm"),
+    ("torque-nan", lambda c: _sys(c, pinion_torque=NAN), "pinion_torque"),
+    ("contact-unknown", lambda c: _sys(c, contact="soft"), "contact"),
+    ("bearing-stiffness-text", lambda c: _sys(c, bearing_stiffness="stiff"), "bearing_stiffness"),
+    ("backlash-negative", lambda c: _sys(c, backlash=-1e-6), "backlash"),
+    ("reference-system-unknown-key", lambda c: geardyn.reference_system(mass=1.0), "mass"),
+    ("signal-location-moon", lambda c: c.response.signal(location="moon"), "location"),
+    ("signal-quantity-jerk", lambda c: c.response.signal(quantity="jerk"), "quantity"),
+    ("signal-direction-nan", lambda c: c.response.signal(direction_deg=NAN), "direction_deg"),
+    # --- signals
+    ("spectrum-nan-sample", lambda c: sg.spectrum(np.r_[c.x, NAN], c.fs), "signal"),
+    ("spectrum-text", lambda c: sg.spectrum("abc", c.fs), "signal"),
+    ("spectrum-2d", lambda c: sg.spectrum(np.ones((2, 100)), c.fs), "signal"),
+    ("spectrum-fs-zero", lambda c: sg.spectrum(c.x, 0.0), "fs"),
+    ("spectrum-window-unknown", lambda c: sg.spectrum(c.x, c.fs, window="hamming2"), "window"),
+    ("spectrum-nfft-short", lambda c: sg.spectrum(c.x, c.fs, nfft=10), "nfft"),
+    ("spectrum-nfft-1e11", lambda c: sg.spectrum(c.x, c.fs, nfft=10**11), "nfft"),
+    ("tsa-points-1e10", lambda c: sg.tsa(c.x, c.fs, shaft_frequency_hz=30.0, teeth=23,
+                                         points_per_rev=10**10), "points_per_rev"),
+    ("tsa-no-speed", lambda c: sg.tsa(c.x, c.fs, teeth=23), "shaft_frequency_hz"),
+    ("tsa-speed-negative", lambda c: sg.tsa(c.x, c.fs, shaft_frequency_hz=-30.0, teeth=23),
+     "shaft_frequency_hz"),
+    ("tsa-teeth-zero", lambda c: sg.tsa(c.x, c.fs, shaft_frequency_hz=30.0, teeth=0), "teeth"),
+    ("tsa-shorter-than-a-revolution", lambda c: sg.tsa(c.x[:100], c.fs, shaft_frequency_hz=30.0,
+                                                       teeth=23), "signal"),
+    ("sidebands-above-nyquist", lambda c: sg.sidebands(c.x, c.fs, mesh_frequency_hz=1e6,
+                                                       shaft_frequency_hz=30.0), "fs"),
+    ("noise-snr-text", lambda c: sg.add_noise(c.x, "20", 0), "snr_db"),
+]
+
+
+def _check_message(message: str, named: str) -> None:
+    assert "\n" not in message, f"not one line: {message!r}"
+    assert named.lower() in message.lower(), f"{named!r} not named in: {message}"
+    # the value given: "...; got X", or "unknown option 'X'" for a name that does not exist
+    assert "got" in message or "unknown" in message, f"the value given is not shown: {message}"
+
+
+@pytest.mark.parametrize("call, named", [pytest.param(f, n, id=i) for i, f, n in API])
+def test_the_api_refuses_bad_input_naming_the_parameter(ctx, monkeypatch, call, named):
+    monkeypatch.setenv("GEARDYN_MAX_MEMORY", LIMIT)
+    with pytest.raises(GearDesignError) as caught:
+        call(ctx)
+    _check_message(str(caught.value), named)
+
+
+# --- the command line ----------------------------------------------------------------------
+def _files(tmp: Path) -> SimpleNamespace:
+    (tmp / "a_file").write_text("x")
+    (tmp / "ok.toml").write_text("")
+    (tmp / "bad_key.toml").write_text("[system]\npinion_mas = 1.0\n")
+    (tmp / "long.toml").write_text("[simulation]\nduration = 3600.0\n")
+    (tmp / "fine.toml").write_text("[stiffness]\nrevolutions = 100000\npoints_per_mesh = 100000\n")
+    (tmp / "spec.toml").write_text(
+        '[dataset]\nname = "probe"\nduration = 0.1\n[[cases]]\nlabel = "healthy"\n')
+    return SimpleNamespace(**{p.stem: str(p) for p in tmp.iterdir()}, dir=str(tmp))
+
+
+# (id, argv(files), text stderr must contain: the option or parameter)
+CLI = [
+    ("geometry-teeth-3", lambda f: ["geometry", "--teeth", "3", "--out", f.dir], "teeth"),
+    ("geometry-teeth-text", lambda f: ["geometry", "--teeth", "abc"], "--teeth"),
+    ("geometry-module-zero", lambda f: ["geometry", "--module-mm", "0", "--out", f.dir], "module"),
+    ("geometry-module-nan", lambda f: ["geometry", "--module-mm", "nan", "--out", f.dir], "module"),
+    ("geometry-pressure-angle-60", lambda f: ["geometry", "--pressure-angle-deg", "60", "--out",
+                                              f.dir], "pressure_angle_deg"),
+    ("geometry-shift-5", lambda f: ["geometry", "--shift", "5", "--out", f.dir], "profile_shift"),
+    ("geometry-points-2", lambda f: ["geometry", "--points", "2", "--out", f.dir], "points"),
+    ("geometry-out-xyz", lambda f: ["geometry", "--out", f.dir + "/g.xyz"], "--out"),
+    ("geometry-out-under-a-file", lambda f: ["geometry", "--out", f.a_file + "/g.png"], "--out"),
+    ("geometry-csv-txt", lambda f: ["geometry", "--out", f.dir, "--csv", f.dir + "/p.txt"],
+     "--csv"),
+    ("geometry-gear-with-mate-options", lambda f: ["geometry", "--gear", "--gear-teeth", "3",
+                                                   "--gear-shift", "9", "--out", f.dir],
+     "--gear-teeth"),
+    ("geometry-gear-with-centre-distance", lambda f: ["geometry", "--gear", "--center-distance-mm",
+                                                      "1", "--out", f.dir], "--center-distance-mm"),
+    ("geometry-centre-distance-1-mm", lambda f: ["geometry", "--center-distance-mm", "1", "--out",
+                                                 f.dir], "center_distance"),
+    ("tvms-name-escapes", lambda f: ["tvms", "--name", "../../escaped", "--out", f.dir], "--name"),
+    ("tvms-name-empty", lambda f: ["tvms", "--name", "", "--out", f.dir], "--name"),
+    ("tvms-name-hidden", lambda f: ["tvms", "--name", ".hidden", "--out", f.dir], "--name"),
+    ("tvms-name-absolute", lambda f: ["tvms", "--name", "/tmp/x", "--out", f.dir], "--name"),
+    ("tvms-out-is-a-file", lambda f: ["tvms", "--out", f.a_file], "--out"),
+    ("tvms-out-under-a-file", lambda f: ["tvms", "--out", f.a_file + "/sub"], "--out"),
+    ("tvms-revolutions-zero", lambda f: ["tvms", "-r", "0", "--out", f.dir], "revolutions"),
+    ("tvms-cli-too-big-for-memory", lambda f: ["tvms", "-r", "100000", "-n", "1000000", "--out",
+                                           f.dir], "revolutions"),
+    ("tvms-points-2", lambda f: ["tvms", "-n", "2", "--out", f.dir], "points_per_mesh"),
+    ("tvms-points-text", lambda f: ["tvms", "-n", "many", "--out", f.dir], "--points-per-mesh"),
+    ("tvms-root-unknown", lambda f: ["tvms", "--root", "fillet", "--out", f.dir], "root"),
+    ("tvms-elasticity-unknown", lambda f: ["tvms", "--elasticity", "3d", "--out", f.dir],
+     "elasticity"),
+    ("tvms-fault-unknown-kind", lambda f: ["tvms", "--fault", "rust:pinion:0", "--out", f.dir],
+     "rust"),
+    ("tvms-fault-tooth-99", lambda f: ["tvms", "--fault", "missing:pinion:99", "--out", f.dir],
+     "tooth"),
+    ("tvms-gear-fault-never-meshes", lambda f: ["tvms", "--fault", "missing:gear:40", "-r", "1",
+                                                "-n", "8", "--out", f.dir], "revolutions"),
+    ("tvms-config-missing", lambda f: ["tvms", "--config", f.dir + "/nope.toml", "--out", f.dir],
+     "nope.toml"),
+    ("tvms-config-typo", lambda f: ["tvms", "--config", f.bad_key, "--out", f.dir], "pinion_mas"),
+    ("simulate-config-missing", lambda f: ["simulate", f.dir + "/nope.toml", "--out", f.dir],
+     "nope.toml"),
+    ("simulate-duration-nan", lambda f: ["simulate", f.ok, "--duration", "nan", "--out", f.dir],
+     "--duration"),
+    ("simulate-duration-negative", lambda f: ["simulate", f.ok, "--duration", "-1", "--out",
+                                              f.dir], "--duration"),
+    ("simulate-duration-too-short", lambda f: ["simulate", f.ok, "--duration", "0.05", "--out",
+                                               f.dir], "--duration"),
+    ("simulate-fs-zero", lambda f: ["simulate", f.ok, "--fs", "0", "--out", f.dir], "--fs"),
+    ("simulate-out-is-a-file", lambda f: ["simulate", f.ok, "--out", f.a_file], "--out"),
+    ("simulate-same-stem-twice", lambda f: ["simulate", f.ok, f.ok, "--out", f.dir], "configs"),
+    ("simulate-config-typo", lambda f: ["simulate", f.bad_key, "--out", f.dir], "pinion_mas"),
+    ("simulate-an-hour", lambda f: ["simulate", f.long, "--out", f.dir, "--no-plots"],
+     "duration"),
+    ("simulate-stiffness-too-fine", lambda f: ["simulate", f.fine, "--out", f.dir, "--no-plots"],
+     "revolutions"),
+    ("demo-duration-nan", lambda f: ["demo", "--duration", "nan", "--out", f.dir], "--duration"),
+    ("demo-out-is-a-file", lambda f: ["demo", "--out", f.a_file], "--out"),
+    ("dataset-spec-missing", lambda f: ["dataset", f.dir + "/nope.toml", "--out", f.dir + "/s"],
+     "nope.toml"),
+    ("dataset-dask-remote", lambda f: ["dataset", f.spec, "--out", f.dir + "/s", "--dask",
+                                       "remote"], "--dask"),
+    ("dataset-scheduler-and-dask", lambda f: ["dataset", f.spec, "--out", f.dir + "/s",
+                                              "--dask", "local", "--scheduler", "tcp://h:1"],
+     "--scheduler"),
+    ("dataset-workers-zero", lambda f: ["dataset", f.spec, "--out", f.dir + "/s", "-j", "0"],
+     "--workers"),
+    ("dataset-out-under-a-file", lambda f: ["dataset", f.spec, "--out", f.a_file + "/s.zarr"],
+     "--out"),
+    ("unknown-command", lambda f: ["simulat"], "simulat"),
+    ("unknown-option", lambda f: ["tvms", "--revolution", "2"], "--revolution"),
+]
+
+
+@pytest.mark.parametrize("argv, named", [pytest.param(a, n, id=i) for i, a, n in CLI])
+def test_the_cli_exits_2_with_one_line_naming_the_option(tmp_path, monkeypatch, capsys, argv,
+                                                         named):
+    from geardyn.cli import main
+
+    monkeypatch.setenv("GEARDYN_MAX_MEMORY", LIMIT)
+    monkeypatch.chdir(tmp_path)
+    files = _files(tmp_path)
+    before = set(os.listdir(tmp_path))
+    assert main(argv(files)) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    # warnings (the reference rig's foundation-fit note) are lines of their own
+    errors = [line for line in lines if not line.startswith("geardyn: warning: ")]
+    assert len(errors) == 1, f"not one line: {lines!r}"
+    err = errors[0]
+    assert err.startswith("geardyn: error: "), err
+    assert named.lower() in err.lower(), f"{named!r} not named in: {err}"
+    assert set(os.listdir(tmp_path)) == before  # refused before writing anything
+    assert not (tmp_path.parent.parent / "escaped.csv").exists()
+
+
+def test_the_probe_covers_at_least_100_inputs_across_api_and_cli():
+    # issue 13 asks for >= 100 bad inputs across the API and the CLI
+    assert len(API) + len(CLI) >= 100
+    assert len({i for i, _, _ in API} | {i for i, _, _ in CLI}) == len(API) + len(CLI)
