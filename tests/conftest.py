@@ -29,3 +29,9 @@ def gear0() -> Path:
     if root is None or not (root / "gear0" / "Chan12.mat").is_file():
         pytest.skip("measured data ../shared/data/measured/gear0 is absent beside the clone")
     return root / "gear0"
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _fe_cache_in_tmp(tmp_path_factory):
+    # FE influence tables are cached on disk: the tests never write to the user's cache
+    os.environ["GEARDYN_CACHE_DIR"] = str(tmp_path_factory.mktemp("fe-cache"))

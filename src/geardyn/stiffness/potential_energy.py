@@ -442,7 +442,8 @@ def _compliance_from(gear, grid, integrals, contact_radius, elasticity):
 def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
                      elasticity: str = "plane_strain", faults=(), gauss_points: int = GAUSS_POINTS,
                      fillet_segments: int = FILLET_SEGMENTS,
-                     involute_segments: int = INVOLUTE_SEGMENTS) -> ToothCompliance:
+                     involute_segments: int = INVOLUTE_SEGMENTS, model: str = "pe",
+                     mesh=None) -> ToothCompliance:
     r"""Compliance terms of one tooth loaded at contact radii on its involute flank.
 
     Parameters
@@ -469,6 +470,15 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
         Quadrature grid: Gauss points per segment, segments on the fillet (graded towards the
         root) and on the involute (uniform in pressure angle). The defaults are converged to
         better than 1e-6 relative (``tests/stiffness``).
+    model : {"pe", "fe"}
+        ``"pe"`` (default): this potential-energy beam + Sainsot foundation (the seed's model).
+        ``"fe"``: the plane finite-element model of the whole gear, bore clamped
+        (:func:`geardyn.stiffness.fe.fe_tooth_compliance`, ``docs/fe.md``): ``.total`` is the
+        deflection along the line of action where it crosses the tooth centre line, per unit
+        load, without the local contact indentation; the four terms are the PE terms scaled to
+        that total (the FE does not split it). Needs ``root="trochoid"``; cached on disk.
+    mesh : FEMeshOptions or None
+        Mesh of the FE model (``model="fe"`` only); None: the default mesh.
 
     Returns
     -------
@@ -499,6 +509,16 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
     faults = as_faults(faults)
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
+    if require_choice("model", model, ("pe", "fe")) == "fe":
+        if root != "trochoid":
+            raise GearDesignError(
+                f"model='fe' meshes the real tooth: root must be 'trochoid'; got {root!r}")
+        from geardyn.stiffness.fe.compliance import fe_tooth_compliance
+
+        return fe_tooth_compliance(gear, contact_radius, elasticity=elasticity, faults=faults,
+                                   mesh=mesh)
+    if mesh is not None:
+        raise GearDesignError("mesh is an option of model='fe'; got model='pe' with a mesh")
     grid_size = (require_int("gauss_points", gauss_points, 2, 64),
                  require_int("fillet_segments", fillet_segments, 1, 1000),
                  require_int("involute_segments", involute_segments, 1, 1000))
