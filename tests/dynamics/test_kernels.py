@@ -21,7 +21,7 @@ def short_plan(request, system, extended_system, tables):
 def _run(integrate, plan):
     q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
     status = integrate(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
-                       plan.table, plan.table.shape[0], q, v, a, force, loss)
+                       plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
     return status, q, v, a, force, loss
 
 
@@ -31,8 +31,7 @@ def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
     monkeypatch.setattr(K, "accel", K.accel.py_func)
     monkeypatch.setattr(K, "accel_extended", K.accel_extended.py_func)
     monkeypatch.setattr(K, "accel_any", K.accel_any.py_func)
-    monkeypatch.setattr(K, "integrate_geometric", K.integrate_geometric.py_func)
-    monkeypatch.setattr(K, "integrate_extended", K.integrate_extended.py_func)
+    monkeypatch.setattr(K, "shaft_angle", K.shaft_angle.py_func)
     monkeypatch.setattr(K, "_runaway", K._runaway.py_func)
     monkeypatch.setattr(K, "table_value", K.table_value.py_func)
     monkeypatch.setattr(K, "table_position", K.table_position.py_func)

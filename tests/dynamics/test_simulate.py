@@ -133,7 +133,8 @@ def test_divergence_names_the_dof_and_the_time(system, tvms):
     coarse = dataclasses.replace(plan, dt=plan.dt * 80 / plan.n_sub, n_sub=1)
     q, v, a, force, loss = (x[0] for x in _allocate(1, coarse.n_store))
     status = K.integrate(coarse.q0, coarse.v0, coarse.t0, coarse.dt, 1, coarse.n_store,
-                         coarse.params, coarse.table, coarse.table.shape[0], q, v, a, force, loss)
+                         coarse.params, coarse.table, coarse.table.shape[0], coarse.speed, q, v,
+                         a, force, loss)
     assert status[0] == 1
     with pytest.raises(SimulationDivergedError,
                        match=r"diverged in (x|y|theta)_(p|g) at t = \d\.\d+e?-?\d* s of the "

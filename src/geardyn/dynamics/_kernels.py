@@ -15,6 +15,10 @@ Array rules (one place where "no Python objects" holds):
   ``geardyn.dynamics.pair_table``); their offsets and sizes live in ``params`` (``P_EXT_*``),
   so the packed table pads into a batch array like a geometric one.
 - State: ``q`` = (x_p, y_p, theta_p, x_g, y_g, theta_g) [m, m, rad, m, m, rad], ``v`` = dq/dt.
+- ``speed`` is the shaft-angle profile (``shaft_angle``): empty (0, 2) at constant speed, else
+  (n, 2) nodes (angle, d angle / dt times the node spacing) on a uniform time grid.
+- The right-hand sides take the pinion angle, not the time: the integrator reads it from
+  ``shaft_angle`` at each stage's time, so both contact models share one RK4 loop.
 - Outputs are preallocated by the caller; a kernel returns a status vector
   ``(code, sample, dof)``: code 0 = success, 1 = a non-finite or runaway state at that output
   sample in that DOF.
@@ -47,7 +51,9 @@ P_EXT_MAP, P_EXT_N_PAIRS, P_EXT_POINTS, P_EXT_N_LOC = 30, 31, 32, 33
 P_EXT_S0, P_EXT_H, P_EXT_OFFSET, P_LOA, P_PITCH = 34, 35, 36, 37, 38
 P_N_ANGLE, P_N_GEOM = 39, 40
 P_EXT_LOOKUP, P_EXT_LOOKUP_ROWS = 41, 42
-N_PARAMS = 43
+# speed profile (``shaft_angle``): time of its first node [s], nodes per second [1/s]
+P_SPEED_T0, P_SPEED_RATE = 43, 44
+N_PARAMS = 45
 MODE_GEOMETRIC, MODE_EXTENDED = 0.0, 1.0
 
 # mesh table rows
@@ -121,8 +127,8 @@ def derive_params(params):
 
 
 @njit(cache=True, inline="always")
-def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
-    """Accelerations of the 6-DOF pair at time ``t`` (x: displacements, w: velocities).
+def accel(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
+    """Accelerations of the 6-DOF pair at pinion ``angle`` [rad] (x: displacements, w: velocities).
 
     Returns ``(a0, ..., a5, mesh force, contact state)`` as scalars: the integrator keeps the
     whole state in registers (about twice as fast as going through small arrays).
@@ -136,8 +142,8 @@ def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_ta
         F = k(phi) (y + b) + c_m y'      for y < -b (back flank, only when a backlash b > 0),
         F = 0                            otherwise (teeth separated, or k = 0: no pair),
 
-    with phi = omega_p t the nominal pinion angle. Signs follow from the mesh potential
-    k y^2 / 2, so F pushes the pinion back (-y) and the gear forward (+y):
+    with phi the pinion angle (``shaft_angle``: omega_p t at constant speed). Signs follow
+    from the mesh potential k y^2 / 2, so F pushes the pinion back (-y) and the gear forward (+y):
 
         m_p x_p'' + c_px x_p' + k_px x_p = +F_f       F_f = mu F A(phi)
         m_g x_g'' + c_gx x_g' + k_gx x_g = -F_f
@@ -155,7 +161,7 @@ def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_ta
     """
     r_p = params[P_R_P]
     r_g = params[P_R_G]
-    i, frac = table_position(n_table, params[P_PERIOD], params[P_OMEGA] * t)
+    i, frac = table_position(n_table, params[P_PERIOD], angle)
     j = i + 1 if i + 1 < n_table else 0
     # cubic Hermite basis on the unit interval
     f2 = frac * frac
@@ -209,7 +215,8 @@ def accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_ta
 
 
 @njit(cache=True, inline="always")
-def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
+def accel_extended(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table,
+                   n_table):
     """``accel`` with each tooth pair's own gap: corner contact before A and after E.
 
     Same arguments as ``accel`` (``n_table``, the packed table's length, is not needed).
@@ -241,7 +248,7 @@ def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, ta
     y = x1 - x4 + r_p * x2 - r_g * x5
     dy = w1 - w4 + r_p * w2 - r_g * w5
     n_angle = params[P_N_ANGLE]
-    u = params[P_OMEGA] * t * (n_angle / params[P_PERIOD])
+    u = angle * (n_angle / params[P_PERIOD])
     u -= math.floor(u / n_angle) * n_angle
     v = u + params[P_EXT_OFFSET]  # local node index of pair 0
     base = math.floor(v)
@@ -302,7 +309,7 @@ def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, ta
             state = CONTACT_DRIVE
     elif backlash > 0.0 and y < -backlash:
         n_geom = int(params[P_N_GEOM])
-        i, fr = table_position(n_geom, params[P_PERIOD], params[P_OMEGA] * t)
+        i, fr = table_position(n_geom, params[P_PERIOD], angle)
         j = i + 1 if i + 1 < n_geom else 0
         b2 = fr * fr
         c = 1.0 - fr
@@ -337,20 +344,47 @@ def accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, ta
 
 
 @njit(cache=True, inline="always")
-def accel_any(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
+def accel_any(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table):
     """``accel`` or ``accel_extended`` by ``params[P_MODE]`` (a branch the CPU predicts)."""
     if params[P_MODE] != MODE_GEOMETRIC:
-        return accel_extended(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table,
-                              n_table)
-    return accel(t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
+        return accel_extended(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params,
+                              table, n_table)
+    return accel(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
+
+
+@njit(cache=True, inline="always")
+def shaft_angle(t, params, speed):
+    """Pinion angle [rad] at time ``t`` [s]: omega_p t, or read from the speed profile.
+
+    ``speed`` is empty at constant speed. Otherwise it holds (n, 2) nodes on a uniform time
+    grid (first node at ``params[P_SPEED_T0]``, ``params[P_SPEED_RATE]`` nodes per second):
+    the angle and its time derivative times the node spacing, read by a cubic Hermite --
+    the same basis as the mesh table, exact for a constant speed and C1 in the angle.
+    """
+    if speed.shape[0] == 0:
+        return params[P_OMEGA] * t
+    u = (t - params[P_SPEED_T0]) * params[P_SPEED_RATE]
+    j = int(math.floor(u))
+    last = speed.shape[0] - 2
+    if j > last:  # the last step ends on the last node up to rounding
+        j = last
+    elif j < 0:
+        j = 0
+    frac = u - j
+    f2 = frac * frac
+    g = 1.0 - frac
+    g2 = g * g
+    return ((1.0 + 2.0 * frac) * g2 * speed[j, 0] + frac * g2 * speed[j, 1]
+            + f2 * (3.0 - 2.0 * frac) * speed[j + 1, 0] - f2 * g * speed[j + 1, 1])
 
 
 @njit(cache=True)
 def rhs(t, q, v, params, table, n_table, a):
-    """``accel_any`` on arrays: fills ``a`` (6,) and returns (mesh force, contact state)."""
+    """``accel_any`` on arrays at the nominal angle omega_p t: fills ``a`` (6,) and returns
+    (mesh force, contact state)."""
     a[0], a[1], a[2], a[3], a[4], a[5], force, state = accel_any(
-        t, q[0], q[1], q[2], q[3], q[4], q[5], v[0], v[1], v[2], v[3], v[4], v[5],
-        params, table, n_table)
+        params[P_OMEGA] * t, q[0], q[1], q[2], q[3], q[4], q[5], v[0], v[1], v[2], v[3], v[4],
+        v[5], params, table, n_table)
     return force, state
 
 
@@ -361,34 +395,20 @@ def _runaway(x, w, a):
 
 
 @njit(cache=True)
-def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
+def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
               out_q, out_v, out_a, out_force, out_loss):
     """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
 
-    The contact model (``params[P_MODE]``) is chosen once per run: ``integrate_geometric``
-    (``accel``) or ``integrate_extended`` (``accel_extended``), each with its right-hand side
-    inlined, so neither pays for the other.
-    """
-    if params[P_MODE] != MODE_GEOMETRIC:
-        return integrate_extended(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
-                                  out_q, out_v, out_a, out_force, out_loss)
-    return integrate_geometric(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
-                               out_q, out_v, out_a, out_force, out_loss)
-
-
-@njit(cache=True)
-def integrate_geometric(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
-                        out_q, out_v, out_a, out_force, out_loss):
-    """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
-
     Stores ``n_store`` samples, the first at ``t0`` [s]: displacement, velocity and acceleration
     (6, n_store), the mesh force (n_store,) and a contact-loss flag (n_store,) that is set when
     no mesh force was transmitted at any right-hand-side evaluation since the previous sample.
-    Returns the status vector (code, sample, dof).
+    The pinion angle of every evaluation comes from ``shaft_angle`` (``speed``: empty at
+    constant speed). Returns the status vector (code, sample, dof).
 
     The state lives in scalars, not arrays, so that it stays in registers (twice as fast):
-    x, w = displacements and velocities; stage velocities k, m, n and accelerations a, b, c, d;
-    sq, sv = the RK4 weighted sums.
+    x, w = displacements and velocities at the step's start; k, m, n = the velocities of
+    stages 2-4; a, b, c, d = the accelerations of stages 1-4. ``accel_any`` (both contact
+    models) is inlined into each stage.
     """
     x0, x1, x2, x3, x4, x5 = q0[0], q0[1], q0[2], q0[3], q0[4], q0[5]
     w0, w1, w2, w3, w4, w5 = v0[0], v0[1], v0[2], v0[3], v0[4], v0[5]
@@ -399,8 +419,9 @@ def integrate_geometric(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
     n_steps = (n_store - 1) * n_sub
     for step in range(n_steps + 1):
         t = t0 + step * dt  # from the step count: no round-off drift over long runs
-        a0, a1, a2, a3, a4, a5, force, state = accel(
-            t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
+        a0, a1, a2, a3, a4, a5, force, state = accel_any(
+            shaft_angle(t, params, speed), x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5,
+            params, table, n_table)
         lost = lost or state == CONTACT_LOST
         if step % n_sub == 0:
             s = step // n_sub
@@ -421,109 +442,28 @@ def integrate_geometric(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
             lost = False
             if step == n_steps:
                 break
+        angle_half = shaft_angle(t + h, params, speed)
         # stage 2 at t + dt/2 from the stage-1 slopes (w, a)
         k0, k1, k2, k3, k4, k5 = (w0 + h * a0, w1 + h * a1, w2 + h * a2,
                                   w3 + h * a3, w4 + h * a4, w5 + h * a5)
-        b0, b1, b2, b3, b4, b5, force, state = accel(
-            t + h, x0 + h * w0, x1 + h * w1, x2 + h * w2, x3 + h * w3, x4 + h * w4,
+        b0, b1, b2, b3, b4, b5, force, state = accel_any(
+            angle_half, x0 + h * w0, x1 + h * w1, x2 + h * w2, x3 + h * w3, x4 + h * w4,
             x5 + h * w5, k0, k1, k2, k3, k4, k5, params, table, n_table)
         lost = lost or state == CONTACT_LOST
         # stage 3 at t + dt/2 from the stage-2 slopes (k, b)
         m0, m1, m2, m3, m4, m5 = (w0 + h * b0, w1 + h * b1, w2 + h * b2,
                                   w3 + h * b3, w4 + h * b4, w5 + h * b5)
-        c0, c1, c2, c3, c4, c5, force, state = accel(
-            t + h, x0 + h * k0, x1 + h * k1, x2 + h * k2, x3 + h * k3, x4 + h * k4,
+        c0, c1, c2, c3, c4, c5, force, state = accel_any(
+            angle_half, x0 + h * k0, x1 + h * k1, x2 + h * k2, x3 + h * k3, x4 + h * k4,
             x5 + h * k5, m0, m1, m2, m3, m4, m5, params, table, n_table)
         lost = lost or state == CONTACT_LOST
         # stage 4 at t + dt from the stage-3 slopes (m, c)
         n0, n1, n2, n3, n4, n5 = (w0 + dt * c0, w1 + dt * c1, w2 + dt * c2,
                                   w3 + dt * c3, w4 + dt * c4, w5 + dt * c5)
-        d0, d1, d2, d3, d4, d5, force, state = accel(
-            t + dt, x0 + dt * m0, x1 + dt * m1, x2 + dt * m2, x3 + dt * m3, x4 + dt * m4,
-            x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table, n_table)
-        lost = lost or state == CONTACT_LOST
-        x0 += sixth * (w0 + 2.0 * (k0 + m0) + n0)
-        x1 += sixth * (w1 + 2.0 * (k1 + m1) + n1)
-        x2 += sixth * (w2 + 2.0 * (k2 + m2) + n2)
-        x3 += sixth * (w3 + 2.0 * (k3 + m3) + n3)
-        x4 += sixth * (w4 + 2.0 * (k4 + m4) + n4)
-        x5 += sixth * (w5 + 2.0 * (k5 + m5) + n5)
-        w0 += sixth * (a0 + 2.0 * (b0 + c0) + d0)
-        w1 += sixth * (a1 + 2.0 * (b1 + c1) + d1)
-        w2 += sixth * (a2 + 2.0 * (b2 + c2) + d2)
-        w3 += sixth * (a3 + 2.0 * (b3 + c3) + d3)
-        w4 += sixth * (a4 + 2.0 * (b4 + c4) + d4)
-        w5 += sixth * (a5 + 2.0 * (b5 + c5) + d5)
-    return status
-
-
-@njit(cache=True)
-def integrate_extended(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
-                       out_q, out_v, out_a, out_force, out_loss):
-    """``integrate_geometric`` with ``accel_extended``: the same loop, line for line (a
-    separate function so that each right-hand side is inlined into its own loop; a function
-    argument would not be inlined and costs about 25 %).
-
-    Stores ``n_store`` samples, the first at ``t0`` [s]: displacement, velocity and acceleration
-    (6, n_store), the mesh force (n_store,) and a contact-loss flag (n_store,) that is set when
-    no mesh force was transmitted at any right-hand-side evaluation since the previous sample.
-    Returns the status vector (code, sample, dof).
-
-    The state lives in scalars, not arrays, so that it stays in registers (twice as fast):
-    x, w = displacements and velocities; stage velocities k, m, n and accelerations a, b, c, d;
-    sq, sv = the RK4 weighted sums.
-    """
-    x0, x1, x2, x3, x4, x5 = q0[0], q0[1], q0[2], q0[3], q0[4], q0[5]
-    w0, w1, w2, w3, w4, w5 = v0[0], v0[1], v0[2], v0[3], v0[4], v0[5]
-    status = np.zeros(3, dtype=np.int64)
-    lost = False
-    h = 0.5 * dt
-    sixth = dt / 6.0
-    n_steps = (n_store - 1) * n_sub
-    for step in range(n_steps + 1):
-        t = t0 + step * dt  # from the step count: no round-off drift over long runs
-        a0, a1, a2, a3, a4, a5, force, state = accel_extended(
-            t, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table)
-        lost = lost or state == CONTACT_LOST
-        if step % n_sub == 0:
-            s = step // n_sub
-            state_now = ((x0, w0, a0), (x1, w1, a1), (x2, w2, a2),
-                         (x3, w3, a3), (x4, w4, a4), (x5, w5, a5))
-            for d in range(6):
-                x, w, a = state_now[d]
-                out_q[d, s] = x
-                out_v[d, s] = w
-                out_a[d, s] = a
-                if _runaway(x, w, a):
-                    status[0] = 1
-                    status[1] = s
-                    status[2] = d
-                    return status
-            out_force[s] = force
-            out_loss[s] = lost
-            lost = False
-            if step == n_steps:
-                break
-        # stage 2 at t + dt/2 from the stage-1 slopes (w, a)
-        k0, k1, k2, k3, k4, k5 = (w0 + h * a0, w1 + h * a1, w2 + h * a2,
-                                  w3 + h * a3, w4 + h * a4, w5 + h * a5)
-        b0, b1, b2, b3, b4, b5, force, state = accel_extended(
-            t + h, x0 + h * w0, x1 + h * w1, x2 + h * w2, x3 + h * w3, x4 + h * w4,
-            x5 + h * w5, k0, k1, k2, k3, k4, k5, params, table, n_table)
-        lost = lost or state == CONTACT_LOST
-        # stage 3 at t + dt/2 from the stage-2 slopes (k, b)
-        m0, m1, m2, m3, m4, m5 = (w0 + h * b0, w1 + h * b1, w2 + h * b2,
-                                  w3 + h * b3, w4 + h * b4, w5 + h * b5)
-        c0, c1, c2, c3, c4, c5, force, state = accel_extended(
-            t + h, x0 + h * k0, x1 + h * k1, x2 + h * k2, x3 + h * k3, x4 + h * k4,
-            x5 + h * k5, m0, m1, m2, m3, m4, m5, params, table, n_table)
-        lost = lost or state == CONTACT_LOST
-        # stage 4 at t + dt from the stage-3 slopes (m, c)
-        n0, n1, n2, n3, n4, n5 = (w0 + dt * c0, w1 + dt * c1, w2 + dt * c2,
-                                  w3 + dt * c3, w4 + dt * c4, w5 + dt * c5)
-        d0, d1, d2, d3, d4, d5, force, state = accel_extended(
-            t + dt, x0 + dt * m0, x1 + dt * m1, x2 + dt * m2, x3 + dt * m3, x4 + dt * m4,
-            x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table, n_table)
+        d0, d1, d2, d3, d4, d5, force, state = accel_any(
+            shaft_angle(t + dt, params, speed), x0 + dt * m0, x1 + dt * m1, x2 + dt * m2,
+            x3 + dt * m3, x4 + dt * m4, x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table,
+            n_table)
         lost = lost or state == CONTACT_LOST
         x0 += sixth * (w0 + 2.0 * (k0 + m0) + n0)
         x1 += sixth * (w1 + 2.0 * (k1 + m1) + n1)
@@ -541,18 +481,19 @@ def integrate_extended(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
 
 
 @njit(cache=True, parallel=True)
-def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table,
+def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table, speed,
                     out_q, out_v, out_a, out_force, out_loss):
     """``integrate`` over many parameter sets in parallel threads (first axis = run).
 
     ``t0``, ``dt``, ``n_sub``, ``n_store`` and ``n_table`` are per run (outputs are sized for
-    the largest ``n_store``). Returns the (n_runs, 3) status array.
+    the largest ``n_store``); ``speed`` (constant speed only: empty) is shared. Returns the
+    (n_runs, 3) status array.
     """
     n_runs = q0.shape[0]
     status = np.zeros((n_runs, 3), dtype=np.int64)
     for run in prange(n_runs):
         status[run] = integrate(q0[run], v0[run], t0[run], dt[run], n_sub[run], n_store[run],
-                                params[run], tables[run], n_table[run], out_q[run],
+                                params[run], tables[run], n_table[run], speed, out_q[run],
                                 out_v[run], out_a[run], out_force[run], out_loss[run])
     return status
 

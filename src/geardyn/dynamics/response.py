@@ -94,6 +94,10 @@ class Response:
         Integration time of the first sample [s] (settling time).
     time_step : float
         Integration step used [s].
+    pinion_angle : ndarray (n,)
+        Pinion angle at each sample [rad]: omega_p (start_time + time) at constant speed, the
+        integrated shaft angle with a ``speed_ratio`` (0 mod 2 pi at the start when the settle is
+        whole turns); the angle the mesh table was read at, so a tacho can be derived from it.
     """
 
     time: np.ndarray
@@ -104,6 +108,7 @@ class Response:
     faults: tuple
     start_time: float
     time_step: float
+    pinion_angle: np.ndarray
     _channels: _Channels = field(repr=False, compare=False)
 
     # The state is filtered on first access (``_Channels``): a caller that reads one sensor
@@ -126,11 +131,6 @@ class Response:
         r_p, r_g = self.system.pinion_base_radius, self.system.gear_base_radius
         return (row("displacement", 1) - row("displacement", 4)
                 + r_p * row("displacement", 2) - r_g * row("displacement", 5))
-
-    @property
-    def pinion_angle(self) -> np.ndarray:
-        """Nominal pinion angle [rad] at each sample (0 at the start when settle is whole turns)."""
-        return self.system.omega_pinion * (self.start_time + self.time)
 
     def signal(self, direction_deg: float | None = None, location: str = "pinion",
                quantity: str = "acceleration") -> np.ndarray:

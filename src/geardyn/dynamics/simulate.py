@@ -278,10 +278,12 @@ class _Plan:
     fir: np.ndarray | None
     fs: float
     start_time: float
+    speed: np.ndarray         # (n_store, 2) shaft-angle nodes (``_kernels.shaft_angle``), or (0, 2)
+    pinion_angle: np.ndarray  # (n_out,) pinion angle of the output samples [rad]
 
 
 def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
-          initial_state) -> _Plan:
+          initial_state, speed_ratio=None) -> _Plan:
     if not isinstance(system, GearSystem):
         raise GearDesignError(f"system must be a GearSystem; got {type(system).__name__}")
     duration = require_in_range("duration", duration, 0.0, 3600.0, low_open=True)
@@ -342,8 +344,55 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
             params[index] = value
         if initial_state is None:
             q0 = static_state_extended(system, params, kernel_table, q0)
+    record_time = start_time + np.arange(n_out) / fs
+    if speed_ratio is None:
+        speed = np.zeros((0, 2))
+        pinion_angle = system.omega_pinion * record_time
+    else:
+        node_time = t0 + np.arange(n_store) * store_interval
+        angle, rate = _shaft_angle(speed_ratio, record_time, node_time, start_time)
+        speed = np.ascontiguousarray(np.stack([system.omega_pinion * angle,
+                                               system.omega_pinion * store_interval * rate], -1))
+        pinion_angle = system.omega_pinion * _shaft_angle(speed_ratio, record_time, record_time,
+                                                          start_time)[0]
+        params[K.P_SPEED_T0], params[K.P_SPEED_RATE] = t0, 1.0 / store_interval
     return _Plan(system, faults, params, kernel_table, q0, v0, t0, dt, n_sub, n_skip, n_store,
-                 n_out, oversample, fir, fs, start_time)
+                 n_out, oversample, fir, fs, start_time, speed, pinion_angle)
+
+
+MAX_SPEED_RATIO = 10.0
+
+
+def _shaft_angle(speed_ratio, record_time, t, start_time):
+    r"""Integrated speed ratio: (angle / omega_0 [s], ratio [-]) at the times ``t`` [s].
+
+    The ratio r = omega / omega_0 given per output sample (``record_time``) is read between
+    the samples by a monotone C1 cubic (PCHIP: no overshoot, so it stays positive) and held at
+    its first and last values before and after the record (the settling time runs at r[0]).
+    The angle is its exact integral, theta(t) = omega_0 [t_s + int_{t_s}^t r dt'], so that the
+    record still starts at the nominal angle omega_0 t_s of the settle t_s (whole revolutions
+    by default).
+    """
+    n_out = record_time.size
+    r = require_finite_array("speed_ratio", speed_ratio, ndim=1)
+    if r.shape != (n_out,):
+        raise GearDesignError(f"speed_ratio must hold one value per output sample "
+                              f"(round(duration * fs) = {n_out}); got shape {r.shape}")
+    if r.min() <= 0.0 or r.max() > MAX_SPEED_RATIO:
+        raise GearDesignError(f"speed_ratio must be in (0, {MAX_SPEED_RATIO:g}] (the pinion speed "
+                              f"over its nominal value; the drive flank must stay loaded forward);"
+                              f" got min {float(r.min())!r}, max {float(r.max())!r}")
+    first, last = record_time[0], record_time[-1]
+    before = np.minimum(t - first, 0.0)
+    after = np.maximum(t - last, 0.0)
+    if n_out == 1:
+        return start_time + r[0] * (before + after), np.full(t.shape, r[0])
+    import scipy.interpolate
+
+    ratio = scipy.interpolate.PchipInterpolator(record_time, r, extrapolate=False)
+    inside = np.clip(t, first, last)
+    angle = start_time + ratio.antiderivative()(inside) + r[0] * before + r[-1] * after
+    return angle, ratio(inside)
 
 
 def _require_run_memory(system: GearSystem, duration: float, settle, fs: float,
@@ -418,7 +467,7 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
     return Response(time=np.arange(plan.n_out) / plan.fs, mesh_force=force_out,
                     contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
                     start_time=plan.start_time, time_step=plan.dt,
-                    _channels=_Channels(plan, q, v, a))
+                    pinion_angle=plan.pinion_angle, _channels=_Channels(plan, q, v, a))
 
 
 # --------------------------------------------------------------------------------------------
@@ -427,7 +476,7 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
 def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0,
              settle: float | None = None, stiffness: Any = None, *,
              time_step: float | None = None, anti_alias: bool = True,
-             initial_state: Any = None) -> Response:
+             initial_state: Any = None, speed_ratio: Any = None) -> Response:
     r"""Vibration of the gear pair over ``duration`` seconds, sampled at ``fs``.
 
     Parameters
@@ -461,6 +510,15 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
         Displacement and velocity at the start of the run (t = 0, or up to one stored sample
         and the filter's half length earlier); default: the static deflection at rest
         (``static_deflection``), which shortens the transient.
+    speed_ratio : array (n,), optional
+        Instantaneous pinion speed over its nominal value, omega(t) / omega_0, at each output
+        sample (n = round(duration * fs)), each in (0, 10]. The mesh table is read at the
+        integrated shaft angle theta(t) = omega_0 [settle + int_settle^t r dt'], with r read
+        between the samples by a monotone C1 cubic and held at r[0] through the settling time
+        (``Response.pinion_angle`` gives theta per sample). The speed is imposed (a rigid-body
+        motion that the mass-orthogonal projection keeps out of the vibration); the torques,
+        the mesh damping and the default settle and step stay those of ``system``. Default:
+        constant nominal speed.
 
     Returns
     -------
@@ -472,10 +530,10 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
         Bad input; ``SimulationDivergedError`` (a subclass) when the state becomes non-finite.
     """
     plan = _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
-                 initial_state)
+                 initial_state, speed_ratio)
     q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
     status = K.integrate(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
-                         plan.table, plan.table.shape[0], q, v, a, force, loss)
+                         plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
     _raise_if_diverged(status, plan)
     return _finish(plan, q, v, a, force, loss)
 
@@ -542,7 +600,8 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
             np.array([p.q0 for p in plans]), np.array([p.v0 for p in plans]),
             np.array([p.t0 for p in plans]),
             np.array([p.dt for p in plans]), np.array([p.n_sub for p in plans], dtype=np.int64),
-            n_store, np.array([p.params for p in plans]), tables, n_table, q, v, a, force, loss)
+            n_store, np.array([p.params for p in plans]), tables, n_table, np.zeros((0, 2)), q, v,
+            a, force, loss)
     finally:
         numba.set_num_threads(previous)
     out = []
