@@ -115,7 +115,8 @@ def suggest(value: str, allowed: Iterable[str]) -> str:
 def require_choice(name: str, value: object, allowed: Iterable[str]) -> str:
     """Return ``value`` if it is one of ``allowed``, else raise listing them (with a typo hint)."""
     allowed = tuple(allowed)
-    if value not in allowed:
+    # only text is compared: an array would make `in` ambiguous, a number never matches
+    if not isinstance(value, str) or value not in allowed:
         choices = ", ".join(repr(a) for a in allowed)
         raise GearDesignError(
             f"{name} must be one of {choices}; got {value!r}{suggest(str(value), allowed)}"

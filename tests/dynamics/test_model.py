@@ -46,20 +46,23 @@ def test_bearing_shapes_normalise_to_gear_by_direction(system, value, expected):
 
 
 @pytest.mark.parametrize("field, value, match", [
-    ("pinion_mass", 0.0, r"pinion_mass must be in \(0, inf\); got 0.0"),
-    ("gear_mass", -1.9, r"gear_mass must be in \(0, inf\); got -1.9"),
+    ("pinion_mass", 0.0, r"pinion_mass must be in \[1e-06, 1e\+06\]; got 0.0"),
+    ("gear_mass", -1.9, r"gear_mass must be in \[1e-06, 1e\+06\]; got -1.9"),
     ("pinion_inertia", float("nan"), r"pinion_inertia must be a finite real number; got nan"),
     ("gear_inertia", "big", r"gear_inertia must be a finite real number; got 'big'"),
-    ("bearing_stiffness", 0.0, r"bearing_stiffness must be in \(0, inf\); got 0.0"),
+    ("bearing_stiffness", 0.0, r"bearing_stiffness must be in \[1000, 1e\+16\]; got 0.0"),
     ("bearing_stiffness", (1e8, 1e8, 1e8), r"bearing_stiffness must be a scalar, \(pinion, gear\)"),
     ("bearing_stiffness", ((1e8, -1.0), 1e8), r"bearing_stiffness\[pinion\]\[y\] must be in"),
-    ("bearing_damping", -5.0, r"bearing_damping must be in \[0, inf\); got -5.0"),
+    ("bearing_damping", -5.0, r"bearing_damping must be in \[0, 1e\+10\]; got -5.0"),
     ("mesh_damping_ratio", 1.5, r"mesh_damping_ratio must be in \[0, 1\]; got 1.5"),
     ("friction_coefficient", 0.8, r"friction_coefficient must be in \[0, 0.5\]; got 0.8"),
     ("pinion_torque", -10.0, r"pinion_torque must be in \[0, inf\); got -10.0"),
     ("pinion_speed_rpm", 0.0, r"pinion_speed_rpm must be in \(0, 100000\]; got 0.0"),
     ("pinion_speed_rpm", float("inf"), r"pinion_speed_rpm must be a finite real number"),
     ("backlash", -1e-5, r"backlash must be in \[0, 0.001\]; got -1e-05"),
+    # issue 13 fuzz: a 1e-300 kg pinion made the eigenproblem fail (LinAlgError)
+    ("pinion_mass", 1e-300, r"pinion_mass must be in \[1e-06, 1e\+06\]; got 1e-300"),
+    ("pinion_inertia", 1e-300, r"pinion_inertia must be in \[1e-15, 1e\+07\]; got 1e-300"),
     ("pair", "23x84", r"pair must be a geardyn.GearPair"),
 ])
 def test_bad_input_names_parameter_range_and_value(system, field, value, match):

@@ -240,6 +240,32 @@ API = [
     ("sidebands-above-nyquist", lambda c: sg.sidebands(c.x, c.fs, mesh_frequency_hz=1e6,
                                                        shaft_frequency_hz=30.0), "fs"),
     ("noise-snr-text", lambda c: sg.add_noise(c.x, "20", 0), "snr_db"),
+    # --- found by the field-wise fuzz (every field x nan, inf, 0, -1, 1e300, 1e-300, text,
+    #     None, bool, list, complex, dict, array)
+    ("root-as-array", lambda c: mesh_stiffness(c.pair, root=np.array(["a", "b"])), "root"),
+    ("fault-gear-as-array", lambda c: RootCrack(gear=np.array(["pinion", "gear"])), "gear"),
+    ("spectrum-db-yes", lambda c: sg.spectrum(c.x, c.fs, db="yes"), "db"),
+    ("envelope-band-below-resolution", lambda c: sg.envelope_spectrum(c.x, 1e300,
+                                                                      (2000.0, 8000.0)), "band"),
+    ("iso-of-a-gear", lambda c: geardyn.iso6336.method_b(c.pinion), "pair"),
+    ("plot-tooth-of-text", lambda c: geardyn.plot_tooth("z23"), "gear"),
+    ("plot-tvms-of-a-response", lambda c: geardyn.plot_mesh_stiffness(c.response), "ms"),
+    ("signal-direction-1e300", lambda c: c.response.signal(direction_deg=1e300), "direction_deg"),
+    ("pit-centre-1e300", lambda c: check_faults(c.pair, [SurfacePit(center_radius=1e300)]),
+     "center_radius"),
+    ("crack-depth-end-through", lambda c: check_faults(c.pair, [RootCrack(depth_end=1.0)]),
+     "depth_end"),
+    ("torque-1e9", lambda c: _sys(c, pinion_torque=1e9), "pinion_torque"),
+    ("pinion-mass-1e-300", lambda c: _sys(c, pinion_mass=1e-300), "pinion_mass"),
+    ("gear-inertia-1e-300", lambda c: _sys(c, gear_inertia=1e-300), "gear_inertia"),
+    ("bearing-stiffness-1e300", lambda c: _sys(c, bearing_stiffness=1e300), "bearing_stiffness"),
+    ("fs-1e-300", lambda c: simulate(c.system, 0.01, fs=1e-300, stiffness=c.record), "fs"),
+    ("time-step-1e-300", lambda c: simulate(c.system, 0.01, stiffness=c.record, time_step=1e-300),
+     "time_step"),
+    ("duration-below-one-sample", lambda c: simulate(c.system, 1e-300, stiffness=c.record),
+     "duration"),
+    ("default-settle-of-a-frozen-mesh", lambda c: simulate(dataclasses.replace(
+        c.system, pinion_speed_rpm=1e-6), 0.01, stiffness=c.record), "settle"),
 ]
 
 

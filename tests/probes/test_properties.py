@@ -5,7 +5,8 @@ points. The laws checked come from the physics, not from the code: a stiffness i
 non-negative, a healthy mesh is never without a loaded pair (contact ratio >= 1) and repeats
 every mesh period 2 pi / z_p, a fault only removes material or contact width (never stiffer,
 and only on the pairs that carry the faulted tooth), and a run stays finite with no tensile
-mesh force. The example budgets are fixed and small, so the file runs in seconds.
+mesh force (a negative force is the back flanks' push across the backlash). The example
+budgets are fixed and small, so the file runs in seconds.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from geardyn import (
 from geardyn.faults import fault_period_revolutions
 
 POINTS = 16  # angle steps per mesh: coarse, the laws hold at any resolution
-FAST = settings(max_examples=30, deadline=None, derandomize=True,
+FAST = settings(max_examples=30, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture,
                                        HealthCheck.too_slow])
 
@@ -160,8 +161,14 @@ def test_any_run_stays_finite_pushes_only_and_carries_its_records_faults(records
     x = r.signal()
     assert x.shape == (round(0.01 * r.fs),) and np.all(np.isfinite(x))
     assert np.all(np.isfinite(r.transmission_error))
-    # teeth push, never pull: F = sum K_i max(0, y - e_i) >= 0 in both contact models
-    assert np.all(np.isfinite(r.mesh_force)) and r.mesh_force.min() >= 0.0
+    # teeth push, never pull: F >= 0 on the drive flanks; F < 0 only as the push of the back
+    # flanks, once the rebound has closed the backlash (y < -b; found by this test: a missing
+    # tooth makes the pinion fly through the gap)
+    assert np.all(np.isfinite(r.mesh_force))
+    back = r.mesh_force < 0.0
+    if back.any():
+        assert system.backlash > 0.0
+        assert np.all(r.transmission_error[back] < 0.0)
     assert r.faults == record.faults  # the label is the record's, whatever the call
     # the static load T_p / R_bp is carried on average (force balance over whole meshes)
     mean_force = r.mesh_force.mean()

@@ -150,7 +150,7 @@ def test_tacho_pulse_signal_edges_are_found_to_a_sample():
     ("kwargs", "message"),
     [
         ({"signal": np.zeros(1000)}, r"signal must cover at least one revolution at "
-                                     r"shaft_frequency_hz=30 \(1706.7 samples\); got 1000"),
+                                     r"shaft_frequency_hz=30 \(1707 samples\); got 1000"),
         ({"fs": 1000.0}, r"fs must be > 2 x the highest requested frequency \(the mesh "
                          r"frequency\) = 1380 Hz"),
         ({"revolutions": 40}, r"revolutions must be an integer in \[1, 29\]; got 40"),

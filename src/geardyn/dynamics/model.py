@@ -30,12 +30,28 @@ CONTACT_MODELS = ("geometric", "extended")
 BearingValues = tuple[tuple[float, float], tuple[float, float]]
 
 
-def _bearing_values(name: str, value: Any, *, allow_zero: bool) -> BearingValues:
+# Physical ranges [SI]: from a 1 mg micro gear to a 1000 t mill gear, from a soft elastomer
+# mount to a stiff roller bearing. Outside them the linear model's eigenproblem loses all its
+# digits (a 1e-300 kg mass) or the step needed would be below 1e-150 s.
+RANGES = {
+    "pinion_mass": (1e-6, 1e6), "gear_mass": (1e-6, 1e6),                    # [kg]
+    "pinion_inertia": (1e-15, 1e7), "gear_inertia": (1e-15, 1e7),            # [kg m^2]
+    "bearing_stiffness": (1e3, 1e16),               # [N/m]; 1e16: the rigid-bearing limit
+    "bearing_damping": (0.0, 1e10),                                          # [N s/m]
+}
+
+
+def _bearing_values(name: str, value: Any) -> BearingValues:
     """Normalise a bearing stiffness/damping to ((pinion_x, pinion_y), (gear_x, gear_y))."""
+    low, high = RANGES[name]
+
+    def check(label, v):
+        return require_in_range(label, v, low, high)
+
     if isinstance(value, np.ndarray):
         value = value.tolist()
     if not isinstance(value, (list, tuple)):
-        v = require_positive(name, value, allow_zero=allow_zero)
+        v = check(name, value)
         return ((v, v), (v, v))
     if len(value) != 2:
         raise GearDesignError(
@@ -47,10 +63,10 @@ def _bearing_values(name: str, value: Any, *, allow_zero: bool) -> BearingValues
             if len(entry) != 2:
                 raise GearDesignError(f"{name}[{gear}] must be a scalar or an (x, y) pair; "
                                       f"got {entry!r}")
-            x = require_positive(f"{name}[{gear}][x]", entry[0], allow_zero=allow_zero)
-            y = require_positive(f"{name}[{gear}][y]", entry[1], allow_zero=allow_zero)
+            x = check(f"{name}[{gear}][x]", entry[0])
+            y = check(f"{name}[{gear}][y]", entry[1])
         else:
-            x = y = require_positive(f"{name}[{gear}]", entry, allow_zero=allow_zero)
+            x = y = check(f"{name}[{gear}]", entry)
         rows.append((x, y))
     return (rows[0], rows[1])
 
@@ -133,11 +149,11 @@ class GearSystem:
                                       f"got {type(self.pair).__name__}")
         set_ = object.__setattr__
         for name in ("pinion_mass", "gear_mass", "pinion_inertia", "gear_inertia"):
-            set_(self, name, require_positive(name, getattr(self, name)))
+            set_(self, name, require_in_range(name, getattr(self, name), *RANGES[name]))
         set_(self, "bearing_stiffness",
-             _bearing_values("bearing_stiffness", self.bearing_stiffness, allow_zero=False))
+             _bearing_values("bearing_stiffness", self.bearing_stiffness))
         set_(self, "bearing_damping",
-             _bearing_values("bearing_damping", self.bearing_damping, allow_zero=True))
+             _bearing_values("bearing_damping", self.bearing_damping))
         set_(self, "mesh_damping_ratio",
              require_in_range("mesh_damping_ratio", self.mesh_damping_ratio, 0.0, 1.0))
         set_(self, "friction_coefficient",

@@ -10,7 +10,7 @@ from functools import cached_property
 import numpy as np
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_real
+from geardyn._validate import require_choice, require_in_range
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
 
@@ -156,8 +156,9 @@ class Response:
         location = require_choice("location", location, ("pinion", "gear", "housing"))
         quantity = require_choice("quantity", quantity, ("acceleration", "velocity",
                                                          "displacement"))
+        # the config's range: one turn either way (1e300 deg would be a direction of round-off)
         angle = math.radians(90.0 if direction_deg is None else
-                             require_real("direction_deg", direction_deg))
+                             require_in_range("direction_deg", direction_deg, -360.0, 360.0))
         if location == "housing":
             if quantity != "acceleration":
                 raise GearDesignError(f"quantity must be 'acceleration' for location 'housing' "

@@ -47,6 +47,8 @@ STABLE_OMEGA = 2.0      # largest omega_max * dt accepted for a user step (RK4 l
 OVERSAMPLE = 2          # stored rate / fs when anti-aliasing
 SETTLE_DECAY = math.log(1e3)  # settle until the slowest mode has decayed by 60 dB
 MAX_SETTLE = 1.0        # [s] cap of the default settle
+MAX_STEPS_PER_SAMPLE = 1e6  # integration steps per stored sample
+MAX_DEFLECTION_MODULES = 0.05  # static mesh deflection / module accepted (see _require_load)
 # q, v, a (6 rows each) and the mesh force as float64, the contact flag as one byte
 _BYTES_PER_STORED_SAMPLE = 19 * 8 + 1
 
@@ -289,12 +291,16 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     duration = require_in_range("duration", duration, 0.0, 3600.0, low_open=True)
     fs = require_in_range("fs", fs, 0.0, 1e8, low_open=True)
     anti_alias = require_bool("anti_alias", anti_alias)
+    if round(duration * fs) < 1:
+        raise GearDesignError(f"duration must be >= 1 / fs = {1.0 / fs:.4g} s (one sample at fs = "
+                              f"{fs:g} Hz); got {duration!r}")
     if settle is not None:
         settle = require_in_range("settle", settle, 0.0, 3600.0)
     _require_run_memory(system, duration, settle, fs, anti_alias)
     stiffness, faults = _record_for(system, faults, stiffness)
     table, period = mesh_table(stiffness, system.pair)
     k_max, k_mean = float(table[0].max()), float(table[0].mean())
+    _require_load(system, k_mean)
     c_mesh = system.mesh_damping(k_mean)
     params = _pack_params(system, c_mesh, period)
 
@@ -310,7 +316,17 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
                 f"time_step must be in (0, {STABLE_OMEGA / omega_max:.4g}] s for this system "
                 f"(highest natural frequency {omega_max / (2 * math.pi):.5g} Hz at the maximum "
                 f"mesh stiffness, RK4 stability); got {time_step!r}")
-    n_sub = max(1, math.ceil(store_interval / target * (1.0 - 1e-12)))
+    steps = store_interval / target
+    if steps > MAX_STEPS_PER_SAMPLE:  # also keeps the step count an integer that fits
+        if time_step is None:
+            raise GearDesignError(
+                f"fs must be >= {1.0 / (oversample * target * MAX_STEPS_PER_SAMPLE):.4g} Hz for "
+                f"this system: one stored sample would span {steps:.3g} integration steps of "
+                f"{target:.3g} s (at most {MAX_STEPS_PER_SAMPLE:.0e}); got {fs!r}")
+        raise GearDesignError(
+            f"time_step must be >= {store_interval / MAX_STEPS_PER_SAMPLE:.4g} s at fs = {fs:g} Hz "
+            f"(at most {MAX_STEPS_PER_SAMPLE:.0e} steps per stored sample); got {time_step!r}")
+    n_sub = max(1, math.ceil(steps * (1.0 - 1e-12)))
     dt = store_interval / n_sub
 
     if settle is None:
@@ -410,6 +426,21 @@ def _require_run_memory(system: GearSystem, duration: float, settle, fs: float,
                    f"{n_store:.3g} stored states = (settle + duration) x {oversample} x fs")
 
 
+def _require_load(system: GearSystem, k_mean: float) -> None:
+    """Refuse a torque whose static mesh deflection y = T_p / (r_bp k_mean) exceeds 5 % of the
+    module: the linear elastic tooth of the stiffness model is then far outside its range, and
+    a steel tooth has broken long before (a nominal root stress F_t Y_FS / (b m) of 500 MPa,
+    about the ISO 6336-3 limit of case-hardened steel, with Y_FS = 4.4 for 23 teeth, deflects
+    the reference pair by 12 um = 0.6 % of its module; 5 % allows 875 N m there)."""
+    limit = MAX_DEFLECTION_MODULES * system.pair.pinion.module * k_mean * system.pinion_base_radius
+    if system.pinion_torque > limit:
+        raise GearDesignError(
+            f"pinion_torque must be in [0, {limit:.4g}] N m for this pair (static mesh deflection "
+            f"<= {MAX_DEFLECTION_MODULES:g} x module = "
+            f"{MAX_DEFLECTION_MODULES * system.pair.pinion.module:.3g} m at the mean mesh "
+            f"stiffness {k_mean:.4g} N/m); got {system.pinion_torque!r}")
+
+
 def _default_settle(system: GearSystem, k_mean: float, c_mesh: float) -> float:
     """60 dB decay of the slowest linear mode, in whole pinion revolutions (at least one).
 
@@ -425,6 +456,10 @@ def _default_settle(system: GearSystem, k_mean: float, c_mesh: float) -> float:
                       f"capped at {MAX_SETTLE:g} s (pass settle, or add damping)",
                       GearDesignWarning, stacklevel=4)
     rev = 1.0 / system.pinion_rotation_hz  # the record starts at pinion angle 0 (whole turns)
+    if rev > 3600.0:
+        raise GearDesignError(
+            f"settle must be given for pinion_speed_rpm = {system.pinion_speed_rpm:g}: the default "
+            f"(whole pinion revolutions) would be {rev:.3g} s, above 3600 s; got settle=None")
     return max(1, math.ceil(t_settle / rev * (1.0 - 1e-12))) * rev
 
 

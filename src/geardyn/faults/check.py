@@ -106,11 +106,12 @@ def _check_crack(label: str, gear, crack: RootCrack) -> None:
     h_tip = float(gear.tip_point[0])  # half-thickness at the tooth tip corner
     alpha = math.radians(crack.angle_deg)
     worst = float(np.max(cs.depth))
+    names = "depth" if crack.depth_end is None else "depth and depth_end"
     # the seed's section keeps h_x + h_q; with h_q < 0 it is thinnest at the tooth tip
     if float(np.min(cs.tip_x)) + h_tip <= 0.0:
         limit = (cs.start[0] + h_tip) / math.sin(alpha)
         raise GearDesignError(
-            f"{label} cuts the tooth through: depth must be < {limit:.4g} m at angle_deg="
+            f"{label} cuts the tooth through: {names} must be < {limit:.4g} m at angle_deg="
             f"{crack.angle_deg:g}, start={crack.start:g} (crack tip beyond the centre line by "
             f"more than the tooth tip's half-thickness {h_tip:.4g} m); got {worst!r}"
         )
@@ -119,7 +120,7 @@ def _check_crack(label: str, gear, crack: RootCrack) -> None:
         raise GearDesignError(
             f"{label}: the crack tip must stay outside the rim radius "
             f"{float(gear.rim_radius):.4g} m; "
-            f"got a tip at radius {float(np.min(tip_radius)):.4g} m (depth {worst!r})"
+            f"got a tip at radius {float(np.min(tip_radius)):.4g} m ({names}: deepest {worst!r})"
         )
 
 
@@ -136,18 +137,17 @@ def _check_pit(label: str, gear, active: tuple[float, float], pit: SurfacePit) -
             f"{label}: face_center must be in [{pit.width / 2:g}, {width - pit.width / 2:g}] "
             f"(the pit must lie within the face width); got {pit.face_center!r}"
         )
-    r_low, r_high = pit_radii(gear, pit)
     a_low, a_high = active
+    r_b = float(gear.base_radius)
+    r_c = float(gear.pitch_radius if pit.center_radius is None else pit.center_radius)
+    where = f"center_radius={r_c:.6g} m" + (" (the pitch radius)" if pit.center_radius is None
+                                            else "")
+    if not a_low <= r_c <= a_high:  # checked first: pit_radii squares it
+        raise GearDesignError(
+            f"{label} must lie on the active flank, radii [{a_low:.6g}, {a_high:.6g}] m: "
+            f"center_radius must be in that range; got {where}")
+    r_low, r_high = pit_radii(gear, pit)
     if not (r_low >= a_low and r_high <= a_high):  # NaN (below the base circle) fails too
-        r_b = float(gear.base_radius)
-        r_c = float(gear.pitch_radius if pit.center_radius is None else pit.center_radius)
-        where = (f"center_radius={r_c:.6g} m" + (" (the pitch radius)" if pit.center_radius is None
-                                                 else ""))
-        if not a_low <= r_c <= a_high:
-            raise GearDesignError(
-                f"{label} must lie on the active flank, radii [{a_low:.6g}, {a_high:.6g}] m: "
-                f"center_radius must be in that range; got {where}")
-
         def arc(r):  # involute arc length from the base circle [m]
             return (r * r - r_b * r_b) / (2.0 * r_b)
 

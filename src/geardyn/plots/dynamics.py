@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from geardyn._validate import require_instance
+from geardyn.dynamics.response import Response
+
 __all__ = ["plot_response"]
 
 
@@ -27,6 +30,7 @@ def plot_response(response, direction_deg: float | None = None, location: str = 
     -------
     matplotlib.figure.Figure
     """
+    require_instance("response", response, Response, "a geardyn.Response (from geardyn.simulate)")
     import matplotlib.pyplot as plt
 
     signal = response.signal(direction_deg, location=location)

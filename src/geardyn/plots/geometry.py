@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from geardyn._validate import require_instance
+from geardyn.geometry.spec import Gear
+
 __all__ = ["plot_tooth"]
 
 _FILLET_COLOUR = "#c0392b"
@@ -39,6 +42,7 @@ def plot_tooth(gear, *, ax=None, points: int = 400, circles: bool = True, title:
         The figure drawn on. Axes in mm: x = distance from the tooth centre line, y = along it
         from the gear centre. Fillet (trochoid) red, involute blue, form point marked.
     """
+    require_instance("gear", gear, Gear, "a geardyn.Gear")
     import matplotlib.pyplot as plt
 
     from geardyn.geometry import FILLET, INVOLUTE

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from geardyn._validate import require_instance
+from geardyn.geometry.spec import Gear
+from geardyn.stiffness.tvms import MeshStiffness
+
 __all__ = ["plot_mesh_stiffness", "plot_tooth_compliance"]
 
 _ZONE_COLOURS = {0: "#f4b6b6", 1: "#ffffff", 2: "#dde8f4", 3: "#c3d6ec"}
@@ -65,6 +69,9 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
     where none does (a missing tooth). A faulted tooth's contact periods are marked by a bar
     along the top with its name.
     """
+    require_instance("ms", ms, MeshStiffness, "a geardyn.MeshStiffness")
+    if healthy is not None:
+        require_instance("healthy", healthy, MeshStiffness, "a geardyn.MeshStiffness or None")
     import matplotlib.pyplot as plt
 
     from geardyn._validate import require_choice
@@ -148,6 +155,7 @@ def plot_tooth_compliance(gear, *, roots=("trochoid", "simplified"), points: int
     matplotlib.figure.Figure
         Bending, shear, axial, foundation and total [m/N] against the contact radius [mm].
     """
+    require_instance("gear", gear, Gear, "a geardyn.Gear")
     import matplotlib.pyplot as plt
 
     from geardyn.stiffness.potential_energy import tooth_compliance

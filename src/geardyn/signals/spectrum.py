@@ -16,7 +16,13 @@ import numpy as np
 from scipy import signal as _sps
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_int, require_memory, require_positive
+from geardyn._validate import (
+    require_bool,
+    require_choice,
+    require_int,
+    require_memory,
+    require_positive,
+)
 from geardyn.signals._checks import as_signal, freeze, require_below_nyquist, require_fs
 
 __all__ = ["Spectrum", "WINDOWS", "envelope_spectrum", "order_spectrum", "spectrum"]
@@ -253,6 +259,7 @@ def spectrum(signal, fs, window: str = "hann", *, nfft: int | None = None, db: b
     # the padded input (8 B), its rfft (16 B per half bin) and the two result arrays
     require_memory("spectrum", 32.0 * nfft, {"nfft": nfft}, "about 32 B per FFT point")
     db_reference = require_positive("db_reference", db_reference)
+    db = require_bool("db", db)
     w = _window(window, n)
     amplitude = np.abs(np.fft.rfft(x * w, nfft)) * (2.0 / w.sum())
     amplitude[0] *= 0.5
@@ -342,6 +349,12 @@ def envelope_spectrum(signal, fs, band, window: str = "hann", *, filter_order: i
     if not 0.0 < low < high < fs / 2.0:
         raise GearDesignError(
             f"band must satisfy 0 < low_hz < high_hz < fs/2 = {fs / 2:g} Hz; got {band!r}"
+        )
+    resolution = fs / x.size  # the record resolves nothing narrower than its bin spacing
+    if high - low < 2.0 * resolution:
+        raise GearDesignError(
+            f"band must be at least 2 fs / n = {2.0 * resolution:.4g} Hz wide (two bins of this "
+            f"{x.size}-sample record at fs = {fs:g} Hz); got {band!r}"
         )
     order = require_int("filter_order", filter_order, low=1, high=10)
     sos = _sps.butter(order, (low, high), btype="bandpass", fs=fs, output="sos")

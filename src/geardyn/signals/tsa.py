@@ -267,7 +267,7 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
         if available < 1.0 - 1e-9:
             raise GearDesignError(
                 f"signal must cover at least one revolution at shaft_frequency_hz={f_shaft:g}"
-                f" ({fs / f_shaft:.1f} samples); got {x.size} samples ({available:.3g} rev)"
+                f" ({fs / f_shaft:.4g} samples); got {x.size} samples ({available:.3g} rev)"
             )
         longest_rev = 1.0 / f_shaft
         pulses = None

@@ -10,7 +10,8 @@ import warnings
 from dataclasses import dataclass
 
 from geardyn._errors import GearDesignWarning
-from geardyn._validate import require_in_range, require_positive, require_real
+from geardyn._validate import require_in_range, require_instance, require_positive, require_real
+from geardyn.geometry.spec import GearPair
 
 __all__ = [
     "IsoStiffness",
@@ -155,6 +156,7 @@ def method_b(pair, *, blank_factor: float = 1.0, correction_factor: float = 0.8)
     ----------
     .. [1] ISO 6336-1:2019, clause 9, method B.
     """
+    require_instance("pair", pair, GearPair, "a geardyn.GearPair")
     c_r = require_positive("blank_factor", blank_factor)
     c_m = require_positive("correction_factor", correction_factor)
     p, g = pair.pinion, pair.gear
