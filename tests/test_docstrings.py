@@ -1,0 +1,279 @@
+"""Every public name is documented as the API reference shows it, and its examples run.
+
+Modelled on python-control's docstring test: for each public function and class (found from the
+``__all__`` of geardyn and its public modules by :mod:`geardyn._api`, the same list the API
+reference is generated from), and for each public method of those classes, the numpydoc sections
+are parsed and compared with the signature:
+
+- a summary line;
+- every parameter of the signature documented (``Parameters``; for a frozen spec class,
+  ``Attributes`` documents its fields), and nothing documented that the signature lacks;
+- a ``Returns`` (or ``Yields``) section unless the function returns None;
+- an ``Examples`` section, whose doctests are run by ``test_examples_run``.
+"""
+
+from __future__ import annotations
+
+import doctest
+import inspect
+import warnings
+
+import matplotlib
+import pytest
+
+matplotlib.use("Agg")
+
+from numpydoc.docscrape import NumpyDocString  # noqa: E402
+
+from geardyn import _api  # noqa: E402
+
+PUBLIC = [p for p in _api.public_names() if inspect.isclass(p.obj) or callable(p.obj)]
+IDS = [p.fullname for p in PUBLIC]
+
+# Names whose docstrings were incomplete when this test was written (issue 16); each is expected
+# to fail (test_pending_names_still_fail: once fixed, it leaves this list). New public names are
+# never added here: document them.
+PENDING = frozenset({
+    "geardyn.GearDesignError",
+    "geardyn.GearDesignWarning",
+    "geardyn.config.BuiltSimulation",
+    "geardyn.config.SimulationConfig",
+    "geardyn.config.SimulationSettings",
+    "geardyn.config.dump_toml",
+    "geardyn.config.load_simulation_config",
+    "geardyn.config.parse_simulation_config",
+    "geardyn.config.parse_simulation_text",
+    "geardyn.datasets.DatasetSummary",
+    "geardyn.datasets.FaultCase",
+    "geardyn.datasets.Plan",
+    "geardyn.datasets.Random",
+    "geardyn.datasets.SampleResult",
+    "geardyn.datasets.SweepSpec",
+    "geardyn.datasets.Task",
+    "geardyn.datasets.load_spec",
+    "geardyn.datasets.make_dataset",
+    "geardyn.datasets.noise_rng",
+    "geardyn.datasets.parse_spec",
+    "geardyn.datasets.plan_sweep",
+    "geardyn.datasets.read_status",
+    "geardyn.datasets.run_task",
+    "geardyn.datasets.simulate_task",
+    "geardyn.dynamics.GearSystem",
+    "geardyn.dynamics.Housing",
+    "geardyn.dynamics.Response",
+    "geardyn.dynamics.SimulationDivergedError",
+    "geardyn.dynamics.bearing_force",
+    "geardyn.dynamics.gear_interface_stiffness",
+    "geardyn.dynamics.housing_acceleration",
+    "geardyn.dynamics.mesh_table",
+    "geardyn.dynamics.reference_system",
+    "geardyn.dynamics.simulate",
+    "geardyn.dynamics.simulate_batch",
+    "geardyn.dynamics.static_deflection",
+    "geardyn.faults.CrackSlices",
+    "geardyn.faults.MissingTooth",
+    "geardyn.faults.RootCrack",
+    "geardyn.faults.SurfacePit",
+    "geardyn.faults.check_faults",
+    "geardyn.faults.contact_width",
+    "geardyn.faults.crack_slices",
+    "geardyn.faults.fault_period_revolutions",
+    "geardyn.faults.faults_by_tooth",
+    "geardyn.faults.format_fault",
+    "geardyn.faults.hunting_period_revolutions",
+    "geardyn.faults.parse_fault",
+    "geardyn.faults.pit_radii",
+    "geardyn.faults.pit_y_range",
+    "geardyn.faults.section_breaks",
+    "geardyn.faults.strip_section",
+    "geardyn.faults.tooth_sections",
+    "geardyn.geometry.Gear",
+    "geardyn.geometry.GearPair",
+    "geardyn.geometry.Material",
+    "geardyn.geometry.ToothProfile",
+    "geardyn.io.Recording",
+    "geardyn.io.SignalRecord",
+    "geardyn.io.read_recording",
+    "geardyn.io.read_signal",
+    "geardyn.io.safe_stem",
+    "geardyn.io.write_signal",
+    "geardyn.io.write_signal_csv",
+    "geardyn.plots.plot_indicators",
+    "geardyn.plots.plot_mesh_stiffness",
+    "geardyn.plots.plot_response",
+    "geardyn.plots.plot_spectrum",
+    "geardyn.plots.plot_tooth",
+    "geardyn.plots.plot_tooth_compliance",
+    "geardyn.plots.plot_tsa",
+    "geardyn.plots.plot_waveform",
+    "geardyn.report.figure_indicators",
+    "geardyn.report.figure_sideband_energy",
+    "geardyn.report.figure_spectra",
+    "geardyn.report.figure_tsa",
+    "geardyn.report.figure_tvms",
+    "geardyn.report.figure_waveforms",
+    "geardyn.report.figure_zoom",
+    "geardyn.report.indicator_table",
+    "geardyn.report.markdown_table",
+    "geardyn.report.write_report",
+    "geardyn.report.write_study_outputs",
+    "geardyn.signals.Indicators",
+    "geardyn.signals.SidebandTable",
+    "geardyn.signals.Spectrum",
+    "geardyn.signals.TSA",
+    "geardyn.signals.add_noise",
+    "geardyn.signals.crest_factor",
+    "geardyn.signals.decompose",
+    "geardyn.signals.energy_ratio",
+    "geardyn.signals.envelope_spectrum",
+    "geardyn.signals.fm0",
+    "geardyn.signals.fm4",
+    "geardyn.signals.indicators",
+    "geardyn.signals.kurtosis",
+    "geardyn.signals.m6a",
+    "geardyn.signals.m8a",
+    "geardyn.signals.na4",
+    "geardyn.signals.normalized_moment",
+    "geardyn.signals.order_spectrum",
+    "geardyn.signals.pulse_times",
+    "geardyn.signals.rms",
+    "geardyn.signals.sidebands",
+    "geardyn.signals.spectrum",
+    "geardyn.signals.tsa",
+    "geardyn.signals.tsa_sideband_energy_ratio",
+    "geardyn.stiffness.MeshStiffness",
+    "geardyn.stiffness.ToothCompliance",
+    "geardyn.stiffness.effective_moduli",
+    "geardyn.stiffness.foundation_coefficients",
+    "geardyn.stiffness.foundation_compliance",
+    "geardyn.stiffness.hertz_stiffness",
+    "geardyn.stiffness.iso6336.IsoStiffness",
+    "geardyn.stiffness.iso6336.basic_rack_factor",
+    "geardyn.stiffness.iso6336.method_b",
+    "geardyn.stiffness.iso6336.single_pair_flexibility",
+    "geardyn.stiffness.mesh_stiffness",
+    "geardyn.stiffness.pair_stiffness_at",
+    "geardyn.stiffness.tooth_compliance",
+    "geardyn.stiffness.tooth_compliance_quad",
+    "geardyn.study.CaseResult",
+    "geardyn.study.Claim",
+    "geardyn.study.SignalAnalysis",
+    "geardyn.study.Study",
+    "geardyn.study.analysis_shaft",
+    "geardyn.study.analyze_signal",
+    "geardyn.study.check_claims",
+    "geardyn.study.run_case",
+    "geardyn.study.run_study",
+    "geardyn.study.seed_config",
+})
+DONE = [p for p in PUBLIC if p.fullname not in PENDING]
+
+
+def _members(cls):
+    """Public methods defined by geardyn on ``cls`` (properties have no parameters)."""
+    for name, value in vars(cls).items():
+        if name.startswith("_") or not inspect.isfunction(value):
+            continue
+        yield name, value
+
+
+def _documented_names(section) -> set[str]:
+    names = set()
+    for param in section:
+        for name in param.name.split(","):
+            names.add(name.strip().lstrip("*"))
+    return names
+
+
+def _signature_names(obj, skip_first: bool) -> list[str]:
+    try:
+        signature = inspect.signature(obj)
+    except (TypeError, ValueError):  # a builtin without a signature
+        return []
+    names = [p.name for p in signature.parameters.values()]
+    if skip_first and names and names[0] in ("self", "cls"):
+        names = names[1:]
+    return names
+
+
+def _problems(obj, *, is_class: bool = False, is_method: bool = False) -> list[str]:
+    text = inspect.getdoc(obj)
+    if not text:
+        return ["no docstring"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # numpydoc warns on an unknown section: a mistake here
+        try:
+            doc = NumpyDocString(text)
+        except (ValueError, UserWarning) as exc:
+            return [f"docstring does not parse as numpydoc: {exc}"]
+    out = []
+    if not doc["Summary"]:
+        out.append("no summary line")
+    documented = _documented_names(doc["Parameters"]) | _documented_names(doc["Other Parameters"])
+    if is_class:
+        documented |= _documented_names(doc["Attributes"])
+        target = obj.__init__ if "__init__" in vars(obj) or hasattr(obj, "__dataclass_fields__") \
+            else None
+        params = _signature_names(obj, skip_first=False) if target is not None else []
+        if issubclass(obj, BaseException):
+            params = []  # exceptions take their message
+    else:
+        params = _signature_names(obj, skip_first=is_method)
+    missing = [p for p in params if p not in documented and not p.startswith("_")]
+    if missing:
+        out.append(f"parameters not documented: {missing}")
+    if not is_class:
+        unknown = sorted(_documented_names(doc["Parameters"]) - set(params))
+        if unknown and params:
+            out.append(f"documented but not in the signature: {unknown}")
+        returns_none = inspect.signature(obj).return_annotation in (None, "None")
+        if not returns_none and not (doc["Returns"] or doc["Yields"]):
+            out.append("no Returns section")
+    if not is_method and ">>>" not in "\n".join(doc["Examples"]):
+        out.append("no Examples section with a doctest")
+    return out
+
+
+def _all_problems(public) -> list[str]:
+    problems = _problems(public.obj, is_class=inspect.isclass(public.obj))
+    if inspect.isclass(public.obj):
+        for name, method in _members(public.obj):
+            problems += [f"{name}: {p}" for p in _problems(method, is_method=True)]
+    return problems
+
+
+@pytest.mark.parametrize("public", DONE, ids=[p.fullname for p in DONE])
+def test_public_name_is_documented(public):
+    problems = _all_problems(public)
+    assert not problems, (
+        f"{public.fullname}: " + "; ".join(problems)
+        + " (numpydoc sections: Parameters, Returns, Examples with a doctest; see docs/conf.py)")
+
+
+def test_pending_names_still_fail():
+    """The list of incomplete docstrings only shrinks: a name fixed must leave PENDING."""
+    by_name = {p.fullname: p for p in PUBLIC}
+    fixed = sorted(n for n in PENDING if n in by_name and not _all_problems(by_name[n]))
+    assert not fixed, f"documented now, remove from PENDING: {fixed}"
+
+
+def test_the_api_is_not_empty():
+    # geardyn's public API had 142 names when this test was written; a discovery bug that
+    # found none would make every other test here pass vacuously.
+    assert len(PUBLIC) > 100
+
+
+@pytest.mark.parametrize("public", PUBLIC, ids=IDS)
+def test_examples_run(public, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # examples that write files write them here
+    finder = doctest.DocTestFinder(recurse=True)
+    tests = [t for t in finder.find(public.obj, public.fullname, globs={}) if t.examples]
+    runner = doctest.DocTestRunner(
+        optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    report: list[str] = []
+    for test in tests:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a documented warning is shown by its own example
+            runner.run(test, out=report.append)
+    result = runner.summarize(verbose=False)
+    assert result.failed == 0, "".join(report)
