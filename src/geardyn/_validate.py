@@ -121,7 +121,7 @@ def require_choice(name: str, value: object, allowed: Iterable[str]) -> str:
         raise GearDesignError(
             f"{name} must be one of {choices}; got {value!r}{suggest(str(value), allowed)}"
         )
-    return value  # type: ignore[return-value]
+    return value
 
 
 def require_finite_array(name: str, value: object, *, ndim: int | None = None) -> np.ndarray:

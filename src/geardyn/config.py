@@ -179,7 +179,8 @@ def _check_value(path: str, value: Any, check: tuple, source: str) -> Any:
 
 
 def _check_table(path: str, table: Any, schema: Mapping[str, tuple], source: str,
-                 extra: Mapping[str, tuple] | None = None, subtables: tuple[str, ...] = ()) -> dict:
+                 extra: Mapping[str, tuple | None] | None = None,
+                 subtables: tuple[str, ...] = ()) -> dict:
     """Validate one TOML table against ``schema``; unknown keys raise with a typo suggestion."""
     if not isinstance(table, Mapping):
         raise GearDesignError(

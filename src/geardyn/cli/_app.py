@@ -17,6 +17,7 @@ import contextlib
 import os
 import sys
 import traceback
+import types
 import warnings
 
 import click
@@ -24,6 +25,7 @@ import typer
 
 from geardyn._errors import GearDesignError, GearDesignWarning
 
+_vendored: types.ModuleType
 try:  # typer >= 0.20 vendors its own copy of click; catch both families of exceptions
     from typer._click import exceptions as _vendored
 except ImportError:  # pragma: no cover - older typer uses click itself
@@ -80,7 +82,7 @@ def make_console(quiet: bool = False):
     return Console(quiet=quiet or _STATE["quiet"], highlight=False, soft_wrap=True)
 
 
-def _one_line(text: str) -> str:
+def _one_line(text: object) -> str:
     return " ".join(str(text).split())
 
 
@@ -124,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except usage as exc:  # unknown option, missing argument, bad option value...
         if type(exc).__name__ == "NoArgsIsHelpError":  # bare `geardyn`: show the help
-            print(exc.ctx.get_help())
+            print(exc.ctx.get_help() if exc.ctx is not None else exc.format_message())
             return 2
         message = _one_line(exc.format_message())
         command = exc.ctx.command_path if exc.ctx is not None else "geardyn"

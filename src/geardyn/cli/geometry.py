@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any
 
 import typer
 
@@ -133,7 +134,7 @@ def geometry(
                 f"belong to a pair (drop --gear); got {', '.join(given)}")
     out = figure_path(out, "tooth.png")  # refused before any work
     csv = None if csv is None else _csv_path(csv)
-    common = dict(module=module_mm * 1e-3, face_width=face_width_mm * 1e-3,
+    common: dict[str, Any] = dict(module=module_mm * 1e-3, face_width=face_width_mm * 1e-3,
                   pressure_angle_deg=pressure_angle_deg, addendum_coef=addendum_coef,
                   dedendum_coef=dedendum_coef, tip_radius_coef=tip_radius_coef)
     pinion = Gear(teeth, profile_shift=shift, **common)

@@ -73,8 +73,8 @@ def _draw(spec: SweepSpec, path: str, value: Any) -> tuple:
         return value if isinstance(value, tuple) else (value,)
     rng = np.random.default_rng(np.random.SeedSequence([spec.seed, zlib.crc32(path.encode())]))
     if value.distribution == "integers":
-        draws = rng.integers(value.low, value.high, value.count, endpoint=True)
-        return tuple(int(v) for v in draws)
+        whole = rng.integers(int(value.low), int(value.high), value.count, endpoint=True)
+        return tuple(int(v) for v in whole)
     if value.distribution == "loguniform":
         draws = np.exp(rng.uniform(math.log(value.low), math.log(value.high), value.count))
     else:

@@ -13,9 +13,10 @@ import signal
 import threading
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import require_int
@@ -116,12 +117,12 @@ def _worker_init(main_pid: int) -> None:
     threading.Thread(target=watch, daemon=True, name="geardyn-parent-watch").start()
 
 
-def _serial(fn, spec, tasks) -> Iterator[list]:
+def _serial(fn, spec, tasks) -> Generator[list, None, None]:
     for task in tasks:
         yield run_task(fn, spec, task)
 
 
-def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
+def _process_pool(fn, spec, tasks, workers: int) -> Generator[list, None, None]:
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
@@ -135,7 +136,7 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
         context.set_forkserver_preload(["geardyn.datasets", "geardyn.datasets._preload"])
     pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
                                initargs=(os.getpid(),))
-    queue, running = iter(tasks), set()
+    queue, running = iter(tasks), set[Any]()
     try:
         while True:
             while len(running) < 2 * workers:  # a short queue bounds the results held in memory
@@ -169,7 +170,7 @@ def _process_pool(fn, spec, tasks, workers: int) -> Iterator[list]:
     pool.shutdown(wait=True)
 
 
-def _dask(fn, spec, tasks, client) -> Iterator[list]:
+def _dask(fn, spec, tasks, client) -> Generator[list, None, None]:
     from distributed import as_completed
 
     slots = max(1, sum(client.nthreads().values()))

@@ -368,7 +368,7 @@ class SweepSpec:
                                   f"revolution ({rev:g} s at {min(speeds):g} rpm) when indicators "
                                   f"are stored; got {self.duration!r}")
 
-    def axis_values(self, key: str) -> list[float] | None:
+    def axis_values(self, key: str) -> list[Any] | None:
         """Bounds-relevant values of an axis (draw bounds for a Random), None if not swept."""
         value = self.axes.get(key)
         if value is None:

@@ -30,6 +30,7 @@ import shutil
 import time
 import warnings
 from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 
@@ -63,7 +64,7 @@ def _template(plan: Plan):
 
     spec, n, nt = plan.spec, plan.n_samples, n_time(plan.spec)
     dtype = np.dtype(spec.dtype)
-    data = {}
+    data: dict[str, tuple] = {}
     # Dask placeholders: with compute=False nothing but metadata and coordinates is written, and
     # unwritten chunks read as the fill value (NaN, status 0 = pending, error "").
     for name in spec.signals:
@@ -77,7 +78,8 @@ def _template(plan: Plan):
     data["error"] = ("sample", np.full(n, "", dtype=f"<U{ERROR_WIDTH}"),  # "" = no error
                      {"long_name": f"failure message of a failed sample (first {ERROR_WIDTH} "
                                    "characters)"})
-    coords = {"sample": np.arange(n), "time": ("time", np.arange(nt) / spec.fs, {"units": "s"})}
+    coords: dict[str, Any] = {"sample": np.arange(n),
+                              "time": ("time", np.arange(nt) / spec.fs, {"units": "s"})}
     for name, column in plan.coords.items():
         coords[name] = ("sample", column, {"units": _UNITS[name]} if name in _UNITS else {})
     ds = xr.Dataset(data, coords=coords)
@@ -93,7 +95,7 @@ def _template(plan: Plan):
         conventions="status: 0 pending, 1 done, 2 failed; samples of one combination share the "
                     "noise-free simulation and differ only in noise (group splits by combination)",
     )
-    encoding = {name: {"chunks": (1, nt)} for name in spec.signals}
+    encoding: dict[str, dict[str, Any]] = {name: {"chunks": (1, nt)} for name in spec.signals}
     encoding.update({name: {"chunks": (SCALAR_CHUNK,)} for name in
                      (*spec.indicators, "status", "error")})
     return ds, encoding
@@ -115,7 +117,7 @@ class _quiet_zarr(warnings.catch_warnings):
         return self
 
 
-def _open_group(path: Path, mode: str):
+def _open_group(path: Path, mode: Literal["r", "r+", "a", "w", "w-"]):
     import zarr
 
     with _quiet_zarr():
@@ -197,24 +199,24 @@ class StoreLock:
 
     def __init__(self, path: str | Path):
         self.path = Path(path) / ".geardyn-lock"
-        self.fd = None
+        self.fd: int | None = None
 
     def __enter__(self):
         try:
             import fcntl
         except ImportError:  # pragma: no cover - Windows
             return self
-        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
         try:
-            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            holder = os.pread(self.fd, 32, 0).decode(errors="replace").strip() or "?"
-            os.close(self.fd)
-            self.fd = None
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+            os.close(fd)
             raise GearDesignError(f"--out {str(self.path.parent)!r} is being written by another "
                                   f"run (pid {holder}); wait for it to finish or stop it") from None
-        os.ftruncate(self.fd, 0)
-        os.pwrite(self.fd, str(os.getpid()).encode(), 0)
+        self.fd = fd
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)
         return self
 
     def __exit__(self, *exc):

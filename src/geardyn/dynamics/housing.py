@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -97,9 +98,14 @@ class Housing:
              require_in_range("housing damping_ratio", self.damping_ratio, 0.0, 1.0))
 
     @property
+    def _k(self) -> float:
+        """k_h [N/m]: always set by __post_init__ (the field is optional only as an input)."""
+        return cast(float, self.mount_stiffness)
+
+    @property
     def mount_damping(self) -> float:
         """c_h = 2 zeta sqrt(k_h M) [N s/m]."""
-        return 2.0 * self.damping_ratio * math.sqrt(self.mount_stiffness * self.mass)
+        return 2.0 * self.damping_ratio * math.sqrt(self._k * self.mass)
 
     def accelerance(self, frequency_hz) -> np.ndarray:
         r"""Acceleration per unit force of the housing at a frequency, H(f) [m/s^2/N].
@@ -121,7 +127,7 @@ class Housing:
         H -> 1/M far above the mount frequency.
         """
         omega = 2.0 * math.pi * np.asarray(frequency_hz, dtype=float)
-        return -omega**2 / (self.mount_stiffness - self.mass * omega**2
+        return -omega**2 / (self._k - self.mass * omega**2
                             + 1j * omega * self.mount_damping)
 
 
@@ -263,7 +269,7 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
         raise GearDesignError("mesh_stiffness [N/m] is needed with gears (e.g. the mean of the "
                               "TVMS); got None")
     omega = 2.0 * math.pi * freq[1:]  # DC: no acceleration, as one-way
-    z_h = housing.mount_stiffness - housing.mass * omega**2 + 1j * omega * housing.mount_damping
+    z_h = housing._k - housing.mass * omega**2 + 1j * omega * housing.mount_damping
     total = (gear_interface_stiffness(gears, freq[1:], mesh_stiffness)
              + z_h[:, None, None] * np.eye(2))
     u = np.linalg.solve(total, spectrum[:, 1:].T[:, :, None])[:, :, 0].T

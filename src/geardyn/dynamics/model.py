@@ -315,7 +315,7 @@ def reference_system(**overrides) -> GearSystem:
     zeta_bearing = 0.05
     c_p = round(2 * zeta_bearing * math.sqrt(bearing_stiffness * 0.22))
     c_g = round(2 * zeta_bearing * math.sqrt(bearing_stiffness * 1.90))
-    values = dict(
+    values: dict[str, Any] = dict(
         pair=GearPair(pinion, gear),
         pinion_mass=0.22, gear_mass=1.90,
         pinion_inertia=4.858e-5, gear_inertia=3.509e-3,

@@ -626,8 +626,8 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
     for i, p in enumerate(plans):
         tables[i, : n_table[i]] = p.table
     q, v, a, force, loss = _allocate(n, int(n_store.max()))
-    threads = numba.config.NUMBA_NUM_THREADS if workers is None else \
-        int(require_in_range("workers", workers, 1, numba.config.NUMBA_NUM_THREADS))
+    most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at numba import
+    threads = most if workers is None else int(require_in_range("workers", workers, 1, most))
     previous = numba.get_num_threads()
     numba.set_num_threads(threads)
     try:

@@ -140,7 +140,7 @@ def crack_slices(gear, crack: RootCrack) -> CrackSlices:
     region_top = _solve_half_thickness(gear, tip_x, y_c, y_top)
     region_top = np.where(depth > 0, region_top, y_c)  # intact slice: empty region
 
-    arrays = [np.diff(edges), edges, depth, tip_x, tip_y, region_top]
+    arrays = (np.diff(edges), edges, depth, tip_x, tip_y, region_top)
     for a in arrays:
         a.flags.writeable = False  # shared through the cache
     return CrackSlices(*arrays, start=(x_c, y_c))

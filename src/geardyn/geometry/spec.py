@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 from scipy.optimize import brentq
@@ -463,6 +464,7 @@ class GearPair:
     pinion: Gear
     gear: Gear
     center_distance: float | None = None
+    _alpha_w: float = field(init=False, repr=False, compare=False)  # set in __post_init__
 
     def __post_init__(self):
         for name in ("pinion", "gear"):
@@ -548,7 +550,7 @@ class GearPair:
     @property
     def line_of_action_length(self) -> float:
         """T1T2 = a sin(alpha_w) [m], between the tangency points on the two base circles."""
-        return self.center_distance * math.sin(self._alpha_w)
+        return cast(float, self.center_distance) * math.sin(self._alpha_w)  # set in __post_init__
 
     @property
     def contact_start_position(self) -> float:

@@ -213,7 +213,7 @@ def build(path: Path, fmt: str, entries: list, *, fs: float | None, channels,
     time_name = next((n for n in candidates if _rate.time_scale(n.rsplit("/", 1)[-1])
                       is not None), None)
     time_scale = _rate.time_scale(time_name.rsplit("/", 1)[-1]) if time_name else None
-    if time_name is not None and not np.isfinite(time_scale):
+    if time_scale is not None and not np.isfinite(time_scale):
         time_scale = 1.0
     data = {n: v for n, v in candidates.items() if n != time_name}
     if not data:

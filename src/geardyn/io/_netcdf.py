@@ -164,7 +164,7 @@ def read_netcdf(path: Path, *, fs: float | None, channels) -> Recording:
             "write it again or check that the copy is complete"
         ) from None
     attrs = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in ds.attrs.items()}
-    series = {v: ds[v] for v in ds.data_vars if ds[v].ndim == 1}
+    series = {str(v): ds[v] for v in ds.data_vars if ds[v].ndim == 1}
     if not series:
         raise GearDesignError(f"{source} holds no 1-D variable to analyse")
     data = {name: np.asarray(var.values) for name, var in series.items()}

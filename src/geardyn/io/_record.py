@@ -122,7 +122,7 @@ class Recording:
         if key is None:
             if len(names) == 1:
                 return names[0]
-            if self.main in self.data:
+            if self.main is not None and self.main in self.data:
                 return self.main
             raise GearDesignError(
                 f"{where} has {len(names)} channels: {self.listing()}; choose one with "

@@ -8,6 +8,7 @@ import codecs
 import gzip
 import re
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -169,7 +170,7 @@ def read_table(path: Path, *, compressed: bool, fs: float | None, encoding: str)
             if scale is not None:
                 time_col = j
                 break
-        if time_col is not None and not np.isfinite(scale):
+        if time_col is not None and scale is not None and not np.isfinite(scale):
             unit = _rate.split_unit(names[time_col])[1]
             raise GearDesignError(
                 f"{source}: time column {names[time_col]!r} is in {unit!r}; the unit must be "
@@ -209,7 +210,8 @@ def read_table(path: Path, *, compressed: bool, fs: float | None, encoding: str)
     fs_value, fs_source = _rate.resolve(fs, stated, how, source, tolerance_hz=tolerance)
     channels = {n: data[:, j] for j, n in enumerate(names) if j != time_col}
     if not channels:
-        raise GearDesignError(f"{source}: no signal column besides {names[time_col]!r}")
+        raise GearDesignError(f"{source}: no signal column besides "
+                              f"{names[cast(int, time_col)]!r}")
     return Recording(
         path, (kind if kind in ("CSV", "TSV") else kind + " text")
         + (" (gzip)" if compressed else ""),

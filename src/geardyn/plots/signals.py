@@ -8,6 +8,7 @@ In a notebook, ``display(fig)`` or leave it as the cell's last value.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -22,7 +23,7 @@ from geardyn.signals.tsa import TSA, pulse_times
 
 __all__ = ["plot_indicators", "plot_spectrum", "plot_tsa", "plot_waveform"]
 
-_MARK = {"color": "0.55", "lw": 0.8, "ls": "--", "zorder": 0}
+_MARK: dict[str, Any] = {"color": "0.55", "lw": 0.8, "ls": "--", "zorder": 0}
 
 
 def plot_waveform(signal, fs, shaft_frequency_hz=None, *, tacho=None, revolutions: int = 3,

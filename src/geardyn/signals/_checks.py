@@ -60,7 +60,7 @@ def require_below_nyquist(name: str, frequency_hz: float, fs: float, what: str =
 def require_positive_ints(name: str, values: Iterable[object]) -> tuple[int, ...]:
     """Return a non-empty, sorted tuple of distinct integers >= 1."""
     try:
-        items = tuple(values)  # type: ignore[arg-type]
+        items = tuple(values)
     except TypeError:
         raise GearDesignError(
             f"{name} must be an iterable of integers >= 1; got {values!r}"

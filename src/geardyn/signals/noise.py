@@ -16,7 +16,7 @@ __all__ = ["add_noise"]
 def _generator(rng) -> np.random.Generator:
     if isinstance(rng, np.random.Generator):
         return rng
-    if isinstance(rng, Integral) and not isinstance(rng, bool) and rng >= 0:
+    if isinstance(rng, Integral) and not isinstance(rng, bool) and int(rng) >= 0:
         return np.random.default_rng(int(rng))
     raise GearDesignError(
         f"rng must be a numpy Generator or an integer seed >= 0 (results must be "

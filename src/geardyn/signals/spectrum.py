@@ -202,7 +202,10 @@ def _window(name: str, n: int) -> np.ndarray:
     require_choice("window", name, WINDOWS)
     if name == "flattop":
         phase = 2.0 * np.pi * np.arange(n) / n  # periodic, like get_window(fftbins=True)
-        return sum(c * np.cos(k * phase) for k, c in enumerate(_HFT95))
+        window = np.zeros(n)
+        for k, c in enumerate(_HFT95):
+            window = window + c * np.cos(k * phase)
+        return window
     return _sps.get_window(WINDOWS[name], n, fftbins=True)
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -33,6 +34,9 @@ from geardyn.geometry.contact import (
 from geardyn.geometry.spec import GearPair
 from geardyn.stiffness.hertz import hertz_stiffness
 from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS, tooth_compliance
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import GearPair
 
 __all__ = ["STIFFNESS_MODELS", "MeshStiffness", "mesh_stiffness", "pair_stiffness_at"]
 
@@ -93,7 +97,7 @@ class MeshStiffness:
     whatever ``extension_gap``: pairs in the extension zones touch only under load.
     """
 
-    pair: object
+    pair: GearPair
     faults: tuple
     revolutions: int
     root: str
@@ -187,7 +191,7 @@ def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str
               \left(\frac{1}{k_b} + \frac{1}{k_s} + \frac{1}{k_a} + \frac{1}{k_f}\right)
     """
     s = np.asarray(position, dtype=float)
-    options = {"root": root, "elasticity": elasticity}
+    options: dict[str, Any] = {"root": root, "elasticity": elasticity}
     c_p = tooth_compliance(pair.pinion, pinion_contact_radius(pair, s), **options)
     c_g = tooth_compliance(pair.gear, gear_contact_radius(pair, s), **options)
     width = min(pair.pinion.face_width, pair.gear.face_width)
@@ -303,7 +307,7 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     s_all = grid.positions
     s = s_all[first: s_all.size - extension[1]]
     r_pinion, r_gear = pinion_contact_radius(pair, s), gear_contact_radius(pair, s)
-    options = {"root": root, "elasticity": elasticity}
+    options: dict[str, Any] = {"root": root, "elasticity": elasticity}
     healthy = {"pinion": tooth_compliance(pair.pinion, r_pinion, **options).total,
                "gear": tooth_compliance(pair.gear, r_gear, **options).total}
     width = min(pair.pinion.face_width, pair.gear.face_width)
