@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -37,12 +38,41 @@ _FAULT_TYPES = (RootCrack, SurfacePit, MissingTooth)
 _OVERLAP_TOL = 1e-12  # relative to the face width / tip radius: edges that touch do not overlap
 
 
-def as_faults(faults, name: str = "faults") -> tuple:
+def as_faults(faults: Any, name: str = "faults") -> tuple:
     """The faults of a call as a tuple of fault specs: the one door every public call passes.
 
     ``None`` and ``()`` mean no fault, one fault spec means that fault; any other sequence must
     hold fault specs only. Text, dicts and other objects are refused naming ``name`` (text is
     parsed by :func:`geardyn.faults.parse_fault`, never guessed).
+
+    Parameters
+    ----------
+    faults : RootCrack, SurfacePit, MissingTooth, sequence of them, or None
+        The faults as a caller gave them.
+    name : str, optional
+        The caller's parameter name, used in the error message.
+
+    Returns
+    -------
+    tuple
+        The fault specs, in the order given (empty: healthy).
+
+    Raises
+    ------
+    GearDesignError
+        If ``faults`` or one of its items is not a fault spec.
+
+    Examples
+    --------
+    >>> from geardyn.faults import MissingTooth, as_faults
+    >>> as_faults(None)
+    ()
+    >>> as_faults(MissingTooth(gear="pinion", tooth=3))
+    (MissingTooth(gear='pinion', tooth=3),)
+    >>> as_faults("missing:pinion:3")
+    Traceback (most recent call last):
+    ...
+    geardyn._errors.GearDesignError: faults must be a RootCrack, ... got str 'missing:pinion:3' ...
     """
     if faults is None:
         return ()

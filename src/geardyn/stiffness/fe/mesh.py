@@ -169,7 +169,10 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         gmsh.option.setNumber("General.NumThreads", 1)
         gmsh.model.add("gear")
         b = _Builder(gmsh)
-        loop, near_curves, far_curves, flank_curves = [], [], [], {}
+        loop: list = []
+        near_curves: list = []
+        far_curves: list = []
+        flank_curves: dict = {}
         crack_curve = tip_point = None
         first_root = prev_left = None
         for g in range(z):

@@ -11,6 +11,7 @@ and every load is a back substitution.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy.sparse import csc_matrix, csr_matrix
@@ -52,7 +53,7 @@ class PlaneModel:
     node_dofs: np.ndarray
     free: np.ndarray
     n_dofs: int
-    lu: object
+    lu: Any  # scipy's SuperLU factorisation
     linear: object
 
     def solve(self, loads: np.ndarray) -> np.ndarray:
