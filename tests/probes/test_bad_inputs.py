@@ -285,6 +285,27 @@ def test_the_api_refuses_bad_input_naming_the_parameter(ctx, monkeypatch, call, 
 
 
 # --- the command line ----------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def recordings(tmp_path_factory):
+    """Measured-file look-alikes (0.2 s of a 690 Hz mesh tone at 51.2 kHz) for `analyze`."""
+    folder = tmp_path_factory.mktemp("recordings")
+    fs = 51200.0
+    t = np.arange(int(0.2 * fs)) / fs
+    x = np.sin(2 * np.pi * 690.0 * t) + 0.2 * np.sin(2 * np.pi * 30.0 * t)
+
+    def table(name, header, prefix=b"", encoding="utf-8"):
+        rows = "".join(f"{a!r},{b!r}\n" for a, b in zip(t.tolist(), x.tolist(), strict=True))
+        (folder / name).write_bytes(prefix + (header + "\n" + rows).encode(encoding))
+        return str(folder / name)
+
+    names = {"ok": table("ok.csv", "time,accel"), "time_time": table("tt.csv", "time,time"),
+             "latin1": table("latin1.csv", "temps,accél", encoding="latin-1"),
+             "utf16": table("u16.csv", "time,accel", encoding="utf-16")}
+    (folder / "cut.nc").write_bytes(b"CDF\x01" + bytes(28))  # a NetCDF-3 header cut at 32 B
+    names["cut_nc"] = str(folder / "cut.nc")
+    return SimpleNamespace(**names)
+
+
 def _files(tmp: Path) -> SimpleNamespace:
     (tmp / "a_file").write_text("x")
     (tmp / "ok.toml").write_text("")
@@ -369,19 +390,36 @@ CLI = [
      "--workers"),
     ("dataset-out-under-a-file", lambda f: ["dataset", f.spec, "--out", f.a_file + "/s.zarr"],
      "--out"),
+    # analyze: measured files (readers of issue 14), options that contradict the file
+    ("analyze-fs-disagrees-with-time-column", lambda f: ["analyze", f.rec.ok, "--shaft-hz", "30",
+                                                         "--teeth", "23", "--fs", "20000"],
+     "--fs"),
+    ("analyze-time-time-header", lambda f: ["analyze", f.rec.time_time, "--shaft-hz", "30",
+                                            "--teeth", "23"], "time"),
+    ("analyze-tacho-and-shaft-hz", lambda f: ["analyze", f.rec.ok, "--shaft-hz", "30", "--teeth",
+                                              "23", "--tacho", "accel"], "--tacho"),
+    ("analyze-latin-1-csv", lambda f: ["analyze", f.rec.latin1, "--shaft-hz", "30", "--teeth",
+                                       "23", "--fs", "51200"], "encoding"),
+    ("analyze-utf-16-csv", lambda f: ["analyze", f.rec.utf16, "--shaft-hz", "30", "--teeth",
+                                      "23", "--fs", "51200"], "u16.csv"),
+    ("analyze-nc-cut-to-32-bytes", lambda f: ["analyze", f.rec.cut_nc], "cut.nc"),
+    ("analyze-out-is-a-file", lambda f: ["analyze", f.rec.ok, "--shaft-hz", "30", "--teeth", "23",
+                                         "--out", f.a_file], "--out"),
+    ("analyze-file-missing", lambda f: ["analyze", f.dir + "/nope.csv"], "nope.csv"),
     ("unknown-command", lambda f: ["simulat"], "simulat"),
     ("unknown-option", lambda f: ["tvms", "--revolution", "2"], "--revolution"),
 ]
 
 
 @pytest.mark.parametrize("argv, named", [pytest.param(a, n, id=i) for i, a, n in CLI])
-def test_the_cli_exits_2_with_one_line_naming_the_option(tmp_path, monkeypatch, capsys, argv,
-                                                         named):
+def test_the_cli_exits_2_with_one_line_naming_the_option(tmp_path, monkeypatch, capsys, recordings,
+                                                         argv, named):
     from geardyn.cli import main
 
     monkeypatch.setenv("GEARDYN_MAX_MEMORY", LIMIT)
     monkeypatch.chdir(tmp_path)
     files = _files(tmp_path)
+    files.rec = recordings
     before = set(os.listdir(tmp_path))
     assert main(argv(files)) == 2
     lines = capsys.readouterr().err.strip().splitlines()

@@ -67,9 +67,12 @@ def analyze(
 
         geardyn analyze rig.csv --teeth 23 --tacho keyphasor   (speed from the tacho)
     """
+    from geardyn.cli._paths import output_folder
     from geardyn.io import read_recording
 
     console = make_console(quiet)
+    if out is not None:
+        output_folder(out, create=False)  # refused before any file is read
     if tacho is not None and shaft_hz is not None:
         raise GearDesignError(
             f"give either --tacho or --shaft-hz, not both: the tacho measures the speed "
@@ -166,9 +169,10 @@ def _analyze_one(console, recording, name, pulses_name, shaft_hz, teeth, out, st
 def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Path]:
     import pandas as pd
 
+    from geardyn.cli._paths import output_folder
     from geardyn.report import _png, figure_spectra, figure_tsa, figure_waveforms, figure_zoom
 
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out)
     ind = out / f"{stem}_indicators.csv"
     summary = analysis.summary()
     pd.Series(summary, name="value").rename_axis("indicator").to_csv(ind, float_format="%.6g")

@@ -135,21 +135,25 @@ def _require_analysable(cfg, system, option: str | None) -> None:
     """Refuse, before simulating, a record too short for the analysis that follows it.
 
     The analysis starts on the first shaft-revolution boundary after the record's start
-    (``settle``; the default settle is whole revolutions) and needs two revolutions from there.
+    (``settle``; the default settle is whole revolutions); from there its sidebands need
+    ``BINS_PER_SIDEBAND`` shaft revolutions (bins between neighbouring sidebands) and its TSA 2.
     """
     import math
+
+    from geardyn.signals.sidebands import BINS_PER_SIDEBAND
 
     settings = cfg.simulation
     shaft_hz = system.pinion_speed_rpm / 60.0
     settle = 0.0 if settings.settle is None else settings.settle
     wait = (math.ceil(settle * shaft_hz - 1e-9) - settle * shaft_hz) / shaft_hz
-    needed = wait + 2.0 / shaft_hz
+    revolutions = max(2, BINS_PER_SIDEBAND)
+    needed = wait + revolutions / shaft_hz
     if settings.duration < needed * (1.0 - 1e-9):
         name = f"{option} (simulation.duration)" if option else f"{cfg.source}: simulation.duration"
         raise GearDesignError(
-            f"{name} must be >= {needed:.4g} s: the analysis needs 2 shaft revolutions at "
-            f"{shaft_hz:g} Hz (pinion_speed_rpm = {system.pinion_speed_rpm:g}) after the first "
-            f"revolution boundary; got {settings.duration!r}")
+            f"{name} must be >= {needed:.4g} s: the analysis needs {revolutions} shaft "
+            f"revolutions at {shaft_hz:g} Hz (pinion_speed_rpm = {system.pinion_speed_rpm:g}) "
+            f"after the first revolution boundary; got {settings.duration!r}")
 
 
 def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:

@@ -14,6 +14,10 @@ from geardyn.signals.spectrum import Spectrum, spectrum
 
 __all__ = ["SidebandTable", "sidebands"]
 
+#: Spectrum bins between neighbouring sidebands (f_shaft apart) that ``sidebands`` requires: a
+#: record must span at least this many shaft revolutions for its sidebands to be analysed.
+BINS_PER_SIDEBAND = 4
+
 
 @dataclass(frozen=True, eq=False)
 class SidebandTable:
@@ -155,10 +159,11 @@ def sidebands(signal_or_spectrum, fs=None, mesh_frequency_hz=None, shaft_frequen
             f"{orders[-1]})"
         )
     # Lines must be resolved: a few bins between sidebands (a flat-top's main lobe is +-5 bins).
-    if f_shaft < 4.0 * spec.resolution_hz:
+    if f_shaft < BINS_PER_SIDEBAND * spec.resolution_hz:
         raise GearDesignError(
             f"the record is too short to resolve sidebands {f_shaft:g} Hz apart: the bin "
-            f"spacing must be <= shaft_frequency_hz / 4 = {f_shaft / 4:g} Hz; got "
+            f"spacing must be <= shaft_frequency_hz / {BINS_PER_SIDEBAND} = "
+            f"{f_shaft / BINS_PER_SIDEBAND:g} Hz; got "
             f"{spec.resolution_hz:g} Hz (n = {spec.n_samples} samples)"
         )
     if tolerance_hz is None:
