@@ -1,0 +1,62 @@
+"""Golden tests: the one ``Scenario`` pipeline reproduces what the three copies it replaced
+computed (the four seed cases through ``study.run_case``, a noisy case, and a small dataset).
+
+The truth is ``tests/data/pipeline_golden.npz``, written by ``make_golden.py`` on main at commit
+4f4d695, before the pipeline was rewritten. Compiled float results differ by ~1e-14 relative
+between CPUs, so values are compared to 1e-11 of each record's peak (HELPERS.md), sums to that
+times the number of samples summed.
+"""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+HERE = Path(__file__).resolve().parent
+GOLDEN = HERE.parent / "data" / "pipeline_golden.npz"
+RTOL = 1e-11
+
+pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
+
+
+def _maker():
+    spec = importlib.util.spec_from_file_location("make_golden", HERE / "make_golden.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _compare(now: dict, golden) -> None:
+    names = [k for k in golden.files if k.split("/")[0] in {k2.split("/")[0] for k2 in now}]
+    assert sorted(now) == sorted(names)
+    for name in names:
+        want, got = golden[name], now[name]
+        if want.dtype.kind in "US":
+            assert list(got) == list(want), name
+            continue
+        assert got.shape == want.shape, name
+        base = name.rsplit("_sum", 1)[0] if name.endswith(("_sum", "_sumsq")) else name
+        peak = float(np.max(np.abs(golden[base]))) if base in golden.files else 0.0
+        if name.endswith("_sumsq"):
+            scale = peak**2 * golden[base].shape[-1] * 8  # 8 = STRIDE: the whole record's length
+        elif name.endswith("_sum"):
+            scale = peak * golden[base].shape[-1] * 8
+        else:
+            scale = np.maximum(np.max(np.abs(want), axis=-1, keepdims=True), 1e-300)
+        finite = np.isfinite(want)
+        assert np.array_equal(finite, np.isfinite(got)), name
+        err = np.abs(np.where(finite, got - want, 0.0))
+        assert np.all(err <= RTOL * scale), f"{name}: max error {err.max():.3g}"
+
+
+def test_seed_cases_are_unchanged():
+    maker = _maker()
+    with np.load(GOLDEN) as golden:
+        _compare(maker.study_arrays(), golden)
+
+
+def test_small_dataset_is_unchanged():
+    maker = _maker()
+    with np.load(GOLDEN) as golden:
+        _compare(maker.dataset_arrays(), golden)
