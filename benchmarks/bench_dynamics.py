@@ -67,7 +67,7 @@ def main():
 
     # 1. one second of signal -------------------------------------------------------------
     def with_signal(response):  # the filter is lazy: time the sensor signal a user reads
-        response.signal()
+        response.signal(location="pinion")
         return response
 
     def with_all_rows(response):  # every state row filtered (what to_xarray needs)
@@ -118,8 +118,8 @@ def main():
     cores = os.cpu_count() or 1
 
     def batch(workers=None):
-        return [r.signal() for r in simulate_batch(systems, duration, stiffness=tvms,
-                                                   workers=workers)]
+        runs = simulate_batch(systems, duration, stiffness=tvms, workers=workers)
+        return [r.signal(location="pinion") for r in runs]
 
     t_one, _ = best_of(2, lambda: batch(1))
     t_all, _ = best_of(2, batch)
@@ -140,7 +140,7 @@ def _one_run(args):
     if system.pair not in _RECORDS:
         _RECORDS[system.pair] = geardyn.mesh_stiffness(system.pair)
     warnings.simplefilter("ignore", geardyn.GearDesignWarning)
-    return simulate(system, duration, stiffness=_RECORDS[system.pair]).signal()
+    return simulate(system, duration, stiffness=_RECORDS[system.pair]).signal(location="pinion")
 
 
 _RECORDS: dict = {}

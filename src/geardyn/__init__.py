@@ -45,6 +45,12 @@ _EXPORTS = {
     # recordings (measured or simulated files)
     "read_recording": "geardyn.io",
     "Recording": "geardyn.io",
+    # the pipeline
+    "Scenario": "geardyn.scenario",
+    "ScenarioResult": "geardyn.scenario",
+    "StiffnessOptions": "geardyn.scenario",
+    "Sensor": "geardyn.scenario",
+    "Noise": "geardyn.scenario",
     # analysis and figures
     "signals": "geardyn.signals",
     "datasets": "geardyn.datasets",

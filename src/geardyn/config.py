@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 from geardyn._errors import GearDesignError
+from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS, SENSOR_UNITS
 from geardyn._validate import suggest
 
 __all__ = [
@@ -108,7 +109,7 @@ _SIMULATION_KEYS: dict[str, tuple] = {
     "settle": _NONNEG,
     "snr_db": ("real", -60.0, 200.0, "["),
     "seed": ("int", 0, None, "["),
-    "sensor_location": ("str", ("housing", "pinion", "gear")),
+    "sensor_location": ("str", SENSOR_LOCATIONS),
     "sensor_direction_deg": ("real", -360.0, 360.0, "["),
     "sensor_quantity": ("str", ("acceleration", "velocity", "displacement")),
 }
@@ -248,15 +249,14 @@ class SimulationSettings:
     settle: float | None = None
     snr_db: float | None = None
     seed: int = 0
-    sensor_location: str = "housing"
+    sensor_location: str = DEFAULT_SENSOR_LOCATION
     sensor_direction_deg: float | None = None
     sensor_quantity: str = "acceleration"
 
     @property
     def units(self) -> str:
         """Unit of the sensor signal."""
-        units = {"acceleration": "m/s^2", "velocity": "m/s", "displacement": "m"}
-        return units[self.sensor_quantity]
+        return SENSOR_UNITS[self.sensor_quantity]
 
 
 class BuiltSimulation(NamedTuple):
@@ -312,12 +312,12 @@ class SimulationConfig:
 
     def build_faults(self) -> tuple:
         """The fault specs (``RootCrack``, ``SurfacePit``, ``MissingTooth``) in file order."""
-        import geardyn.faults as faults_module
+        from geardyn.faults import FAULT_KINDS
 
         out = []
         for i, spec in enumerate(self.faults):
             kwargs = dict(spec)
-            cls = getattr(faults_module, FAULT_TYPES[kwargs.pop("type")][0])
+            cls = FAULT_KINDS[kwargs.pop("type")]
             with _context(self.source, f"faults[{i}]"):
                 out.append(cls(**kwargs))
         return tuple(out)
@@ -341,13 +341,29 @@ class SimulationConfig:
 
     def build(self, base_system=None) -> BuiltSimulation:
         """Construct ``(system, faults, settings, stiffness_options)``; their checks apply here."""
+        from geardyn.faults import check_faults
+
         system = self.build_system(base_system)
         faults = self.build_faults()
-        check = _optional("geardyn.faults", "check_faults")
-        if check is not None and faults:
+        if faults:
             with _context(self.source, "faults"):
-                check(system.pair, faults)
+                check_faults(system.pair, faults)
         return BuiltSimulation(system, faults, self.simulation, dict(self.stiffness))
+
+    def scenario(self, base_system=None):
+        """The :class:`geardyn.Scenario` this config describes (every check applies here)."""
+        from geardyn.scenario import Noise, Scenario, Sensor, StiffnessOptions
+
+        system, faults, settings, options = self.build(base_system)
+        with _context(self.source, "stiffness"):
+            stiffness = StiffnessOptions(**options)
+        with _context(self.source, "simulation"):
+            return Scenario(
+                system=system, faults=faults, stiffness=stiffness,
+                sensor=Sensor(settings.sensor_location, settings.sensor_direction_deg,
+                              settings.sensor_quantity),
+                duration=settings.duration, fs=settings.fs, settle=settings.settle,
+                noise=Noise(settings.snr_db, settings.seed))
 
     # -- metadata ----------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
@@ -521,15 +537,6 @@ def _build_housing(base, over: Mapping[str, Any]):
             keep["mount_frequency_hz"] = base.mount_frequency_hz  # the mount as a frequency
         fields = {**keep, **fields}
     return Housing(**fields)
-
-
-def _optional(module: str, name: str):
-    try:
-        from importlib import import_module
-
-        return getattr(import_module(module), name)
-    except (ImportError, AttributeError):
-        return None
 
 
 def _reference():

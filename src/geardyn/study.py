@@ -348,61 +348,40 @@ def analysis_shaft(faults) -> str:
 
 def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
              progress: Callable[[str, bool], None] | None = None, base_system=None) -> CaseResult:
-    """Build, compute the TVMS, simulate, add noise if asked and analyse one config.
+    """Run one config through :class:`geardyn.Scenario` and analyse its signal.
 
     ``progress(message, done)`` is called before (``done=False``) and after (``done=True``) each
     of the three steps (stiffness, dynamics, analysis), for a progress bar.
     """
-    from geardyn import mesh_stiffness, simulate
-
     report = progress or (lambda _msg, _done: None)
-
-    def say(msg):
-        if timings:
-            report(msg, True)
-        report(msg, False)
-
     timings: dict[str, float] = {}
-    system, faults, settings, stiffness_options = config.build(base_system)
+    started: list = []
 
-    say(f"{name}: mesh stiffness")
-    t0 = _time.perf_counter()
-    options = dict(stiffness_options)
-    if "revolutions" not in options:
-        # one pinion revolution is periodic unless a gear tooth is faulted: then the hunting
-        # period (84 pinion revolutions for 23/84)
-        from geardyn.faults import fault_period_revolutions
+    def step(what: str) -> None:
+        now = _time.perf_counter()
+        if started:  # the previous step is done
+            timings[started[-1][0]] = now - started[-1][1]
+            report(f"{name}: {started[-1][2]}", True)
+        key, text = {"stiffness": ("tvms", "mesh stiffness"), "dynamics": ("dynamics", "dynamics"),
+                     "analysis": ("analysis", "analysis")}[what]
+        started.append((key, now, text))
+        report(f"{name}: {text}", False)
 
-        options["revolutions"] = fault_period_revolutions(system.pair, faults)
-    stiffness = mesh_stiffness(system.pair, faults=faults, **options)
-    timings["tvms"] = _time.perf_counter() - t0
+    scenario = config.scenario(base_system)
+    result = scenario.run(progress=step)
+    system, faults, stiffness = scenario.system, scenario.faults, result.stiffness
+    response, signal = result.response, result.signal
 
-    say(f"{name}: dynamics")
-    t0 = _time.perf_counter()
-    response = simulate(system, settings.duration, faults=faults, fs=settings.fs,
-                        settle=settings.settle, stiffness=stiffness)
-    signal = np.asarray(response.signal(settings.sensor_direction_deg, settings.sensor_location,
-                                        settings.sensor_quantity), dtype=float)
-    if settings.snr_db is not None:
-        from geardyn.signals import add_noise
-
-        rng = np.random.default_rng(settings.seed)
-        signal = np.asarray(add_noise(signal, settings.snr_db, rng))
-    timings["dynamics"] = _time.perf_counter() - t0
-
-    say(f"{name}: analysis")
-    t0 = _time.perf_counter()
-    # Absolute time of the first sample (the record starts after the settling time): the
-    # pinion is at angle omega t, so the analysis can align its TSA with tooth 0.
-    time_start = float(getattr(response, "start_time", 0.0)) + float(response.time[0])
+    step("analysis")
+    time_start = result.time_start  # the pinion is at angle omega t: the TSA aligns with tooth 0
     pair = system.pair
     shaft = analysis_shaft(faults)
     shaft_hz = system.pinion_speed_rpm / 60.0
     if shaft == "gear":
         shaft_hz *= pair.pinion.teeth / pair.gear.teeth
-    analysis = analyze_signal(signal, settings.fs, shaft_hz, getattr(pair, shaft).teeth,
+    analysis = analyze_signal(signal, scenario.fs, shaft_hz, getattr(pair, shaft).teeth,
                               time_start=time_start)
-    timings["analysis"] = _time.perf_counter() - t0
+    timings["analysis"] = _time.perf_counter() - started[-1][1]
     report(f"{name}: done", True)
     companions = {
         "mesh_force": (np.asarray(response.mesh_force), "N"),
@@ -411,7 +390,7 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     }
     return CaseResult(
         name=name, label=label or CASE_LABELS.get(name, name), config=config, system=system,
-        faults=faults, stiffness=stiffness, shaft=shaft, signal=signal, fs=settings.fs,
+        faults=faults, stiffness=stiffness, shaft=shaft, signal=signal, fs=scenario.fs,
         time_start=time_start,
         companions=companions,
         contact_loss_fraction=float(np.mean(np.asarray(response.contact_loss))),

@@ -145,8 +145,8 @@ def test_at_light_load_extended_tends_to_geometric(extended_system, tvms):
     for torque in torques:
         ext, geo = _run_pair(dataclasses.replace(extended_system, pinion_torque=torque), tvms,
                              0.05)
-        d = ext.signal() - geo.signal()
-        diffs.append(math.sqrt(np.mean(d**2) / np.mean(geo.signal() ** 2)))
+        d = ext.signal(location="pinion") - geo.signal(location="pinion")
+        diffs.append(math.sqrt(np.mean(d**2) / np.mean(geo.signal(location="pinion") ** 2)))
     slope = np.polyfit(np.log(torques), np.log(diffs), 1)[0]
     assert diffs[0] > diffs[1] > diffs[2]
     assert diffs[2] == pytest.approx(0.17, abs=0.03)
@@ -169,7 +169,7 @@ def test_missing_tooth_re_engages_with_a_few_static_deflections_of_overlap(syste
             e = np.where((s >= a_pos) & (s <= e_pos), 0.0, np.nan)
         else:
             e = np.where(s < 0.5 * (a_pos + e_pos), no_load_gap(pair, s), np.nan)
-        out[name] = (np.nanmax(r.transmission_error - e), np.abs(r.signal()).max())
+        out[name] = (np.nanmax(r.transmission_error - e), np.abs(r.signal(location="pinion")).max())
     # geometric: the pinion runs ~0.9 mm ahead in the free flight (docs/dynamics.md); measured
     # 920 um. Extended: the next pair's gear tip corner is met 0.6 mm before A, measured
     # overlap 8.7 um = 2.4 static deflections; peak |a| 7.5e5 -> 4.0e3 m/s^2 (x 187)
@@ -189,11 +189,12 @@ def test_healthy_high_mesh_harmonics_fall(system, extended_system, tvms):
         spec = 2 * np.abs(np.fft.rfft(signal)) / signal.size
         return spec[round(order * f_m * 0.2)]
 
-    assert line(geo.signal(), 20) == pytest.approx(360.5, rel=0.02)
-    assert line(ext.signal(), 20) == pytest.approx(99.3, rel=0.05)
+    assert line(geo.signal(location="pinion"), 20) == pytest.approx(360.5, rel=0.02)
+    assert line(ext.signal(location="pinion"), 20) == pytest.approx(99.3, rel=0.05)
     # the low harmonics, set by the static transmission error, barely move (measured 2 f_m
     # 8.2 -> 7.1 m/s^2)
-    assert line(ext.signal(), 2) / line(geo.signal(), 2) == pytest.approx(0.87, abs=0.08)
+    ratio = line(ext.signal(location="pinion"), 2) / line(geo.signal(location="pinion"), 2)
+    assert ratio == pytest.approx(0.87, abs=0.08)
 
 
 def _reference_rhs_extended(system, record, revolutions=1):

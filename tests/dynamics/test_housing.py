@@ -199,7 +199,7 @@ def test_housing_over_bearing_line_ratio_is_the_sdof_transfer_path(system, healt
     # bearing line is |H_h(w) ((k_p + i w c_p) y_p + (k_g + i w c_g) y_g)| / |w^2 y_p|.
     harmonics = np.arange(1, 30)
     ratio = (_lines(healthy.signal(location="housing"), 690.0, harmonics)
-             / _lines(healthy.signal(), 690.0, harmonics))
+             / _lines(healthy.signal(location="pinion"), 690.0, harmonics))
     (_, k_p), (_, k_g) = system.bearing_stiffness
     (_, c_p), (_, c_g) = system.bearing_damping
     w = 2 * math.pi * 690.0 * harmonics
@@ -218,7 +218,7 @@ def test_housing_over_bearing_line_ratio_is_the_sdof_transfer_path(system, healt
 
 def test_housing_signal_peaks_at_a_low_mesh_harmonic_unlike_the_bearing(system, healthy):
     harmonics = np.arange(1, 37)  # up to 24.8 kHz < fs / 2
-    bearing = _lines(healthy.signal(), system.mesh_frequency_hz, harmonics)
+    bearing = _lines(healthy.signal(location="pinion"), system.mesh_frequency_hz, harmonics)
     housing = _lines(healthy.signal(location="housing"), system.mesh_frequency_hz, harmonics)
     # the bearing signal is the mesh force over the pinion mass above the gear-on-bearing
     # modes: largest line 20 f_m = 13.8 kHz, 360 m/s^2 (docs/dynamics.md, measured)

@@ -42,14 +42,15 @@ def test_response_shapes_time_and_angle(system, tvms):
 
 def test_signal_projects_bearing_motion_on_a_direction(system, tvms):
     r = simulate(system, 0.005, stiffness=tvms)
-    # default: along the line of action (90 deg from x) at the pinion bearing
-    assert np.array_equal(r.signal(), r.signal(90.0))
+    # default direction: along the line of action (90 deg from x); default location: housing
+    assert np.array_equal(r.signal(location="pinion"), r.signal(90.0, "pinion"))
+    assert np.array_equal(r.signal(), r.signal(90.0, "housing"))
     scale = np.abs(r.acceleration[1]).max()
-    assert np.allclose(r.signal(), r.acceleration[1], rtol=0, atol=1e-12 * scale)
+    assert np.allclose(r.signal(location="pinion"), r.acceleration[1], rtol=0, atol=1e-12 * scale)
     a45 = r.signal(45.0, location="gear", quantity="velocity")
     assert np.allclose(a45, (r.velocity[3] + r.velocity[4]) / math.sqrt(2), rtol=1e-12)
-    with pytest.raises(GearDesignError, match="location must be one of 'pinion', 'gear', "
-                                              "'housing'; got 'casing'"):
+    with pytest.raises(GearDesignError, match="location must be one of 'housing', 'pinion', "
+                                              "'gear'; got 'casing'"):
         r.signal(location="casing")
     with pytest.raises(GearDesignError, match="quantity must be one of"):
         r.signal(quantity="jerk")

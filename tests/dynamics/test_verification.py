@@ -104,7 +104,7 @@ def test_halving_the_step_changes_rms_acceleration_by_less_than_0p1_percent(syst
     coarse = simulate(system, 0.1, stiffness=tvms)
     fine = simulate(system, 0.1, stiffness=tvms, time_step=coarse.time_step / 2)
     assert fine.time_step == pytest.approx(coarse.time_step / 2, rel=1e-12)
-    rms = [np.sqrt(np.mean(r.signal() ** 2)) for r in (coarse, fine)]
+    rms = [np.sqrt(np.mean(r.signal(location="pinion") ** 2)) for r in (coarse, fine)]
     assert abs(rms[0] / rms[1] - 1.0) < 1e-3
 
 
@@ -227,8 +227,8 @@ def test_back_flank_contact_bounds_the_missing_tooth_rebound(system, tables):
     # healthy level of the same table without the missing tooth
     healthy = simulate(system, 1 / system.pinion_rotation_hz,
                        stiffness=tables.rectangular_wave(system.pair))
-    per_rev = [np.abs(part).max() for part in np.array_split(r.signal(), 4)]
-    assert min(per_rev) > 3 * np.abs(healthy.signal()).max()
+    per_rev = [np.abs(part).max() for part in np.array_split(r.signal(location="pinion"), 4)]
+    assert min(per_rev) > 3 * np.abs(healthy.signal(location="pinion")).max()
 
 
 def test_undamped_constant_stiffness_run_conserves_energy(system, tables):

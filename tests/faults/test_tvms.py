@@ -96,9 +96,16 @@ def test_faults_on_different_teeth_superpose(pair, healthy):
     # changes add exactly, even for neighbours in double contact (pinion teeth 0 and 1)
     faults = [RootCrack(), SurfacePit(tooth=1), RootCrack(gear="gear", tooth=10, depth=0.7e-3),
               MissingTooth(tooth=15)]
-    together = mesh_stiffness(pair, faults=faults).total - healthy.total
-    alone = sum(mesh_stiffness(pair, faults=[f]).total - healthy.total for f in faults)
-    np.testing.assert_allclose(together, alone, rtol=0, atol=1e-7 * healthy.mean)
+    # the gear fault sets the record to the hunting period, 84 pinion revolutions, over which
+    # gear tooth 10 meets every pinion tooth: the angles where one pair holds both faulted
+    # teeth are left out
+    base = mesh_stiffness(pair, 84, 40)
+    record = mesh_stiffness(pair, 84, 40, faults=faults)
+    together = record.total - base.total
+    alone = sum(mesh_stiffness(pair, 84, 40, faults=[f]).total - base.total for f in faults)
+    both = ((record.gear_tooth == 10) & np.isin(record.pinion_tooth, (0, 1, 15))).any(axis=0)
+    assert 0 < both.mean() < 0.1
+    np.testing.assert_allclose(together[~both], alone[~both], rtol=0, atol=1e-7 * base.mean)
 
 
 def test_missing_tooth_zones(pair, healthy):
@@ -128,21 +135,22 @@ def test_pinion_fault_repeats_once_per_pinion_revolution(pair):
 
 
 def test_gear_fault_repeats_once_per_gear_revolution(pair):
-    # gear tooth 3 meshes in pairs k = 3, 87, 171 (k-th pair: gear tooth k mod 84; 8 pinion
-    # turns = 184 meshes), i.e. at pinion angles 2 pi k / 23: one gear revolution (84/23 pinion
-    # turns) apart
-    revolutions, ppm = 8, 40
+    # gear tooth 3 meshes in pairs k = 3, 87, 171, ... (k-th pair: gear tooth k mod 84), i.e.
+    # at pinion angles 2 pi k / 23: one gear revolution (84/23 pinion turns) apart, 23 times in
+    # the hunting period of 84 pinion turns (84 x 23 = 1932 meshes)
+    revolutions, ppm = 84, 20
     pit = SurfacePit(gear="gear", tooth=3)
     change = (mesh_stiffness(pair, revolutions, ppm, faults=[pit]).total
               - mesh_stiffness(pair, revolutions, ppm).total)
     hit = np.flatnonzero(change < 0)
     runs = np.split(hit, np.flatnonzero(np.diff(hit) > 1) + 1)
-    assert len(runs) == 3
+    assert len(runs) == 23
     step = 2 * math.pi / 23 / ppm
-    for run, k in zip(runs, (3, 87, 171), strict=True):
+    for run, k in zip(runs, range(3, 1932, 84), strict=True):
         assert run[0] * step >= 2 * math.pi * k / 23 - step
         assert run[-1] * step <= 2 * math.pi * (k + pair.contact_ratio) / 23 + step
-    np.testing.assert_allclose(change[runs[1]], change[runs[0]], rtol=1e-9)
+    for run in runs[1:]:
+        np.testing.assert_allclose(change[run], change[runs[0]], rtol=1e-9)
     np.testing.assert_allclose(change[runs[2]], change[runs[0]], rtol=1e-9)
     assert (runs[1][0] - runs[0][0]) * step == pytest.approx(2 * math.pi * 84 / 23, abs=step)
 

@@ -46,7 +46,7 @@ def _compare(now: dict, golden) -> None:
             scale = np.maximum(np.max(np.abs(want), axis=-1, keepdims=True), 1e-300)
         finite = np.isfinite(want)
         assert np.array_equal(finite, np.isfinite(got)), name
-        err = np.abs(np.where(finite, got - want, 0.0))
+        err = np.abs(np.where(finite, got, 0.0) - np.where(finite, want, 0.0))
         assert np.all(err <= RTOL * scale), f"{name}: max error {err.max():.3g}"
 
 

@@ -13,5 +13,5 @@ from geardyn.signals import indicators
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")  # the workers report the warnings of real samples
     _response = simulate(reference_system(), 0.04, fs=51200.0)
-    indicators(_response.signal(), 51200.0, 30.0, teeth=23)
+    indicators(_response.signal(location="pinion"), 51200.0, 30.0, teeth=23)
 del _response

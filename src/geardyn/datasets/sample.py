@@ -13,14 +13,13 @@ import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
 from geardyn.datasets.plan import Task
 from geardyn.datasets.spec import SweepSpec
 
-__all__ = ["SampleResult", "noise_rng", "run_task", "simulate_task"]
+__all__ = ["SampleResult", "noise_rng", "run_task", "simulate_task", "task_scenario"]
 
 
 @dataclass(frozen=True)
@@ -102,80 +101,68 @@ def run_task(task_function, spec: SweepSpec, task: Task) -> list[SampleResult]:
 # --- geardyn's own task function ----------------------------------------------------------
 
 
-_BASES: dict[str, tuple] = {}
+_BASES: dict[str, object] = {}
 
 
 def _base(spec: SweepSpec):
-    """The base system and stiffness options of a spec (built once per worker and spec)."""
+    """The base :class:`geardyn.Scenario` of a spec (built once per worker and spec)."""
     if spec.hash not in _BASES:
         from geardyn.config import parse_simulation_config
+        from geardyn.scenario import Scenario, Sensor, StiffnessOptions
 
         config = parse_simulation_config(dict(spec.base), source=spec.source)
         _BASES.clear()  # a worker serves one sweep at a time
-        _BASES[spec.hash] = (config.build_system(), dict(config.stiffness))
+        _BASES[spec.hash] = Scenario(
+            system=config.build_system(), stiffness=StiffnessOptions(**config.stiffness),
+            sensor=Sensor(spec.sensor_location, spec.sensor_direction_deg),
+            duration=spec.duration, fs=spec.fs, settle=spec.settle)
     return _BASES[spec.hash]
 
 
-def _build_faults(faults: tuple[dict, ...]) -> tuple:
-    import geardyn.faults as faults_module
-    from geardyn.config import FAULT_TYPES
+def task_scenario(spec: SweepSpec, task: Task):
+    """The :class:`geardyn.Scenario` of one task: the base with the task's operating point and
+    faults, noise-free (each sample adds its own)."""
+    from geardyn.faults import FAULT_KINDS
 
-    out = []
-    for fault in faults:
+    base = _base(spec)
+    system = base.system
+    if task.operating:
+        system = dataclasses.replace(system, **task.operating)
+    faults = []
+    for fault in task.faults:
         kwargs = dict(fault)
-        cls = getattr(faults_module, FAULT_TYPES[kwargs.pop("type")][0])
-        out.append(cls(**kwargs))
-    return tuple(out)
-
-
-@lru_cache(maxsize=64)
-def _stiffness(pair, faults: tuple, options: tuple):
-    """Mesh stiffness per (pair, faults): independent of speed, torque, friction and noise, so a
-    worker computes it once for all the operating points of a fault combination."""
-    from geardyn import mesh_stiffness
-
-    return mesh_stiffness(pair, faults=faults, **dict(options))
+        faults.append(FAULT_KINDS[kwargs.pop("type")](**kwargs))
+    return base.replace(system=system, faults=tuple(faults))
 
 
 def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
-    """geardyn's task function: one ``geardyn.simulate`` run, then noise and indicators per sample.
+    """geardyn's task function: one :meth:`geardyn.Scenario.run`, then noise and indicators per
+    sample.
 
     Noise (``geardyn.signals.add_noise`` at the sample's ``snr_db``; none for ``inf``) goes on the
     sensor signal only, and the indicators are computed on that noisy signal, as on a
     measurement. Mesh force and transmission error are stored noise-free.
     """
-    from geardyn.dynamics import simulate
-    from geardyn.signals import add_noise, indicators
+    from geardyn.scenario import Noise
+    from geardyn.signals import indicators
 
-    system, options = _base(spec)
-    if task.operating:
-        system = dataclasses.replace(system, **task.operating)
-    faults = _build_faults(task.faults)
-    if faults:
-        from geardyn.faults import check_faults
-
-        check_faults(system.pair, faults)
-    stiffness = _stiffness(system.pair, faults, tuple(sorted(options.items())))
-    response = simulate(system, spec.duration, faults=faults, fs=spec.fs, settle=spec.settle,
-                        stiffness=stiffness)
-    n = int(round(spec.duration * spec.fs))
+    scenario = task_scenario(spec, task)
+    result = scenario.run()
+    n = scenario.n_samples
     # only what is stored or measured: the response filters each state row on first access
     # (the sensor signal needs two of its eighteen rows, the transmission error four)
-    sensor = response.signal(spec.sensor_direction_deg, location=spec.sensor_location)
-    clean = {"acceleration": np.asarray(sensor)[:n]}
-    for name in spec.signals:
-        if name != "acceleration":
-            clean[name] = np.asarray(getattr(response, name))[:n]
+    clean = {name: np.asarray(getattr(result, name))[:n]
+             for name in spec.signals if name != "acceleration"}
+    system = scenario.system
     shaft_hz = system.pinion_speed_rpm / 60.0
     teeth = system.pair.pinion.teeth
     results = []
     for index, snr_db, _ in task.samples:
-        measured = clean["acceleration"]
-        if math.isfinite(snr_db):
-            measured = add_noise(measured, snr_db, noise_rng(spec, index))
+        # the noise of sample `index`: SeedSequence([spec seed, index]) (noise_rng)
+        noisy = result.with_noise(Noise(snr_db, (spec.seed, index)))
         # Indicators from the stored (dtype-rounded) signal: recomputing them from the store
         # gives the stored values exactly.
-        measured = measured.astype(spec.dtype)
+        measured = noisy.signal[:n].astype(spec.dtype)
         signals = {name: measured if name == "acceleration" else clean[name]
                    for name in spec.signals}
         values = {}

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from geardyn._errors import GearDesignError
+from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS
 from geardyn._validate import suggest
 from geardyn.config import (
     FAULT_TYPES,
@@ -73,9 +74,6 @@ _BASE_TABLES = ("gears", "system", "operation", "stiffness")
 _TOP_KEYS = ("dataset", "axes", "cases", *_BASE_TABLES)
 _DATASET_KEYS = ("name", "seed", "duration", "fs", "settle", "samples_per_combination",
                  "signals", "indicators", "dtype", "sensor_location", "sensor_direction_deg")
-# Where the "acceleration" signal is measured: the housing by default, as in the seed and in
-# `geardyn simulate` / `geardyn demo` (see Response.signal).
-_SENSOR_LOCATIONS = ("housing", "pinion", "gear")
 # Bounds of the lowest sampling rate: the indicators use the mesh harmonics up to the third.
 _MIN_HARMONICS_RESOLVED = 3
 _REFERENCE_PINION_TEETH = 23  # the seed's rig, when [gears.pinion] does not say otherwise
@@ -240,7 +238,7 @@ class SweepSpec:
     signals: tuple[str, ...] = ("acceleration",)
     indicators: tuple[str, ...] = INDICATORS
     dtype: str = "float32"
-    sensor_location: str = "housing"
+    sensor_location: str = DEFAULT_SENSOR_LOCATION
     sensor_direction_deg: float | None = None
     seed: int = 0
     name: str = "geardyn dataset"
@@ -264,7 +262,7 @@ class SweepSpec:
             ("int", 1, 1_000_000, "["), src))
         put(self, "dtype", _check_value("dataset.dtype", self.dtype, ("str", _DTYPES), src))
         put(self, "sensor_location", _check_value("dataset.sensor_location", self.sensor_location,
-                                                  ("str", _SENSOR_LOCATIONS), src))
+                                                  ("str", SENSOR_LOCATIONS), src))
         if self.sensor_direction_deg is not None:
             put(self, "sensor_direction_deg", _check_value(
                 "dataset.sensor_direction_deg", self.sensor_direction_deg,

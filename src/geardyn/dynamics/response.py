@@ -10,6 +10,7 @@ from functools import cached_property
 import numpy as np
 
 from geardyn._errors import GearDesignError
+from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS, SENSOR_QUANTITIES
 from geardyn._validate import require_choice, require_in_range
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
@@ -132,7 +133,8 @@ class Response:
         return (row("displacement", 1) - row("displacement", 4)
                 + r_p * row("displacement", 2) - r_g * row("displacement", 5))
 
-    def signal(self, direction_deg: float | None = None, location: str = "pinion",
+    def signal(self, direction_deg: float | None = None,
+               location: str = DEFAULT_SENSOR_LOCATION,
                quantity: str = "acceleration") -> np.ndarray:
         """The sensor signal: a bearing's or the housing's motion projected on one direction of
         the x-y plane.
@@ -143,9 +145,10 @@ class Response:
             Direction of the sensor axis from the x axis (friction direction) towards the y axis
             (line of action) [deg]. Default 90: along the line of action, the radial direction
             in which the mesh force loads the bearing.
-        location : {"pinion", "gear", "housing"}
-            Which bearing (the gear body on it), or the housing (``housing_acceleration``:
-            needs ``system.housing``; acceleration only).
+        location : {"housing", "pinion", "gear"}
+            The housing (default: ``geardyn._schema.DEFAULT_SENSOR_LOCATION``, as configs,
+            datasets and the seed; ``housing_acceleration``: needs ``system.housing``;
+            acceleration only), or a bearing (the gear body on it).
         quantity : {"acceleration", "velocity", "displacement"}
             [m/s^2, m/s, m].
 
@@ -153,9 +156,8 @@ class Response:
         -------
         ndarray (n,)
         """
-        location = require_choice("location", location, ("pinion", "gear", "housing"))
-        quantity = require_choice("quantity", quantity, ("acceleration", "velocity",
-                                                         "displacement"))
+        location = require_choice("location", location, SENSOR_LOCATIONS)
+        quantity = require_choice("quantity", quantity, SENSOR_QUANTITIES)
         # the config's range: one turn either way (1e300 deg would be a direction of round-off)
         angle = math.radians(90.0 if direction_deg is None else
                              require_in_range("direction_deg", direction_deg, -360.0, 360.0))

@@ -16,9 +16,17 @@ from geardyn.faults.check import (
 from geardyn.faults.crack import CrackSlices, crack_slices
 from geardyn.faults.pitting import contact_width, pit_radii, pit_y_range
 from geardyn.faults.sections import section_breaks, strip_section, tooth_sections
-from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit, format_fault, parse_fault
+from geardyn.faults.spec import (
+    FAULT_KINDS,
+    MissingTooth,
+    RootCrack,
+    SurfacePit,
+    format_fault,
+    parse_fault,
+)
 
 __all__ = [
+    "FAULT_KINDS",
     "CrackSlices",
     "MissingTooth",
     "RootCrack",

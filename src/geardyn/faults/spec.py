@@ -30,6 +30,7 @@ from geardyn._validate import (
 )
 
 __all__ = [
+    "FAULT_KINDS",
     "GEAR_NAMES",
     "MissingTooth",
     "RootCrack",
@@ -177,6 +178,8 @@ class MissingTooth:
         object.__setattr__(self, "tooth", tooth)
 
 
+#: The fault registry: the ``type`` name of a fault in configs, sweep specs and the CLI text form
+#: -> its spec class.
 FAULT_KINDS: dict[str, type] = {"crack": RootCrack, "pit": SurfacePit, "missing": MissingTooth}
 Fault = RootCrack | SurfacePit | MissingTooth
 _INT_FIELDS = ("slices",)

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from geardyn._schema import DEFAULT_SENSOR_LOCATION
 from geardyn._validate import require_instance
 from geardyn.dynamics.response import Response
 
 __all__ = ["plot_response"]
 
 
-def plot_response(response, direction_deg: float | None = None, location: str = "pinion",
+def plot_response(response, direction_deg: float | None = None,
+                  location: str = DEFAULT_SENSOR_LOCATION,
                   max_frequency_hz: float | None = None, figsize=(9.0, 8.0)):
     """Three panels: the sensor acceleration, the mesh force with the dynamic transmission error,
     and the amplitude spectrum of the acceleration with the mesh harmonics marked.

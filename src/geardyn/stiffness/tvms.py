@@ -217,18 +217,21 @@ def extended_grid(pair, revolutions, points_per_mesh, extension_gap):
     return mesh_grid(pair, revolutions, points_per_mesh, extension), extension
 
 
-def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_POINTS_PER_MESH,
-                   faults=(), root: str = "trochoid",
-                   elasticity: str = "plane_strain", extension_gap: float = 0.0,
-                   model: str = "pe") -> MeshStiffness:
+def mesh_stiffness(pair, revolutions: int | None = None,
+                   points_per_mesh: int = DEFAULT_POINTS_PER_MESH, faults=(),
+                   root: str = "trochoid", elasticity: str = "plane_strain",
+                   extension_gap: float = 0.0, model: str = "pe") -> MeshStiffness:
     r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
 
     Parameters
     ----------
     pair : GearPair
-    revolutions : int
-        Pinion revolutions, >= 1 (a gear-tooth fault repeats over the hunting period
-        ``geardyn.faults.hunting_period_revolutions(pair)``).
+    revolutions : int, optional
+        Pinion revolutions, >= 1. Default: the faults' period
+        (``geardyn.faults.fault_period_revolutions``): 1, or the hunting period
+        (``hunting_period_revolutions(pair)``) as soon as a gear tooth is faulted. A record
+        used as periodic (the dynamics) must span that period; an explicit value in which a
+        faulted tooth never meshes is refused, naming the fault and the period.
     points_per_mesh : int
         Angle steps per mesh period 2 pi / z_p (default 200).
     faults : RootCrack, SurfacePit, MissingTooth, or a sequence of them
@@ -275,9 +278,9 @@ def mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = DEFAULT_PO
     from geardyn.faults import as_faults
 
     require_instance("pair", pair, GearPair, "a geardyn.GearPair (a pinion and a gear)")
-    revolutions = require_int("revolutions", revolutions, 1, MAX_REVOLUTIONS)
     points = require_int("points_per_mesh", points_per_mesh, 4, MAX_POINTS_PER_MESH)
     faults = as_faults(faults)
+    revolutions = checked_revolutions(pair, faults, revolutions)  # the faults' period by default
     require_choice("root", root, ROOT_MODELS)
     require_choice("elasticity", elasticity, ELASTICITY)
     require_choice("model", model, STIFFNESS_MODELS)
@@ -359,6 +362,16 @@ def _require_faults_in_record(pair, faults, grid, revolutions):
                 f"({type(fault).__name__} on {fault.gear} tooth {fault.tooth}) to mesh in the "
                 f"record ({fault_period_revolutions(pair, faults)}, the hunting period, for a "
                 f"periodic one); got revolutions={revolutions}, where it never meshes")
+
+
+def checked_revolutions(pair, faults, revolutions: int | None) -> int:
+    """Pinion revolutions of a record: the faults' period (``fault_period_revolutions``: 1, or
+    the hunting period as soon as a gear tooth is faulted) when None, else ``revolutions``."""
+    from geardyn.faults import fault_period_revolutions
+
+    if revolutions is None:
+        return fault_period_revolutions(pair, tuple(faults))
+    return require_int("revolutions", revolutions, 1, MAX_REVOLUTIONS)
 
 
 def _apply_faults(pair, faults, occupied, j, teeth, stiffness, healthy, radii, width, root,

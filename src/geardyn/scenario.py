@@ -1,0 +1,416 @@
+"""One simulated measurement, from the faults to the noisy sensor signal: :class:`Scenario`.
+
+Every caller that turns a description into signals -- the seed study (``geardyn.study``), the
+datasets (``geardyn.datasets.sample``), ``geardyn simulate`` and the examples -- builds a
+:class:`Scenario` and calls :meth:`Scenario.run`; nothing above this module calls
+``geardyn.simulate`` directly, and nothing in it parses text (``geardyn.config`` turns a TOML
+config into a Scenario with ``SimulationConfig.scenario()``).
+
+The pipeline of :meth:`Scenario.run` is a chain of small named steps, so that each can be tested
+alone and later stages slot in at a named place:
+
+1. :func:`record_revolutions` -- the length of the stiffness record: the faults' period
+   (``geardyn.faults.fault_period_revolutions``: 1 pinion revolution, or the hunting period as
+   soon as a gear tooth is faulted), or the explicit ``StiffnessOptions.revolutions``;
+2. :func:`scenario_stiffness` -- ``geardyn.mesh_stiffness`` over that record (cached per pair,
+   faults and options: a sweep reuses one record for every operating point);
+3. :func:`simulate_response` -- ``geardyn.simulate`` of the system with that record;
+4. :func:`measure` -- the sensor signal (location, direction, quantity) of the response;
+5. :func:`add_measurement_noise` -- seeded white noise at ``Noise.snr_db``.
+
+The measurement chain (speed fluctuation, extra lines, coloured noise, sensor path; issue 17)
+goes between steps 4 and 5: a ``chain`` field of :class:`Scenario` applied to the clean sensor
+signal in :meth:`Scenario.run` where the comment ``# measurement chain`` stands (a speed
+fluctuation, which changes the dynamics, enters step 3 instead).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn._schema import (
+    DEFAULT_SENSOR_LOCATION,
+    SENSOR_LOCATIONS,
+    SENSOR_QUANTITIES,
+    SENSOR_UNITS,
+)
+from geardyn._validate import require_choice, require_in_range, require_int
+from geardyn.dynamics.model import GearSystem
+from geardyn.faults import check_faults, fault_period_revolutions
+from geardyn.faults.spec import FAULT_KINDS
+from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS
+from geardyn.stiffness.tvms import DEFAULT_POINTS_PER_MESH, STIFFNESS_MODELS, mesh_stiffness
+
+__all__ = [
+    "Noise",
+    "Scenario",
+    "ScenarioResult",
+    "Sensor",
+    "StiffnessOptions",
+    "add_measurement_noise",
+    "measure",
+    "record_revolutions",
+    "scenario_stiffness",
+    "simulate_response",
+]
+
+_FAULT_CLASSES = tuple(FAULT_KINDS.values())
+
+
+@dataclass(frozen=True)
+class StiffnessOptions:
+    """How the mesh stiffness record is computed (``geardyn.mesh_stiffness`` arguments).
+
+    Parameters
+    ----------
+    points_per_mesh : int
+        Angle steps per mesh period 2 pi / z_p.
+    root : {"trochoid", "simplified"}
+        Root model of the tooth (faults need ``"trochoid"``).
+    elasticity : {"plane_strain", "plane_stress"}
+    extension_gap : float
+        Largest no-load gap of the extension-zone pairs kept in the record's slots [m]
+        (0: the path of contact only; the extended-contact dynamics rebuild the zones from the
+        geometry either way).
+    model : {"pe", "fe"}
+        Stiffness model (``geardyn.mesh_stiffness(model=...)``): ``"pe"``, the potential-energy
+        method; ``"fe"``, plane finite elements with coupled load sharing.
+    revolutions : int or None
+        Pinion revolutions of the record; None (default) = the faults' period.
+    """
+
+    points_per_mesh: int = DEFAULT_POINTS_PER_MESH
+    root: str = "trochoid"
+    elasticity: str = "plane_strain"
+    extension_gap: float = 0.0
+    model: str = "pe"
+    revolutions: int | None = None
+
+    def __post_init__(self):
+        put = object.__setattr__
+        put(self, "points_per_mesh", require_int("points_per_mesh", self.points_per_mesh, 8,
+                                                 100_000))
+        require_choice("root", self.root, ROOT_MODELS)
+        require_choice("elasticity", self.elasticity, ELASTICITY)
+        require_choice("model", self.model, STIFFNESS_MODELS)
+        put(self, "extension_gap", require_in_range("extension_gap", self.extension_gap, 0.0,
+                                                    1e-3))
+        if self.revolutions is not None:
+            put(self, "revolutions", require_int("revolutions", self.revolutions, 1, 100_000))
+
+    def as_kwargs(self) -> dict[str, Any]:
+        """The ``mesh_stiffness`` keyword arguments (``revolutions`` only when given)."""
+        out = dataclasses.asdict(self)
+        if out["revolutions"] is None:
+            del out["revolutions"]
+        return out
+
+
+@dataclass(frozen=True)
+class Sensor:
+    """Where and what the accelerometer measures.
+
+    Parameters
+    ----------
+    location : {"housing", "pinion", "gear"}
+        On the housing (default, as the seed measured "radially on the gearbox housing"; needs
+        ``GearSystem.housing``), or on a gear's bearing.
+    direction_deg : float or None
+        Sensor axis from the x (friction) towards the y (line of action) axis [deg]; None = 90,
+        along the line of action.
+    quantity : {"acceleration", "velocity", "displacement"}
+        [m/s^2, m/s, m]; the housing measures acceleration only.
+    """
+
+    location: str = DEFAULT_SENSOR_LOCATION
+    direction_deg: float | None = None
+    quantity: str = "acceleration"
+
+    def __post_init__(self):
+        require_choice("sensor location", self.location, SENSOR_LOCATIONS)
+        require_choice("sensor quantity", self.quantity, SENSOR_QUANTITIES)
+        if self.direction_deg is not None:
+            object.__setattr__(self, "direction_deg", require_in_range(
+                "sensor direction_deg", self.direction_deg, -360.0, 360.0))
+        if self.location == "housing" and self.quantity != "acceleration":
+            raise GearDesignError(f"sensor quantity must be 'acceleration' for location "
+                                  f"'housing' (an accelerometer on the housing); got "
+                                  f"{self.quantity!r}")
+
+    @property
+    def units(self) -> str:
+        """Unit of the signal."""
+        return SENSOR_UNITS[self.quantity]
+
+
+@dataclass(frozen=True)
+class Noise:
+    """White Gaussian measurement noise (``geardyn.signals.add_noise``).
+
+    Parameters
+    ----------
+    snr_db : float or None
+        Signal-to-noise ratio [dB], in [-60, 200]; None or ``inf`` = no noise.
+    seed : int or tuple of int
+        Seed of ``numpy.random.default_rng``: an int, or a tuple of ints, the entropy of a
+        ``SeedSequence`` (a dataset uses ``(spec seed, sample index)``).
+    """
+
+    snr_db: float | None = None
+    seed: int | tuple[int, ...] = 0
+
+    def __post_init__(self):
+        if self.snr_db is not None and self.snr_db != math.inf:
+            object.__setattr__(self, "snr_db", require_in_range("snr_db", self.snr_db, -60.0,
+                                                                200.0))
+        seed = self.seed
+        if isinstance(seed, (list, tuple)):
+            seed = tuple(require_int("noise seed", s, 0, None) for s in seed)
+        else:
+            seed = require_int("noise seed", seed, 0, None)
+        object.__setattr__(self, "seed", seed)
+
+    @property
+    def active(self) -> bool:
+        return self.snr_db is not None and math.isfinite(self.snr_db)
+
+    def rng(self) -> np.random.Generator:
+        """The generator: ``default_rng(seed)``, or of ``SeedSequence(seed)`` for a tuple."""
+        return np.random.default_rng(list(self.seed) if isinstance(self.seed, tuple)
+                                     else self.seed)
+
+
+def _reference_system() -> GearSystem:
+    from geardyn.dynamics.model import reference_system
+
+    return reference_system()
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One simulated measurement: system, faults, stiffness, sensor, sampling, noise.
+
+    Parameters
+    ----------
+    system : GearSystem
+        The rig and its operating point (default: ``geardyn.reference_system()``).
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        Checked against the pair (``geardyn.faults.check_faults``).
+    stiffness : StiffnessOptions
+    sensor : Sensor
+    duration : float
+        Length of the record after settling [s], in (0, 3600].
+    fs : float
+        Sampling rate [Hz] (51.2 kHz: the seed's accelerometer).
+    settle : float or None
+        Discarded start-up time [s]; None: ``geardyn.simulate`` chooses (whole revolutions).
+    noise : Noise
+        Measurement noise on the sensor signal (default: none).
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> result = geardyn.Scenario(faults=(geardyn.MissingTooth(gear="gear", tooth=40),),
+    ...                           duration=0.1).run()      # doctest: +SKIP
+    >>> result.stiffness.revolutions                       # doctest: +SKIP
+    84
+    """
+
+    system: GearSystem = field(default_factory=_reference_system)
+    faults: tuple = ()
+    stiffness: StiffnessOptions = field(default_factory=StiffnessOptions)
+    sensor: Sensor = field(default_factory=Sensor)
+    duration: float = 1.0
+    fs: float = 51200.0
+    settle: float | None = None
+    noise: Noise = field(default_factory=Noise)
+
+    def __post_init__(self):
+        put = object.__setattr__
+        if not isinstance(self.system, GearSystem):
+            raise GearDesignError(f"system must be a GearSystem; got "
+                                  f"{type(self.system).__name__}")
+        faults = tuple(self.faults)
+        for i, fault in enumerate(faults):
+            if not isinstance(fault, _FAULT_CLASSES):
+                raise GearDesignError(f"faults[{i}] must be a RootCrack, SurfacePit or "
+                                      f"MissingTooth; got {type(fault).__name__}")
+        if faults:
+            check_faults(self.system.pair, faults)
+        put(self, "faults", faults)
+        for name, cls in (("stiffness", StiffnessOptions), ("sensor", Sensor), ("noise", Noise)):
+            if not isinstance(getattr(self, name), cls):
+                raise GearDesignError(f"{name} must be a {cls.__name__}; got "
+                                      f"{type(getattr(self, name)).__name__}")
+        put(self, "duration", require_in_range("duration", self.duration, 0.0, 3600.0,
+                                               low_open=True))
+        put(self, "fs", require_in_range("fs", self.fs, 0.0, 1e8, low_open=True))
+        if self.settle is not None:
+            put(self, "settle", require_in_range("settle", self.settle, 0.0, 3600.0))
+        if self.sensor.location == "housing" and self.system.housing is None:
+            raise GearDesignError("sensor location 'housing' needs system.housing; got None "
+                                  "(give GearSystem a Housing, or Sensor(location='pinion'))")
+
+    def replace(self, **changes) -> Scenario:
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def n_samples(self) -> int:
+        """Samples in the record: round(duration fs)."""
+        return max(1, round(self.duration * self.fs))
+
+    def labels(self) -> dict[str, Any]:
+        """What a label of this scenario's signal states: faults and operating point."""
+        return {"faults": self.faults, "pinion_speed_rpm": self.system.pinion_speed_rpm,
+                "pinion_torque": self.system.pinion_torque,
+                "friction_coefficient": self.system.friction_coefficient,
+                "sensor": self.sensor, "snr_db": self.noise.snr_db}
+
+    def mesh_stiffness(self):
+        """The stiffness record of steps 1-2 (``MeshStiffness``)."""
+        return scenario_stiffness(self)
+
+    def run(self, progress=None) -> ScenarioResult:
+        """Stiffness record, dynamics, sensor signal and noise (see the module docstring).
+
+        ``progress(step)``, if given, is called with ``"stiffness"`` and ``"dynamics"`` as each
+        of those steps starts (for a progress bar or timings).
+        """
+        step = progress or (lambda _step: None)
+        step("stiffness")
+        stiffness = scenario_stiffness(self)
+        step("dynamics")
+        response = simulate_response(self, stiffness)
+        clean = measure(response, self.sensor)
+        # measurement chain (issue 17): applied to `clean` here, before the noise
+        signal = add_measurement_noise(clean, self.noise)
+        return ScenarioResult(scenario=self, stiffness=stiffness, response=response,
+                              clean_signal=clean, signal=signal)
+
+
+@dataclass(frozen=True, eq=False)
+class ScenarioResult:
+    """What :meth:`Scenario.run` returns: the signals and, beside them, their labels.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        Everything the signals were made from (faults, operating point, sensor, noise).
+    stiffness : MeshStiffness
+        The record simulated (its ``faults`` are the scenario's).
+    response : Response
+        The full dynamic response.
+    clean_signal : ndarray (n,)
+        The sensor signal before noise [``units``].
+    signal : ndarray (n,)
+        The measured signal: ``clean_signal`` plus the scenario's noise.
+    """
+
+    scenario: Scenario
+    stiffness: Any
+    response: Any
+    clean_signal: np.ndarray
+    signal: np.ndarray
+
+    @property
+    def faults(self) -> tuple:
+        return self.scenario.faults
+
+    @property
+    def system(self) -> GearSystem:
+        return self.scenario.system
+
+    @property
+    def fs(self) -> float:
+        return self.scenario.fs
+
+    @property
+    def units(self) -> str:
+        return self.scenario.sensor.units
+
+    @property
+    def time_start(self) -> float:
+        """Integration time of the first sample [s] (the settling time): the pinion is then at
+        angle omega t_start, a whole number of turns with the default settle."""
+        return float(self.response.start_time) + float(self.response.time[0])
+
+    @property
+    def mesh_force(self) -> np.ndarray:
+        return np.asarray(self.response.mesh_force)
+
+    @property
+    def transmission_error(self) -> np.ndarray:
+        return np.asarray(self.response.transmission_error)
+
+    @property
+    def contact_loss(self) -> np.ndarray:
+        return np.asarray(self.response.contact_loss)
+
+    def labels(self) -> dict[str, Any]:
+        """The scenario's labels (faults, operating point, sensor, noise)."""
+        return self.scenario.labels()
+
+    def with_noise(self, noise: Noise) -> ScenarioResult:
+        """The same run measured with other noise (no new simulation): a dataset's replicates."""
+        scenario = dataclasses.replace(self.scenario, noise=noise)
+        return dataclasses.replace(self, scenario=scenario,
+                                   signal=add_measurement_noise(self.clean_signal, noise))
+
+
+# --- the steps ------------------------------------------------------------------------------
+
+
+def record_revolutions(scenario: Scenario) -> int:
+    """Step 1: pinion revolutions of the stiffness record (explicit, or the faults' period)."""
+    if scenario.stiffness.revolutions is not None:
+        return scenario.stiffness.revolutions
+    return fault_period_revolutions(scenario.system.pair, scenario.faults)
+
+
+@lru_cache(maxsize=64)
+def _stiffness(pair, faults: tuple, options: StiffnessOptions, revolutions: int):
+    # independent of speed, torque, friction, sensor and noise: one record per fault case
+    kwargs = options.as_kwargs()
+    kwargs["revolutions"] = revolutions
+    return mesh_stiffness(pair, faults=faults, **kwargs)
+
+
+def scenario_stiffness(scenario: Scenario):
+    """Step 2: the ``MeshStiffness`` record of the scenario's pair, faults and options.
+
+    Cached on the (frozen, hashable) pair, faults and options, so that the operating points of
+    one fault case share one record.
+    """
+    return _stiffness(scenario.system.pair, scenario.faults, scenario.stiffness,
+                      record_revolutions(scenario))
+
+
+def simulate_response(scenario: Scenario, stiffness):
+    """Step 3: ``geardyn.simulate`` of the scenario's system with the record ``stiffness``."""
+    from geardyn.dynamics.simulate import simulate
+
+    return simulate(scenario.system, scenario.duration, faults=scenario.faults, fs=scenario.fs,
+                    settle=scenario.settle, stiffness=stiffness)
+
+
+def measure(response, sensor: Sensor) -> np.ndarray:
+    """Step 4: the clean sensor signal (n,) of a response."""
+    return np.asarray(response.signal(sensor.direction_deg, sensor.location, sensor.quantity),
+                      dtype=float)
+
+
+def add_measurement_noise(signal: np.ndarray, noise: Noise) -> np.ndarray:
+    """Step 5: ``signal`` plus seeded white noise at ``noise.snr_db`` (unchanged without)."""
+    if not noise.active:
+        return signal
+    from geardyn.signals import add_noise
+
+    return np.asarray(add_noise(signal, noise.snr_db, noise.rng()))
