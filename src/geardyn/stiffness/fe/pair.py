@@ -55,7 +55,7 @@ from geardyn._errors import GearDesignError
 from geardyn._validate import require_choice, require_in_range, require_positive
 from geardyn.geometry.contact import _corner_geometry, gear_contact_radius, pinion_contact_radius
 from geardyn.stiffness.potential_energy import ELASTICITY
-from geardyn.stiffness.tvms import MeshStiffness, _hertz, extended_grid
+from geardyn.stiffness.tvms import MeshStiffness, _hertz, checked_revolutions, extended_grid
 
 __all__ = [
     "MESH_ORDER_SIGN",
@@ -348,8 +348,8 @@ def _assemble(pair, table_for, revolutions, points_per_mesh, faults, extension_g
     return _Assembled(grid, s_all, on_path, comp, occupied, missing, teeth, extension)
 
 
-def coupled_mesh_stiffness(pair, table_for, revolutions: int = 1, points_per_mesh: int = 200,
-                           faults=(), elasticity: str = "plane_strain",
+def coupled_mesh_stiffness(pair, table_for, revolutions: int | None = None,
+                           points_per_mesh: int = 200, faults=(), elasticity: str = "plane_strain",
                            extension_gap: float = 0.0, model: str = "fe") -> MeshStiffness:
     r"""Mesh stiffness of a spur pair by coupled load sharing (see the module notes).
 
@@ -375,6 +375,7 @@ def coupled_mesh_stiffness(pair, table_for, revolutions: int = 1, points_per_mes
     require_choice("elasticity", elasticity, ELASTICITY)
     extension_gap = require_in_range("extension_gap", extension_gap, 0.0, 1e-3)
     faults = tuple(faults)
+    revolutions = checked_revolutions(pair, faults, revolutions)  # the faults' period by default
     asm = _assemble(pair, table_for, revolutions, points_per_mesh, faults, extension_gap)
     grid, occupied = asm.grid, asm.occupied
     j = np.where(occupied, grid.position_index, 0)
@@ -443,7 +444,7 @@ class StaticTransmissionError:
     model: str
 
 
-def static_transmission_error(pair, table_for, load: float, revolutions: int = 1,
+def static_transmission_error(pair, table_for, load: float, revolutions: int | None = None,
                               points_per_mesh: int = 200, faults=(),
                               extension_gap: float = 200e-6,
                               model: str = "fe") -> StaticTransmissionError:
@@ -456,6 +457,7 @@ def static_transmission_error(pair, table_for, load: float, revolutions: int = 1
     load = require_positive("load", load)
     extension_gap = require_in_range("extension_gap", extension_gap, 0.0, 1e-3)
     faults = tuple(faults)
+    revolutions = checked_revolutions(pair, faults, revolutions)  # the faults' period by default
     asm = _assemble(pair, table_for, revolutions, points_per_mesh, faults, extension_gap)
     from geardyn.geometry.contact import no_load_gap
 
@@ -504,7 +506,8 @@ def fe_table_source(*, elasticity="plane_strain", mesh=None):
     return table_for
 
 
-def fe_mesh_stiffness(pair, revolutions: int = 1, points_per_mesh: int = 200, faults=(),
+def fe_mesh_stiffness(pair, revolutions: int | None = None, points_per_mesh: int = 200,
+                      faults=(),
                       elasticity: str = "plane_strain", extension_gap: float = 0.0,
                       mesh=None) -> MeshStiffness:
     """``mesh_stiffness(pair, ..., model="fe")``: coupled load sharing on the FE tables."""
