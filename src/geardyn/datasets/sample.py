@@ -136,8 +136,8 @@ def task_scenario(spec: SweepSpec, task: Task):
 
 
 def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
-    """geardyn's task function: one :meth:`geardyn.Scenario.run`, then noise and indicators per
-    sample.
+    """geardyn's task function: one :meth:`geardyn.scenario.Scenario.run`, then noise and
+    indicators per sample.
 
     Noise (``geardyn.signals.add_noise`` at the sample's ``snr_db``; none for ``inf``) goes on the
     sensor signal only, and the indicators are computed on that noisy signal, as on a
