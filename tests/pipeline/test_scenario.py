@@ -164,8 +164,10 @@ def test_mesh_stiffness_covers_a_gear_fault_by_default():
 
 def test_mesh_stiffness_refuses_a_record_that_misses_the_gear_fault():
     pair = geardyn.reference_system().pair
-    with pytest.raises(GearDesignError, match=r"revolutions must be a multiple of 84.*"
-                       r"MissingTooth on gear tooth 40.*got 1"):
+    # gear tooth 40 first meshes as pair k = 40, in the second pinion revolution (40 // 23 + 1)
+    with pytest.raises(GearDesignError, match=r"revolutions must be >= 2 for faults\[0\] "
+                       r"\(MissingTooth on gear tooth 40\).*84, the hunting period.*"
+                       r"got revolutions=1"):
         geardyn.mesh_stiffness(pair, faults=[MissingTooth(gear="gear", tooth=40)],
                                revolutions=1)
     record = geardyn.mesh_stiffness(pair, faults=[RootCrack()], revolutions=2,

@@ -135,7 +135,8 @@ API = [
     ("fault-tooth-beyond-gear", lambda c: mesh_stiffness(
         c.pair, faults=[MissingTooth(gear="gear", tooth=84)]), "tooth"),
     ("gear-fault-never-meshes", lambda c: mesh_stiffness(
-        c.pair, points_per_mesh=8, faults=[MissingTooth(gear="gear", tooth=40)]), "revolutions"),
+        c.pair, revolutions=1, points_per_mesh=8, faults=[MissingTooth(gear="gear", tooth=40)]),
+     "revolutions"),
     ("faults-with-simplified-root", lambda c: mesh_stiffness(c.pair, root="simplified",
                                                               faults=[RootCrack()]), "root"),
     ("compliance-radius-text", lambda c: tooth_compliance(c.pinion, "0.023"), "contact_radius"),

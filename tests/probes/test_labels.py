@@ -121,8 +121,9 @@ def test_a_record_of_another_pair_is_refused(system):
 def test_a_gear_fault_record_must_span_the_hunting_period(system):
     # gear tooth 3 meshes in the first pinion revolution, but a 1-revolution table repeated
     # would bring it back every pinion turn instead of every gear turn (84 / 23 times as often)
-    short = mesh_stiffness(system.pair, points_per_mesh=8, faults=[MissingTooth(gear="gear",
-                                                                                tooth=3)])
+    # (mesh_stiffness covers the hunting period by default: ask for 1 revolution)
+    short = mesh_stiffness(system.pair, revolutions=1, points_per_mesh=8,
+                           faults=[MissingTooth(gear="gear", tooth=3)])
     with pytest.raises(GearDesignError, match=r"stiffness.revolutions must be a multiple of 84 "
                                               r".*got 1"):
         simulate(system, 0.02, stiffness=short)
@@ -133,8 +134,11 @@ def test_a_fault_that_never_meshes_in_the_record_is_refused(system):
     with pytest.raises(GearDesignError, match=r"revolutions must be >= 2 for faults\[0\] "
                                               r"\(MissingTooth on gear tooth 40\).*got "
                                               r"revolutions=1"):
-        mesh_stiffness(system.pair, points_per_mesh=8, faults=[MissingTooth(gear="gear",
-                                                                            tooth=40)])
+        mesh_stiffness(system.pair, revolutions=1, points_per_mesh=8,
+                       faults=[MissingTooth(gear="gear", tooth=40)])
     ms = mesh_stiffness(system.pair, points_per_mesh=8, revolutions=2,
                         faults=[MissingTooth(gear="gear", tooth=40)])
     assert np.any(ms.pair_stiffness[ms.gear_tooth == 40] == 0.0)
+    # by default the record covers the hunting period, 84 = lcm(23, 84) / 23 revolutions
+    assert mesh_stiffness(system.pair, points_per_mesh=8,
+                          faults=[MissingTooth(gear="gear", tooth=40)]).revolutions == 84

@@ -44,7 +44,8 @@ def tvms(
         None, "--points-per-mesh", "-n", help="Angle steps per mesh period (default 200)."),
     revolutions: int | None = typer.Option(
         None, "--revolutions", "-r",
-        help="Pinion revolutions (default: the config's [stiffness] revolutions, else 1)."),
+        help="Pinion revolutions (default: the config's [stiffness] revolutions, else the "
+             "faults' period: 1, or the hunting period for a gear-tooth fault)."),
     root: str | None = typer.Option(
         None, "--root",
         help="'trochoid' (the real fillet, default) or 'simplified' (tooth from the base circle)."),
@@ -90,7 +91,8 @@ def tvms(
         options["revolutions"] = revolutions
     options["elasticity"] = elasticity
     ms = mesh_stiffness(pair, faults=faults, **options)
-    healthy = mesh_stiffness(pair, **options) if faults else None
+    healthy = (mesh_stiffness(pair, **{**options, "revolutions": ms.revolutions})
+               if faults else None)  # over the same record length
 
     output_folder(out)
     ms.to_pandas().to_csv(csv_path)
