@@ -84,6 +84,12 @@ class StiffnessOptions:
         method; ``"fe"``, plane finite elements with coupled load sharing.
     revolutions : int or None
         Pinion revolutions of the record; None (default) = the faults' period.
+
+    Examples
+    --------
+    >>> from geardyn.scenario import StiffnessOptions
+    >>> StiffnessOptions(points_per_mesh=100).as_kwargs()["points_per_mesh"]
+    100
     """
 
     points_per_mesh: int = DEFAULT_POINTS_PER_MESH
@@ -106,7 +112,13 @@ class StiffnessOptions:
             put(self, "revolutions", require_int("revolutions", self.revolutions, 1, 100_000))
 
     def as_kwargs(self) -> dict[str, Any]:
-        """The ``mesh_stiffness`` keyword arguments (``revolutions`` only when given)."""
+        """The ``mesh_stiffness`` keyword arguments.
+
+        Returns
+        -------
+        dict
+            Field name -> value; ``revolutions`` only when given.
+        """
         out = dataclasses.asdict(self)
         if out["revolutions"] is None:
             del out["revolutions"]
@@ -127,6 +139,12 @@ class Sensor:
         along the line of action.
     quantity : {"acceleration", "velocity", "displacement"}
         [m/s^2, m/s, m]; the housing measures acceleration only.
+
+    Examples
+    --------
+    >>> from geardyn.scenario import Sensor
+    >>> Sensor().location, Sensor(location="pinion", quantity="velocity").units
+    ('housing', 'm/s')
     """
 
     location: str = DEFAULT_SENSOR_LOCATION
@@ -161,6 +179,12 @@ class Noise:
     seed : int or tuple of int
         Seed of ``numpy.random.default_rng``: an int, or a tuple of ints, the entropy of a
         ``SeedSequence`` (a dataset uses ``(spec seed, sample index)``).
+
+    Examples
+    --------
+    >>> from geardyn.scenario import Noise
+    >>> Noise(20.0, seed=(2026, 7)).active, Noise().active
+    (True, False)
     """
 
     snr_db: float | None = None
@@ -179,10 +203,17 @@ class Noise:
 
     @property
     def active(self) -> bool:
+        """True when noise is added (a finite ``snr_db``)."""
         return self.snr_db is not None and math.isfinite(self.snr_db)
 
     def rng(self) -> np.random.Generator:
-        """The generator: ``default_rng(seed)``, or of ``SeedSequence(seed)`` for a tuple."""
+        """A fresh generator of this seed.
+
+        Returns
+        -------
+        numpy.random.Generator
+            ``default_rng(seed)``, or of ``SeedSequence(seed)`` for a tuple seed.
+        """
         return np.random.default_rng(list(self.seed) if isinstance(self.seed, tuple)
                                      else self.seed)
 
@@ -217,10 +248,11 @@ class Scenario:
     Examples
     --------
     >>> import geardyn
-    >>> result = geardyn.Scenario(faults=(geardyn.MissingTooth(gear="gear", tooth=40),),
-    ...                           duration=0.1).run()      # doctest: +SKIP
-    >>> result.stiffness.revolutions                       # doctest: +SKIP
-    84
+    >>> scenario = geardyn.Scenario(faults=(geardyn.MissingTooth(gear="gear", tooth=40),),
+    ...                             duration=0.01, settle=0.0)
+    >>> result = scenario.run()
+    >>> result.stiffness.revolutions, result.signal.size   # the hunting period of 23/84
+    (84, 512)
     """
 
     system: GearSystem = field(default_factory=_reference_system)
@@ -259,7 +291,17 @@ class Scenario:
                                   "(give GearSystem a Housing, or Sensor(location='pinion'))")
 
     def replace(self, **changes) -> Scenario:
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value.
+
+        Returns
+        -------
+        Scenario
+        """
         return dataclasses.replace(self, **changes)
 
     @property
@@ -268,21 +310,41 @@ class Scenario:
         return max(1, round(self.duration * self.fs))
 
     def labels(self) -> dict[str, Any]:
-        """What a label of this scenario's signal states: faults and operating point."""
+        """What a label of this scenario's signal states.
+
+        Returns
+        -------
+        dict
+            ``faults``, ``pinion_speed_rpm``, ``pinion_torque``, ``friction_coefficient``,
+            ``sensor`` and ``snr_db``.
+        """
         return {"faults": self.faults, "pinion_speed_rpm": self.system.pinion_speed_rpm,
                 "pinion_torque": self.system.pinion_torque,
                 "friction_coefficient": self.system.friction_coefficient,
                 "sensor": self.sensor, "snr_db": self.noise.snr_db}
 
     def mesh_stiffness(self):
-        """The stiffness record of steps 1-2 (``MeshStiffness``)."""
+        """The stiffness record of steps 1-2.
+
+        Returns
+        -------
+        MeshStiffness
+            Over :func:`record_revolutions` pinion revolutions, with the scenario's faults.
+        """
         return scenario_stiffness(self)
 
     def run(self, progress=None) -> ScenarioResult:
         """Stiffness record, dynamics, sensor signal and noise (see the module docstring).
 
-        ``progress(step)``, if given, is called with ``"stiffness"`` and ``"dynamics"`` as each
-        of those steps starts (for a progress bar or timings).
+        Parameters
+        ----------
+        progress : callable, optional
+            ``progress(step)`` is called with ``"stiffness"`` and ``"dynamics"`` as each of
+            those steps starts (for a progress bar or timings).
+
+        Returns
+        -------
+        ScenarioResult
         """
         step = progress or (lambda _step: None)
         step("stiffness")
@@ -312,6 +374,14 @@ class ScenarioResult:
         The sensor signal before noise [``units``].
     signal : ndarray (n,)
         The measured signal: ``clean_signal`` plus the scenario's noise.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> result = geardyn.Scenario(duration=0.01, settle=0.0).run()
+    >>> noisy = result.with_noise(geardyn.Noise(snr_db=10.0, seed=1))
+    >>> bool((noisy.signal != result.clean_signal).all()), noisy.labels()["snr_db"]
+    (True, 10.0)
     """
 
     scenario: Scenario
@@ -355,11 +425,26 @@ class ScenarioResult:
         return np.asarray(self.response.contact_loss)
 
     def labels(self) -> dict[str, Any]:
-        """The scenario's labels (faults, operating point, sensor, noise)."""
+        """The scenario's labels (:meth:`Scenario.labels`).
+
+        Returns
+        -------
+        dict
+        """
         return self.scenario.labels()
 
     def with_noise(self, noise: Noise) -> ScenarioResult:
-        """The same run measured with other noise (no new simulation): a dataset's replicates."""
+        """The same run measured with other noise (no new simulation): a dataset's replicates.
+
+        Parameters
+        ----------
+        noise : Noise
+
+        Returns
+        -------
+        ScenarioResult
+            With ``scenario.noise`` = ``noise`` and the new ``signal``.
+        """
         scenario = dataclasses.replace(self.scenario, noise=noise)
         return dataclasses.replace(self, scenario=scenario,
                                    signal=add_measurement_noise(self.clean_signal, noise))
@@ -369,7 +454,25 @@ class ScenarioResult:
 
 
 def record_revolutions(scenario: Scenario) -> int:
-    """Step 1: pinion revolutions of the stiffness record (explicit, or the faults' period)."""
+    """Step 1: pinion revolutions of the stiffness record.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    int
+        ``StiffnessOptions.revolutions`` when given, else the faults' period
+        (``geardyn.faults.fault_period_revolutions``).
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.scenario import record_revolutions
+    >>> record_revolutions(geardyn.Scenario(faults=(geardyn.RootCrack(gear="gear"),)))
+    84
+    """
     if scenario.stiffness.revolutions is not None:
         return scenario.stiffness.revolutions
     return fault_period_revolutions(scenario.system.pair, scenario.faults)
@@ -388,13 +491,48 @@ def scenario_stiffness(scenario: Scenario):
 
     Cached on the (frozen, hashable) pair, faults and options, so that the operating points of
     one fault case share one record.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    MeshStiffness
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.scenario import scenario_stiffness
+    >>> record = scenario_stiffness(geardyn.Scenario())
+    >>> record.revolutions, record is scenario_stiffness(geardyn.Scenario(duration=2.0))
+    (1, True)
     """
     return _stiffness(scenario.system.pair, scenario.faults, scenario.stiffness,
                       record_revolutions(scenario))
 
 
 def simulate_response(scenario: Scenario, stiffness):
-    """Step 3: ``geardyn.simulate`` of the scenario's system with the record ``stiffness``."""
+    """Step 3: ``geardyn.simulate`` of the scenario's system with the record ``stiffness``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    stiffness : MeshStiffness
+        From :func:`scenario_stiffness` (its faults must be the scenario's).
+
+    Returns
+    -------
+    Response
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.scenario import scenario_stiffness, simulate_response
+    >>> scenario = geardyn.Scenario(duration=0.01, settle=0.0)
+    >>> simulate_response(scenario, scenario_stiffness(scenario)).mesh_force.size
+    512
+    """
     from geardyn.dynamics.simulate import simulate
 
     return simulate(scenario.system, scenario.duration, faults=scenario.faults, fs=scenario.fs,
@@ -402,13 +540,52 @@ def simulate_response(scenario: Scenario, stiffness):
 
 
 def measure(response, sensor: Sensor) -> np.ndarray:
-    """Step 4: the clean sensor signal (n,) of a response."""
+    """Step 4: the clean sensor signal of a response.
+
+    Parameters
+    ----------
+    response : Response
+    sensor : Sensor
+
+    Returns
+    -------
+    ndarray (n,)
+        ``response.signal(sensor.direction_deg, sensor.location, sensor.quantity)``.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.scenario import Sensor, measure
+    >>> response = geardyn.simulate(geardyn.reference_system(), 0.01, settle=0.0)
+    >>> measure(response, Sensor(location="pinion")).shape
+    (512,)
+    """
     return np.asarray(response.signal(sensor.direction_deg, sensor.location, sensor.quantity),
                       dtype=float)
 
 
 def add_measurement_noise(signal: np.ndarray, noise: Noise) -> np.ndarray:
-    """Step 5: ``signal`` plus seeded white noise at ``noise.snr_db`` (unchanged without)."""
+    """Step 5: ``signal`` plus seeded white noise at ``noise.snr_db``.
+
+    Parameters
+    ----------
+    signal : ndarray (n,)
+    noise : Noise
+
+    Returns
+    -------
+    ndarray (n,)
+        ``signal`` itself when the noise is not active.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.scenario import Noise, add_measurement_noise
+    >>> x = np.sin(np.linspace(0.0, 20.0, 1000))
+    >>> y = add_measurement_noise(x, Noise(20.0, seed=3))
+    >>> bool(abs(np.var(y - x) / np.var(x) - 0.01) < 0.002)   # 20 dB: noise power / 100
+    True
+    """
     if not noise.active:
         return signal
     from geardyn.signals import add_noise
