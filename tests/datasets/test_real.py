@@ -133,6 +133,34 @@ def _cli(*args, **kwargs):
                             start_new_session=True, **kwargs)
 
 
+# Each task of a run that is to be stopped mid-run sleeps this long, in the parent and in every
+# worker (a sitecustomize on the subprocess's path replaces the task function where the
+# dataset runner looks it up). Without it the whole 48-sample run can finish (160 samples/s
+# measured) before its first batched status write (at most 1 s behind) shows two samples done,
+# and the stop signal then reaches a finished run: exit 0 instead of 130, seen on the loaded
+# 2-core machine. With it a run lasts >= 24 x 0.25 s / 2 workers = 3 s, whatever the speed.
+TASK_DELAY = 0.25  # [s]
+_SLOW_TASKS = f"""
+import functools, time
+import geardyn.datasets.run as _run
+import geardyn.datasets.sample as _sample
+_task = _sample.simulate_task
+@functools.wraps(_task)
+def simulate_task(spec, task):
+    time.sleep({TASK_DELAY})
+    return _task(spec, task)
+_sample.simulate_task = _run.simulate_task = simulate_task
+"""
+
+
+def _slow_env(folder: Path) -> dict:
+    """Environment of a CLI subprocess whose dataset tasks each take TASK_DELAY longer."""
+    folder.mkdir(exist_ok=True)
+    (folder / "sitecustomize.py").write_text(_SLOW_TASKS)
+    path = os.pathsep.join(filter(None, (str(folder), os.environ.get("PYTHONPATH"))))
+    return {**os.environ, "PYTHONPATH": path}
+
+
 # Generous limits, not expectations: each CLI run spawns two workers that import geardyn and
 # load the compiled kernels (a new process compiles them if the numba cache is stale), and on
 # the shared, loaded 2-core machine this test once ran past its former 60 s limit. A correct
@@ -144,7 +172,7 @@ STOP_LIMIT = 240.0   # [s] for a stopped run to exit
 
 def _start_and_stop(args, store, stop_signal, done_before=0):
     """Start the CLI, wait until two more samples are done, send ``stop_signal`` to the job."""
-    proc = _cli(*args)
+    proc = _cli(*args, env=_slow_env(store.parent / "slow_tasks"))
     deadline = time.monotonic() + START_LIMIT
     while time.monotonic() < deadline and proc.poll() is None:
         if store.exists() and (read_status(store) == DONE).sum() >= done_before + 2:
