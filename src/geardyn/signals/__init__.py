@@ -7,6 +7,8 @@ measured records go through exactly the same analysis as simulated ones.
 - :func:`sidebands` -> :class:`SidebandTable` (mesh harmonics, sidebands, SER)
 - :func:`tsa` -> :class:`TSA` (average, regular, residual, difference); :func:`pulse_times`
 - :func:`indicators` -> :class:`Indicators` (RMS ... SER), and the single indicators
+- :func:`estimate_speed` -> :class:`SpeedEstimate` (shaft speed and synthetic tacho pulses from
+  a mesh harmonic's phase), :func:`check_speed`, :func:`mesh_from_spectrum`
 - :func:`add_noise`
 """
 
@@ -28,6 +30,13 @@ from geardyn.signals.indicators import (
 from geardyn.signals.noise import add_noise
 from geardyn.signals.sidebands import SidebandTable, sidebands
 from geardyn.signals.spectrum import WINDOWS, Spectrum, envelope_spectrum, order_spectrum, spectrum
+from geardyn.signals.speed import (
+    SpeedCheck,
+    SpeedEstimate,
+    check_speed,
+    estimate_speed,
+    mesh_from_spectrum,
+)
 from geardyn.signals.tsa import TSA, decompose, pulse_times, tsa
 
 __all__ = [
@@ -35,18 +44,23 @@ __all__ = [
     "WINDOWS",
     "Indicators",
     "SidebandTable",
+    "SpeedCheck",
+    "SpeedEstimate",
     "Spectrum",
     "add_noise",
+    "check_speed",
     "crest_factor",
     "decompose",
     "energy_ratio",
     "envelope_spectrum",
+    "estimate_speed",
     "fm0",
     "fm4",
     "indicators",
     "kurtosis",
     "m6a",
     "m8a",
+    "mesh_from_spectrum",
     "na4",
     "normalized_moment",
     "order_spectrum",
