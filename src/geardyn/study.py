@@ -31,6 +31,7 @@ __all__ = [
     "Study",
     "analyze_signal",
     "check_claims",
+    "mesh_harmonics",
     "analysis_shaft",
     "run_case",
     "run_study",
@@ -54,6 +55,36 @@ CASE_LABELS = {
 }
 HARMONICS = (1, 2, 3, 4, 5)
 ORDERS = tuple(range(1, 7))
+
+
+def mesh_harmonics(fs: float, mesh_hz: float, shaft_hz: float, teeth: int | None = None,
+                   ) -> tuple[tuple[int, ...], str]:
+    """The mesh harmonics of :data:`HARMONICS` whose +:data:`ORDERS` sidebands stay below
+    Nyquist, and a note saying which limit cut the others ("" when none was cut).
+
+    A record at 6.4 kHz of the reference rig (f_m = 690 Hz, f_p = 30 Hz) gets harmonics 1..4
+    (4 x 690 + 6 x 30 = 2940 Hz < 3200 Hz); when even the first does not fit, the message names
+    both possible causes: a rate too low, or a tooth count / speed that misplaces the mesh.
+    """
+    nyquist = fs / 2.0
+    top = ORDERS[-1] * shaft_hz
+    fit = tuple(h for h in HARMONICS if h * mesh_hz + top < nyquist)
+    if not fit:
+        teeth_text = f"{teeth} teeth x {shaft_hz:.6g} Hz = " if teeth else ""
+        raise GearDesignError(
+            f"the mesh frequency ({teeth_text}{mesh_hz:.6g} Hz) plus {ORDERS[-1]} shaft-order "
+            f"sidebands ({mesh_hz + top:.6g} Hz) is above the Nyquist frequency fs/2 = "
+            f"{nyquist:g} Hz: check the tooth count (--teeth) and the speed (--shaft-hz) -- a "
+            "wrong one misplaces the mesh -- or record at a higher rate"
+        )
+    if len(fit) == len(HARMONICS):
+        return fit, ""
+    cut = fit[-1] + 1
+    return fit, (
+        f"mesh harmonics {fit[0]}..{fit[-1]} analysed: harmonic {cut} "
+        f"({cut * mesh_hz:.6g} Hz) + {ORDERS[-1]} sidebands ({cut * mesh_hz + top:.6g} Hz) would "
+        f"pass the Nyquist frequency {nyquist:g} Hz of fs = {fs:g} Hz"
+    )
 
 # How the seed's qualitative words are read (chosen before running; printed with the verdicts).
 CLAIM_THRESHOLDS = {
@@ -135,6 +166,11 @@ class SignalAnalysis:
         The same on the TSA residual: how much the largest residual event stands out.
     rms, peak : float
         Of the whole signal.
+    harmonics : tuple of int
+        The mesh harmonics analysed (those of :data:`HARMONICS` below Nyquist with their
+        sidebands, see :func:`mesh_harmonics`); the per-harmonic arrays follow it.
+    notes : tuple of str
+        What limited the analysis (harmonics cut by the rate...), for the user.
     """
 
     fs: float
@@ -155,6 +191,8 @@ class SignalAnalysis:
     residual_dominance: float
     rms: float
     peak: float
+    harmonics: tuple[int, ...] = HARMONICS
+    notes: tuple[str, ...] = ()
 
     @property
     def total_sideband_energy(self) -> float:
@@ -171,7 +209,7 @@ class SignalAnalysis:
         row = {"rms": self.rms, "peak": self.peak}
         row.update({k: float(v) for k, v in self.indicators.items()})
         row["sideband_energy_tsa"] = self.total_sideband_energy
-        for h, e in zip(HARMONICS, self.sync_sideband_energy, strict=True):
+        for h, e in zip(self.harmonics, self.sync_sideband_energy, strict=True):
             row[f"sideband_energy_tsa_h{h}"] = float(e)
         row["sideband_energy_spectrum"] = float(np.sum(self.sideband_energy))
         row["dominance"] = self.dominance
@@ -191,7 +229,7 @@ def _dominance(rows: np.ndarray) -> float:
 
 
 def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
-                   time_start: float = 0.0, tacho=None) -> SignalAnalysis:
+                   time_start: float = 0.0, tacho=None, pulses=None) -> SignalAnalysis:
     """Spectrum, sidebands, TSA, indicators and impact periodicity of one signal.
 
     Parameters
@@ -211,6 +249,9 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
     tacho : array_like, optional
         Once-per-revolution pulse signal sampled with ``values`` (e.g. a key-phasor): the TSA
         then follows the measured speed and its angle 0 is the pulse's rising edge.
+    pulses : array_like, optional
+        Or the once-per-revolution times themselves [s from the first sample], e.g.
+        ``geardyn.signals.estimate_speed(...).pulses`` (computed order tracking).
     """
     from geardyn import signals
     from geardyn._validate import require_int, require_positive
@@ -218,9 +259,12 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
     fs = require_positive("fs", fs)
     teeth = require_int("teeth", teeth, 1, None)
     values = np.asarray(values, dtype=float)
-    pulses = None
+    if tacho is not None and pulses is not None:
+        raise GearDesignError("give tacho (a pulse signal) or pulses (pulse times), not both")
     if tacho is not None:
         pulses = signals.pulse_times(np.asarray(tacho, dtype=float), fs)
+    if pulses is not None:
+        pulses = np.asarray(pulses, dtype=float)
         if shaft_hz is None:  # the mean speed over the whole revolutions seen
             shaft_hz = (pulses.size - 1) / (pulses[-1] - pulses[0])
     shaft_hz = require_positive("shaft_hz", shaft_hz)
@@ -240,9 +284,10 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
             f"first revolution boundary; got {x.size / fs:.4g} s"
         )
 
+    harmonics, limit = mesh_harmonics(fs, mesh_hz, shaft_hz, teeth)
     spec = signals.spectrum(x, fs, "hann")
-    table = signals.sidebands(x, fs, mesh_hz, shaft_hz, harmonics=HARMONICS, orders=ORDERS)
-    per = table.amplitude.reshape(len(HARMONICS), 2 * len(ORDERS) + 1)
+    table = signals.sidebands(x, fs, mesh_hz, shaft_hz, harmonics=harmonics, orders=ORDERS)
+    per = table.amplitude.reshape(len(harmonics), 2 * len(ORDERS) + 1)
     harmonic_amp = per[:, len(ORDERS)].copy()
     side = np.delete(per, len(ORDERS), axis=1)
     sideband_energy = np.sum(side**2, axis=1)
@@ -255,7 +300,7 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
     mesh_fraction = float(power[near].sum() / power.sum()) if power.sum() > 0 else 0.0
 
     # Shaft-order comb up to the last analysed harmonic, mesh harmonics excluded.
-    n_lines = int((HARMONICS[-1] * mesh_hz + ORDERS[-1] * shaft_hz) // shaft_hz)
+    n_lines = int((harmonics[-1] * mesh_hz + ORDERS[-1] * shaft_hz) // shaft_hz)
     orders_all = np.arange(1, n_lines + 1)
     orders_all = orders_all[orders_all % teeth != 0]
     _, line_amp = table.spectrum.peak(orders_all * shaft_hz, table.tolerance_hz)
@@ -268,13 +313,13 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
     residual = np.asarray(sync.residual)
     angle = 2 * np.pi * np.argmax(np.abs(residual)) / residual.size
     residual_dominance = _dominance(np.abs(residual)[None, :])
-    inds = signals.indicators(sync, ser_harmonics=HARMONICS).as_dict()
+    inds = signals.indicators(sync, ser_harmonics=harmonics).as_dict()
     order_amp = sync.order_amplitudes()
     side_orders = np.array([[h * teeth + sgn * o for sgn in (-1, 1) for o in ORDERS]
-                            for h in HARMONICS])
+                            for h in harmonics])
     if side_orders.max() >= order_amp.size:
         raise GearDesignError(
-            f"the TSA resolves orders up to {order_amp.size - 1}; harmonic {HARMONICS[-1]} "
+            f"the TSA resolves orders up to {order_amp.size - 1}; harmonic {harmonics[-1]} "
             f"+ {ORDERS[-1]} sidebands needs {side_orders.max()}: raise fs"
         )
     sync_energy = np.sum(order_amp[side_orders] ** 2, axis=1)
@@ -299,6 +344,7 @@ def analyze_signal(values, fs: float, shaft_hz: float | None, teeth: int, *,
         residual_peak_angle=float(angle), periodic_fraction=periodic, dominance=dominance,
         residual_dominance=residual_dominance,
         rms=float(np.sqrt(np.mean(x**2))), peak=float(np.max(np.abs(x))),
+        harmonics=harmonics, notes=(limit,) if limit else (),
     )
 
 

@@ -174,9 +174,9 @@ def test_analyze_saved_file_and_its_csv_agree(written, tmp_path, capsys):
     out = capsys.readouterr().out
     assert "na4" in out and "690" in out
     assert "acceleration [m/s^2]" in out  # units survive rich markup
-    # the CSV has no metadata: the shaft and teeth must be given
+    # the CSV has no metadata: the teeth must be given (the speed could be estimated)
     assert main(["analyze", str(written / "crack.csv"), "--quiet"]) == 2
-    assert "--shaft-hz is required" in _error_line(capsys)
+    assert "--teeth is required" in _error_line(capsys)
     assert (
         main(
             [

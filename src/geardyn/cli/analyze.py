@@ -1,48 +1,69 @@
-"""`geardyn analyze FILE...`: the signal analysis of geardyn on saved or measured recordings."""
+"""`geardyn analyze FILE|FOLDER...`: the signal analysis of geardyn on saved or measured
+recordings, one file or a batch of files and channels into one table."""
 
 from __future__ import annotations
 
+import sys
+import warnings
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Annotated
+from typing import Annotated, Any
 
+import numpy as np
 import typer
 
-from geardyn._errors import GearDesignError
+from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn.cli._app import QUIET_OPTION, app, make_console
+
+# Suffixes a folder is searched for (a file named explicitly is read whatever its suffix).
+_SUFFIXES = (".mat", ".h5", ".hdf5", ".wav", ".nc", ".csv", ".tsv", ".txt", ".dat", ".gz")
 
 
 @app.command()
 def analyze(
     signal_files: Annotated[
         list[Path],
-        typer.Argument(help="Recordings: .mat (v5, v7.3), .h5, .wav, .nc, CSV/TSV/text (.gz).",
-                       metavar="FILE..."),
+        typer.Argument(help="Recordings or folders of them: .mat (v5, v7.3), .h5, .wav, .nc, "
+                       "CSV/TSV/text (.gz).", metavar="FILE|FOLDER..."),
     ],
     fs: float | None = typer.Option(
         None, "--fs", min=0.0, help="Sampling rate [Hz] (default: from the file; refused when "
         "the file states another)."
     ),
     shaft_hz: float | None = typer.Option(
-        None,
-        "--shaft-hz",
-        min=0.0,
-        help="Shaft frequency [Hz] (default: the file's shaft_frequency_hz).",
+        None, "--shaft-hz", min=0.0,
+        help="Constant shaft frequency [Hz] (checked against the spectrum). Default: the file's "
+        "shaft_frequency_hz, else estimated from the signal.",
+    ),
+    nominal_hz: float | None = typer.Option(
+        None, "--nominal-hz", min=0.0,
+        help="Approximate shaft frequency [Hz]: the speed is estimated near it (order tracking).",
     ),
     teeth: int | None = typer.Option(
         None, "--teeth", min=1, help="Teeth on that shaft (default: the file's teeth attribute)."
     ),
+    harmonic: int = typer.Option(
+        1, "--harmonic", min=1, help="Mesh harmonic whose phase gives the estimated speed."
+    ),
     channel: list[str] | None = typer.Option(
         None, "--channel", "--column", "-c",
-        help="Channel to analyse: name or index (repeatable), or 'all'. Needed when the file "
+        help="Channel to analyse: name or index (repeatable), or 'all'. Needed when a file "
         "has several.",
     ),
     tacho: str | None = typer.Option(
         None, "--tacho", help="Once-per-revolution pulse channel: TSA follows its speed."
     ),
+    envelope: str | None = typer.Option(
+        None, "--envelope", metavar="LOW:HIGH",
+        help="Also the envelope spectrum of this band [Hz], e.g. 2000:6000.",
+    ),
     encoding: str = typer.Option(
         "utf-8-sig", "--encoding", help="Text encoding of a CSV/TSV file (e.g. latin-1)."
     ),
+    table: Annotated[
+        Path | None, typer.Option("--table", help="One row per file and channel: indicators, "
+                                  "speed, rate (.csv; .parquet if pyarrow is installed).")
+    ] = None,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Also write figures and CSV tables here.")
     ] = None,
@@ -50,18 +71,21 @@ def analyze(
 ) -> None:
     """Spectrum, f_p sidebands, TSA and condition indicators of recorded signals.
 
-    Metadata (fs, shaft frequency, teeth) are read from a geardyn .nc file; a measured file
-    gives its rate (MATLAB header SampFreq, WAV header, a time column), and --shaft-hz (or
-    --tacho, a once-per-revolution pulse channel) and --teeth are given. Each file is read once
-    for all its channels. With --out, writes <stem>[_<channel>]_indicators.csv,
-    _sidebands.csv, _spectrum.png, _zoom_2fm.png, _tsa.png and _waveform.png (the channel in
-    the name unless it is the file's only or main signal).
+    The rate comes from the file (MATLAB header SampFreq, WAV header, a time column, a geardyn
+    .nc). The shaft speed: --tacho (a pulse channel), --shaft-hz (constant, checked against the
+    spectrum), the file's metadata, or else estimated from the phase of a mesh harmonic
+    (computed order tracking; --nominal-hz narrows the search). Each file is read once for all
+    its channels; folders are searched for recordings. With --out, writes
+    <stem>[_<channel>]_indicators.csv, _sidebands.csv, _spectrum.png, _zoom_2fm.png, _tsa.png,
+    _waveform.png (and _envelope.png); with several analyses also OUT/analysis.csv.
 
     Examples:
 
         geardyn analyze runs/crack.nc
 
-        geardyn analyze measured.csv --shaft-hz 30 --teeth 23 --out analysis
+        geardyn analyze Chan12.mat --teeth 23          (rate from the header, speed estimated)
+
+        geardyn analyze rig/ --channel all --teeth 23 --table rig.csv
 
         geardyn analyze accel.tsv --fs 51200 --shaft-hz 29.8 --teeth 23 --channel ch2
 
@@ -73,23 +97,110 @@ def analyze(
     console = make_console(quiet)
     if out is not None:
         output_folder(out, create=False)  # refused before any file is read
-    if tacho is not None and shaft_hz is not None:
+    given = [n for n, v in (("--tacho", tacho), ("--shaft-hz", shaft_hz),
+                            ("--nominal-hz", nominal_hz)) if v is not None]
+    if len(given) > 1:
         raise GearDesignError(
-            f"give either --tacho or --shaft-hz, not both: the tacho measures the speed "
-            f"(got --tacho {tacho!r} and --shaft-hz {shaft_hz:g})"
+            f"give one of --tacho, --shaft-hz and --nominal-hz: a tacho measures the speed, "
+            f"--shaft-hz fixes it, --nominal-hz seeds its estimate; got {' and '.join(given)}"
         )
+    band = _band(envelope)
+    if table is not None and table.suffix.lower() not in (".csv", ".parquet"):
+        raise GearDesignError(f"--table must end in .csv or .parquet; got {table.name!r}")
+    files = _expand(signal_files)
     # Read and check every file before analysing the first one.
     jobs = []
-    for path in signal_files:
+    for path in files:
         recording = read_recording(path, fs=fs, encoding=encoding)
-        jobs.append((recording, _plan(recording, channel, tacho)))
-    for recording, (names, pulses) in jobs:
-        for note in recording.notes:
-            console.print(f"{recording.source.name}: {note}", markup=False, style="dim")
-        n_candidates = len(recording.names) - (pulses is not None)
-        for name in names:
-            stem = _stem(recording, name, len(names), n_candidates)
-            _analyze_one(console, recording, name, pulses, shaft_hz, teeth, out, stem)
+        jobs.append((recording, *_plan(recording, channel, tacho)))
+    options = SimpleNamespace(shaft_hz=shaft_hz, nominal_hz=nominal_hz, teeth=teeth,
+                              harmonic=harmonic, band=band, out=out, quiet=quiet)
+    n_total = sum(len(names) for _, names, _ in jobs)
+    rows: list[dict[str, Any]] = []
+    failed = 0
+    progress = _progress(console, n_total)
+    with progress:
+        task = progress.add_task("analysing", total=n_total)
+        for recording, names, pulses in jobs:
+            for note in recording.notes:
+                console.print(f"{recording.source.name}: {note}", markup=False, style="dim")
+            n_candidates = len(recording.names) - (pulses is not None)
+            for name in names:
+                stem = _stem(recording, name, len(names), n_candidates)
+                try:
+                    rows.append(_analyze_one(console, recording, name, pulses, options, stem))
+                except GearDesignError as exc:
+                    if n_total == 1:
+                        raise
+                    failed += 1
+                    message = " ".join(str(exc).split())
+                    print(f"geardyn: error: {recording.source.name} channel {name!r}: {message}",
+                          file=sys.stderr)
+                    rows.append({"file": str(recording.source), "channel": name,
+                                 "error": message})
+                progress.advance(task)
+    if table is None and out is not None and n_total > 1:
+        table = out / "analysis.csv"
+    if table is not None:
+        _write_table(table, rows)
+        console.print(f"Wrote {table} ({len(rows)} rows).", markup=False)
+    if failed:
+        raise typer.Exit(2)
+
+
+def _progress(console, total: int):
+    from contextlib import nullcontext
+
+    if total <= 1 or console.quiet:
+        return _NoProgress()
+    from rich.progress import Progress
+
+    return Progress(console=console, transient=True) if console else nullcontext()
+
+
+class _NoProgress:
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def add_task(self, *args, **kwargs):
+        return 0
+
+    def advance(self, *args, **kwargs):
+        return None
+
+
+def _band(text: str | None):
+    if text is None:
+        return None
+    try:
+        low, high = (float(v) for v in text.replace(",", ":").split(":"))
+    except ValueError:
+        raise GearDesignError(
+            f"--envelope must be LOW:HIGH in Hz, e.g. 2000:6000; got {text!r}"
+        ) from None
+    if not 0 < low < high:
+        raise GearDesignError(f"--envelope must satisfy 0 < LOW < HIGH [Hz]; got {text!r}")
+    return low, high
+
+
+def _expand(paths: list[Path]) -> list[Path]:
+    """Files as given, folders replaced by the recordings inside them (recursively, sorted)."""
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            found = sorted(p for p in path.rglob("*") if p.is_file()
+                           and p.suffix.lower() in _SUFFIXES and not p.name.startswith("."))
+            if not found:
+                raise GearDesignError(
+                    f"folder {str(path)!r} holds no recording ({', '.join(_SUFFIXES)})"
+                )
+            files.extend(found)
+        else:
+            files.append(path)
+    return list(dict.fromkeys(files))
 
 
 def _plan(recording, channel, tacho):
@@ -135,38 +246,136 @@ def _stem(recording, name: str, n_chosen: int, n_candidates: int) -> str:
     return f"{stem}_{safe_stem(name)}"
 
 
-def _analyze_one(console, recording, name, pulses_name, shaft_hz, teeth, out, stem):
+def _warn(quiet: bool, caught) -> None:
+    for warning in caught:  # one line each, on stderr, like the errors
+        if issubclass(warning.category, GearDesignWarning) and not quiet:
+            print(f"geardyn: warning: {' '.join(str(warning.message).split())}",
+                  file=sys.stderr)
+
+
+def _speed(record, recording, pulses_name, options, z):
+    """(shaft_hz or None, pulse signal or None, pulse times or None, row, text)."""
+    from geardyn import signals
+
+    x, rate = record.values, record.fs
+    if pulses_name is not None:
+        return None, recording.data[pulses_name], None, {"speed_source": f"tacho {pulses_name!r}"
+                                                         }, f"tacho {pulses_name!r}"
+    shaft = options.shaft_hz
+    source = "given (--shaft-hz)"
+    if shaft is None and options.nominal_hz is None and "shaft_frequency_hz" in record.attrs:
+        shaft, source = float(record.attrs["shaft_frequency_hz"]), "file attribute"
+    if shaft is not None:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", GearDesignWarning)
+            check = signals.check_speed(x, rate, shaft, z)
+        _warn(options.quiet, caught)
+        row = {"speed_source": source, "mesh_line_hz": check.found_hz,
+               "mesh_line_prominence_db": check.prominence_db,
+               "constant_speed_kept_predicted": check.kept}
+        return shaft, None, None, row, f"{shaft:.6g} Hz ({source}, constant)"
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", GearDesignWarning)
+        est = signals.estimate_speed(x, rate, z, options.harmonic, options.nominal_hz)
+    _warn(options.quiet, caught)
+    lo, hi = est.drift_hz(0.1)
+    row = {"speed_source": f"estimated, mesh harmonic {est.harmonic} ({est.source})",
+           "mesh_line_hz": est.carrier_hz, "speed_min_hz": lo, "speed_max_hz": hi}
+    text = (f"{est.mean_hz:.6g} Hz, estimated from the phase of mesh harmonic {est.harmonic} "
+            f"(line at {est.carrier_hz:.6g} Hz found {est.source}, band {est.band_hz[0]:.5g}-"
+            f"{est.band_hz[1]:.5g} Hz); {lo:.6g}-{hi:.6g} Hz in 0.1 s windows; TSA by computed "
+            f"order tracking over {est.revolutions} revolutions")
+    return None, None, est.pulses, row, text
+
+
+def _analyze_one(console, recording, name, pulses_name, options, stem) -> dict[str, Any]:
+    from geardyn import signals
     from geardyn.cli.simulate import print_summary
     from geardyn.study import analyze_signal
 
     record = recording.channel(name)
     source = recording.source.name
-    pulses = None if pulses_name is None else recording.data[pulses_name]
-    shaft = shaft_hz if shaft_hz is not None else record.attrs.get("shaft_frequency_hz")
-    if shaft is None and pulses is None:
-        raise GearDesignError(
-            f"--shaft-hz is required (or --tacho): {source} states no shaft_frequency_hz"
-        )
-    z = teeth if teeth is not None else record.attrs.get("teeth", record.attrs.get("pinion_teeth"))
+    z = options.teeth
+    if z is None:
+        z = record.attrs.get("teeth", record.attrs.get("pinion_teeth"))
     if z is None:
         raise GearDesignError(f"--teeth is required: {source} has no teeth attribute")
+    z = int(z)
+    shaft, tacho, pulses, row, speed_text = _speed(record, recording, pulses_name, options, z)
     time_start = float(record.attrs.get("time_start", 0.0))
-    analysis = analyze_signal(record.values, record.fs, None if shaft is None else float(shaft),
-                              int(z), time_start=time_start, tacho=pulses)
+    analysis = analyze_signal(record.values, record.fs, shaft, z, time_start=time_start,
+                              tacho=tacho, pulses=pulses)
+    raw = signals.line_amplitude(record.values, record.fs, row.get("mesh_line_hz",
+                                                                   analysis.mesh_hz),
+                                 0.25 * analysis.shaft_hz)
+    kept = float(analysis.tsa.order_amplitudes()[z] / raw) if raw > 0 else float("nan")
     case = record.attrs.get("case") or Path(source).stem
     unit = record.units or "unit not stated"
     print_summary(
-        console,
-        analysis,
+        console, analysis,
         f"{case}: {record.name} [{unit}], {record.fs:g} Hz ({recording.fs_source}), "
         f"{record.duration:.3g} s",
     )
-    if out is not None:
-        written = _write(out, stem, record, analysis, time_start)
+    console.print(f"shaft speed: {speed_text}", markup=False)
+    console.print(f"the TSA keeps {100 * kept:.1f} % of the mesh line (its amplitude "
+                  f"{analysis.tsa.order_amplitudes()[z]:.4g} against {raw:.4g} in the raw "
+                  "spectrum)", markup=False)
+    for note in analysis.notes:
+        console.print(note, markup=False, style="dim")
+    env = None
+    if options.band is not None:
+        env = _envelope(console, record, analysis, options.band)
+    if options.out is not None:
+        written = _write(options.out, stem, record, analysis, time_start, env)
         console.print(f"Wrote {', '.join(str(p) for p in written)}.", markup=False)
+    result = {"file": str(recording.source), "channel": name, "units": record.units,
+              "fs_hz": record.fs, "fs_source": recording.fs_source,
+              "duration_s": record.duration, "teeth": z, "shaft_hz": analysis.shaft_hz,
+              "mesh_hz": analysis.mesh_hz, **row, "tsa_mesh_line_kept": kept,
+              "tsa_revolutions": analysis.tsa.revolutions,
+              "harmonics": " ".join(map(str, analysis.harmonics)), **analysis.summary()}
+    if env is not None:
+        for k, value in enumerate(env[1], start=1):
+            result[f"envelope_shaft_order_{k}"] = float(value)
+    return result
 
 
-def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Path]:
+def _envelope(console, record, analysis, band):
+    from geardyn import signals
+
+    low, high = band
+    if high >= record.fs / 2:
+        raise GearDesignError(
+            f"--envelope HIGH must be below fs/2 = {record.fs / 2:g} Hz; got {high:g}"
+        )
+    spec = signals.envelope_spectrum(record.values, record.fs, (low, high))
+    orders = np.arange(1, 4) * analysis.shaft_hz
+    _, amplitude = spec.peak(orders, min(2 * spec.resolution_hz, 0.4 * analysis.shaft_hz))
+    console.print(
+        f"envelope {low:g}-{high:g} Hz: " + ", ".join(
+            f"{k} x f_shaft {a:.4g}" for k, a in enumerate(amplitude, start=1)),
+        markup=False)
+    return spec, amplitude
+
+
+def _write_table(path: Path, rows: list[dict[str, Any]]) -> None:
+    import pandas as pd
+
+    frame = pd.DataFrame(rows)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() == ".parquet":
+        try:
+            frame.to_parquet(path, index=False)
+        except ImportError:
+            raise GearDesignError(
+                "--table .parquet needs pyarrow, which geardyn does not install: pip install "
+                "pyarrow, or write .csv"
+            ) from None
+    else:
+        frame.to_csv(path, index=False, float_format="%.8g")
+
+
+def _write(out: Path, stem: str, record, analysis, time_start: float, env) -> list[Path]:
     import pandas as pd
 
     from geardyn.cli._paths import output_folder
@@ -181,7 +390,7 @@ def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Pa
     # The figure helpers take "cases": a signal with its analysis is enough for these four.
     case = SimpleNamespace(
         analysis=analysis,
-        label=record.attrs.get("case") or stem,
+        label=f"{record.attrs.get('case') or stem} ({Path(str(record.attrs.get('source'))).name})",
         signal=record.values,
         fs=record.fs,
         time_start=time_start,
@@ -189,12 +398,17 @@ def _write(out: Path, stem: str, record, analysis, time_start: float) -> list[Pa
     )
     cases = {stem: case}
     paths = [ind, side]
-    for fig, suffix in (
-        (figure_spectra(cases), "spectrum"),
-        (figure_zoom(cases), "zoom_2fm"),
-        (figure_tsa(cases), "tsa"),
-        (figure_waveforms(cases), "waveform"),
-    ):
+    zoom = 2 if 2 in analysis.harmonics else analysis.harmonics[-1]
+    figures = [(figure_spectra(cases), "spectrum"), (figure_zoom(cases, harmonic=zoom),
+                                                     f"zoom_{zoom}fm"),
+               (figure_tsa(cases), "tsa"), (figure_waveforms(cases), "waveform")]
+    if env is not None:
+        from geardyn.plots import plot_spectrum
+
+        figures.append((plot_spectrum(env[0], max_frequency_hz=min(
+            10 * analysis.shaft_hz, env[0].frequency_hz[-1]), title=f"{stem}: envelope spectrum"
+            ), "envelope"))
+    for fig, suffix in figures:
         path = out / f"{stem}_{suffix}.png"
         path.write_bytes(_png(fig))
         paths.append(path)

@@ -19,7 +19,6 @@ def print_summary(console, analysis, title: str) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    from geardyn.study import HARMONICS
 
     table = Table(title=escape(title))
     table.add_column("indicator")
@@ -37,7 +36,7 @@ def print_summary(console, analysis, title: str) -> None:
     for col in ("harmonic", "frequency [Hz]", "amplitude", "sideband energy", "SER"):
         lines.add_column(escape(col), justify="right")
     ser = analysis.sidebands.ser
-    for i, h in enumerate(HARMONICS):
+    for i, h in enumerate(analysis.harmonics):
         lines.add_row(
             str(h),
             f"{h * analysis.mesh_hz:g}",

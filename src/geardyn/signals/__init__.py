@@ -35,6 +35,7 @@ from geardyn.signals.speed import (
     SpeedEstimate,
     check_speed,
     estimate_speed,
+    line_amplitude,
     mesh_from_spectrum,
 )
 from geardyn.signals.tsa import TSA, decompose, pulse_times, tsa
@@ -58,6 +59,7 @@ __all__ = [
     "fm4",
     "indicators",
     "kurtosis",
+    "line_amplitude",
     "m6a",
     "m8a",
     "mesh_from_spectrum",

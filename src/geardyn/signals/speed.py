@@ -30,7 +30,8 @@ from geardyn._validate import require_int, require_positive
 from geardyn.signals._checks import as_signal, freeze, require_fs
 from geardyn.signals.spectrum import Spectrum, spectrum
 
-__all__ = ["SpeedCheck", "SpeedEstimate", "check_speed", "estimate_speed", "mesh_from_spectrum"]
+__all__ = ["SpeedCheck", "SpeedEstimate", "check_speed", "estimate_speed", "line_amplitude",
+           "mesh_from_spectrum"]
 
 _SEARCH = 0.05  # a given speed is searched for within +-5 %: drift, slip, a rounded rpm
 # A line counts when it stands this far above the local median floor: the largest of the ~1000
@@ -141,8 +142,10 @@ def _floor(spec: Spectrum) -> np.ndarray:
     centres = 0.5 * (edges[:-1] + edges[1:])
     medians = np.array([np.median(a[lo:hi]) for lo, hi in zip(edges[:-1], edges[1:],
                                                                strict=True)])
-    tiny = np.finfo(float).tiny
-    return np.maximum(np.interp(np.arange(a.size), centres, medians), tiny)
+    # at most 80 dB below the largest line: a noise-free (simulated) spectrum has a floor of
+    # rounding, against which every leakage side lobe would look like a line
+    lowest = max(1e-4 * float(a.max(initial=0.0)), np.finfo(float).tiny)
+    return np.maximum(np.interp(np.arange(a.size), centres, medians), lowest)
 
 
 def _prominence_db(spec: Spectrum, floor: np.ndarray, frequency_hz, tolerance_hz: float):
@@ -150,6 +153,30 @@ def _prominence_db(spec: Spectrum, floor: np.ndarray, frequency_hz, tolerance_hz
     index = np.clip(np.rint(np.asarray(found) / spec.resolution_hz).astype(int), 0,
                     floor.size - 1)
     return 20.0 * np.log10(np.maximum(amp, np.finfo(float).tiny) / floor[index])
+
+
+def line_amplitude(signal, fs, frequency_hz, half_band_hz) -> float:
+    """Amplitude of the sinusoid with the power the Hann spectrum has within
+    ``frequency_hz +- half_band_hz``: a line smeared over several bins by a drifting speed
+    counts whole (a peak reading would not). Hann's equivalent noise bandwidth, 1.5 bins, is
+    divided out: a steady sinusoid of amplitude A reads A (to the leakage outside the band)."""
+    spec = spectrum(as_signal("signal", signal), require_fs(fs), "hann")
+    centre = require_positive("frequency_hz", frequency_hz)
+    half = require_positive("half_band_hz", half_band_hz)
+    band = np.abs(spec.frequency_hz - centre) <= half
+    return float(np.sqrt(np.sum(spec.amplitude[band] ** 2) / 1.5))
+
+
+def _line_scores(spec: Spectrum, floor: np.ndarray, lines: np.ndarray) -> np.ndarray:
+    """Prominence [dB, clipped to 0..40] of a spectral peak within one bin of each predicted
+    line; 0 where the largest bin there is no local maximum (the skirt of another line)."""
+    a = spec.amplitude
+    k = np.clip(np.rint(lines / spec.resolution_hz).astype(int), 2, a.size - 3)
+    window = k[:, None] + np.arange(-1, 2)[None, :]
+    j = window[np.arange(k.size), np.argmax(a[window], axis=1)]
+    peak = (a[j] >= a[j - 1]) & (a[j] >= a[j + 1])
+    prominence = 20.0 * np.log10(np.maximum(a[j], np.finfo(float).tiny) / floor[j])
+    return np.where(peak, np.clip(prominence, 0.0, 40.0), 0.0)
 
 
 def check_speed(signal, fs, shaft_frequency_hz, teeth, *, harmonic: int = 1,
@@ -204,9 +231,11 @@ def _below_nyquist(carrier: float, fs: float, teeth: int, shaft: float, harmonic
 def mesh_from_spectrum(signal, fs, teeth, *, shaft_range_hz=(1.0, None), candidates: int = 12):
     """Shaft frequency from the spectrum when only the tooth count z is known.
 
-    Each of the ``candidates`` most prominent lines is taken in turn as mesh harmonic 1, 2 or 3,
+    Each of the ``candidates`` largest and most prominent lines is taken in turn as mesh
+    harmonic 1, 2 or 3,
     which gives a shaft frequency f; the hypothesis is scored by the mean prominence (dB above
-    the local floor, clipped to [0, 40]) of the lines it predicts below Nyquist: mesh harmonics
+    the local floor, clipped to [0, 40]; 0 unless a spectral peak lies within one bin of the
+    Blackman-Harris spectrum) of the lines it predicts below Nyquist: mesh harmonics
     k z f (k = 1..3) and their first sidebands k z f +- f. The real mesh has both; a resonance or
     a line of another shaft has neither.
 
@@ -214,7 +243,7 @@ def mesh_from_spectrum(signal, fs, teeth, *, shaft_range_hz=(1.0, None), candida
     -------
     (shaft_hz, table) : (float, list of dict)
         The best shaft frequency (refined on its mesh line) and every hypothesis scored, best
-        first (keys ``line_hz``, ``harmonic``, ``shaft_hz``, ``score_db``).
+        first (keys ``line_hz``, ``harmonic``, ``shaft_hz``, ``score_db``, ``amplitude``).
     """
     x = as_signal("signal", signal, min_length=64)
     fs = require_fs(fs)
@@ -222,7 +251,9 @@ def mesh_from_spectrum(signal, fs, teeth, *, shaft_range_hz=(1.0, None), candida
     low = require_positive("shaft_range_hz[0]", shaft_range_hz[0])
     high = fs / (2.0 * teeth) if shaft_range_hz[1] is None else require_positive(
         "shaft_range_hz[1]", shaft_range_hz[1])
-    spec = spectrum(x, fs, "hann")
+    # Blackman-Harris (side lobes -92 dB, main lobe +-4 bins): beyond its main lobe a line
+    # leaks below the 80 dB floor cap, so only real lines score
+    spec = spectrum(x, fs, "blackmanharris")
     floor = _floor(spec)
     prominence = 20.0 * np.log10(np.maximum(spec.amplitude, np.finfo(float).tiny) / floor)
     f = spec.frequency_hz
@@ -236,7 +267,10 @@ def mesh_from_spectrum(signal, fs, teeth, *, shaft_range_hz=(1.0, None), candida
             f"no spectral line above {low * teeth:g} Hz (teeth x the lowest shaft speed "
             f"{low:g} Hz) below Nyquist {fs / 2:g} Hz: check the tooth count and fs"
         )
-    top = idx[np.argsort(prominence[idx])[::-1][:candidates]]
+    # the largest lines and the most prominent ones (a strong low-frequency hump holds large
+    # local maxima that are not lines; a noise-free record holds prominent side lobes)
+    top = np.unique(np.concatenate([idx[np.argsort(prominence[idx])[::-1][:candidates]],
+                                    idx[np.argsort(spec.amplitude[idx])[::-1][:candidates]]]))
     tol = 2.0 * spec.resolution_hz
     table = []
     for i in top:
@@ -248,17 +282,19 @@ def mesh_from_spectrum(signal, fs, teeth, *, shaft_range_hz=(1.0, None), candida
             lines = lines[(lines > 0) & (lines < fs / 2 - tol)]
             if lines.size < 3:
                 continue
-            score = float(np.mean(np.clip(_prominence_db(spec, floor, lines, tol), 0.0, 40.0)))
+            score = float(np.mean(_line_scores(spec, floor, lines)))
             table.append({"line_hz": float(f[i]), "harmonic": h, "shaft_hz": float(shaft),
-                          "score_db": score})
+                          "score_db": score, "amplitude": float(spec.amplitude[i])})
     if not table:
         raise GearDesignError(
             f"no mesh-line candidate gives a shaft speed in [{low:g}, {high:g}] Hz for "
             f"{teeth} teeth: check the tooth count and fs"
         )
-    table.sort(key=lambda row: row["score_db"], reverse=True)
+    # ties (a mesh line and one sideband explain each other) go to the larger line
+    table.sort(key=lambda row: (round(row["score_db"], 9), row["amplitude"]), reverse=True)
     best = table[0]
-    mesh = _refined(spec, float(spec.peak(teeth * best["shaft_hz"], tol)[0]))
+    hann = spectrum(x, fs, "hann")
+    mesh = _refined(hann, float(hann.peak(teeth * best["shaft_hz"], tol)[0]))
     return mesh / teeth, table
 
 
