@@ -293,7 +293,10 @@ def _analyze_one(console, recording, name, pulses_name, options, stem) -> dict[s
     from geardyn.cli.simulate import print_summary
     from geardyn.study import analyze_signal
 
-    record = recording.channel(name)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", GearDesignWarning)
+        record = recording.channel(name)
+    _warn(options.quiet, caught)
     source = recording.source.name
     z = options.teeth
     if z is None:
