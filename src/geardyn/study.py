@@ -59,8 +59,8 @@ ORDERS = tuple(range(1, 7))
 
 def mesh_harmonics(fs: float, mesh_hz: float, shaft_hz: float, teeth: int | None = None,
                    ) -> tuple[tuple[int, ...], str]:
-    """The mesh harmonics of :data:`HARMONICS` whose +:data:`ORDERS` sidebands stay below
-    Nyquist, and a note saying which limit cut the others ("" when none was cut).
+    """The mesh harmonics of ``HARMONICS`` whose ``ORDERS`` sidebands stay below Nyquist,
+    and a note saying which limit cut the others ("" when none was cut).
 
     A record at 6.4 kHz of the reference rig (f_m = 690 Hz, f_p = 30 Hz) gets harmonics 1..4
     (4 x 690 + 6 x 30 = 2940 Hz < 3200 Hz); when even the first does not fit, the message names
@@ -167,7 +167,7 @@ class SignalAnalysis:
     rms, peak : float
         Of the whole signal.
     harmonics : tuple of int
-        The mesh harmonics analysed (those of :data:`HARMONICS` below Nyquist with their
+        The mesh harmonics analysed (those of ``HARMONICS`` below Nyquist with their
         sidebands, see :func:`mesh_harmonics`); the per-harmonic arrays follow it.
     notes : tuple of str
         What limited the analysis (harmonics cut by the rate...), for the user.

@@ -92,7 +92,7 @@ def rate_from_time(time: np.ndarray, source: str, column: str) -> TimeRate:
     column's precision: its decimal quantum (6 decimals: 1e-6 s, since both the sample and the
     grid's end points are rounded by up to half of it) plus 4 units in the last place of its
     storage type (float32, also when its values were written out as float64 or text: 4 x
-    1.2e-7 x |t|, 4.7e-7 s at 1 s) -- so a time column written with 6
+    1.2e-7 x abs(t), 4.7e-7 s at 1 s) -- so a time column written with 6
     decimals or stored in float32 passes, a dropped sample (an offset of a whole step) does not.
     """
     raw = np.asarray(time)

@@ -116,8 +116,8 @@ class SpeedCheck:
         Record length [s].
     kept : float
         Predicted share of the line a constant-speed TSA at this speed keeps:
-        |sinc((found - expected) x duration)| (the line drifts by that many cycles against the
-        averaging grid over the record).
+        ``abs(sinc((found - expected) * duration))`` (the line drifts by that many cycles
+        against the averaging grid over the record).
     """
 
     expected_hz: float
