@@ -59,12 +59,33 @@ ORDERS = tuple(range(1, 7))
 
 def mesh_harmonics(fs: float, mesh_hz: float, shaft_hz: float, teeth: int | None = None,
                    ) -> tuple[tuple[int, ...], str]:
-    """The mesh harmonics of ``HARMONICS`` whose ``ORDERS`` sidebands stay below Nyquist,
-    and a note saying which limit cut the others ("" when none was cut).
+    """The mesh harmonics analysed at a rate: those whose sidebands stay below Nyquist.
 
-    A record at 6.4 kHz of the reference rig (f_m = 690 Hz, f_p = 30 Hz) gets harmonics 1..4
-    (4 x 690 + 6 x 30 = 2940 Hz < 3200 Hz); when even the first does not fit, the message names
-    both possible causes: a rate too low, or a tooth count / speed that misplaces the mesh.
+    The harmonics of ``HARMONICS`` whose +``ORDERS`` sidebands stay below fs/2, and a note
+    saying which limit cut the others. When even the first does not fit, the message names both
+    possible causes: a rate too low, or a tooth count / speed that misplaces the mesh.
+
+    Parameters
+    ----------
+    fs : float
+        Sampling rate [Hz].
+    mesh_hz, shaft_hz : float
+        Mesh and shaft frequency [Hz].
+    teeth : int, optional
+        Tooth count, named in the message.
+
+    Returns
+    -------
+    (harmonics, note) : (tuple of int, str)
+        The harmonics to analyse and the reason fewer than all (``""`` when none was cut).
+
+    Examples
+    --------
+    >>> from geardyn.study import mesh_harmonics
+    >>> mesh_harmonics(6400.0, 690.0, 30.0)[0]
+    (1, 2, 3, 4)
+    >>> mesh_harmonics(51200.0, 690.0, 30.0)
+    ((1, 2, 3, 4, 5), '')
     """
     nyquist = fs / 2.0
     top = ORDERS[-1] * shaft_hz

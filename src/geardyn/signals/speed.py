@@ -64,6 +64,15 @@ class SpeedEstimate:
         the phase (hence the angle) is unreliable. ~0 for a clean mesh line.
     source : str
         How the starting speed was obtained (given nominal, or the spectrum).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> t = np.arange(2 * 25600) / 25600.0
+    >>> est = signals.estimate_speed(np.cos(2 * np.pi * 23 * 30.0 * t), 25600.0, teeth=23)
+    >>> est.revolutions, round(est.mean_hz, 4), round(est.mesh_hz, 2)
+    (42, 30.0, 690.0)
     """
 
     time: np.ndarray
@@ -88,7 +97,18 @@ class SpeedEstimate:
         return int(self.pulses.size - 1)
 
     def drift_hz(self, window_s: float = 0.1) -> tuple[float, float]:
-        """(min, max) of the shaft frequency averaged over windows of ``window_s`` [Hz]."""
+        """Slowest and fastest shaft frequency, averaged over windows of ``window_s``.
+
+        Parameters
+        ----------
+        window_s : float
+            Averaging window [s] (default 0.1 s, as speed drift is usually quoted).
+
+        Returns
+        -------
+        (float, float)
+            Minimum and maximum of the window means [Hz].
+        """
         window = require_positive("window_s", window_s)
         step = np.median(np.diff(self.time))
         n = max(1, int(round(window / step)))
@@ -118,6 +138,16 @@ class SpeedCheck:
         Predicted share of the line a constant-speed TSA at this speed keeps:
         ``abs(sinc((found - expected) * duration))`` (the line drifts by that many cycles
         against the averaging grid over the record).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> t = np.arange(2 * 25600) / 25600.0
+    >>> x = np.cos(2 * np.pi * 23 * 30.01 * t)  # the shaft really turns at 30.01 Hz
+    >>> check = signals.check_speed(x, 25600.0, 30.01, 23)
+    >>> round(check.found_hz, 2), round(check.kept, 3), check.ok
+    (690.23, 1.0, True)
     """
 
     expected_hz: float
@@ -128,7 +158,7 @@ class SpeedCheck:
 
     @property
     def ok(self) -> bool:
-        """The line is there and a constant-speed TSA keeps >= 90 % of it."""
+        """Whether the line is there and a constant-speed TSA keeps >= 90 % of it."""
         return self.prominence_db >= _MIN_PROMINENCE_DB and self.kept >= 0.9
 
 
@@ -156,10 +186,38 @@ def _prominence_db(spec: Spectrum, floor: np.ndarray, frequency_hz, tolerance_hz
 
 
 def line_amplitude(signal, fs, frequency_hz, half_band_hz) -> float:
-    """Amplitude of the sinusoid with the power the Hann spectrum has within
+    """Amplitude of a spectral line from the power around it, so a smeared line counts whole.
+
+    The amplitude of the sinusoid with the power the Hann spectrum has within
     ``frequency_hz +- half_band_hz``: a line smeared over several bins by a drifting speed
     counts whole (a peak reading would not). Hann's equivalent noise bandwidth, 1.5 bins, is
-    divided out: a steady sinusoid of amplitude A reads A (to the leakage outside the band)."""
+    divided out: a steady sinusoid of amplitude A reads A (to the leakage outside the band).
+
+    Parameters
+    ----------
+    signal : array_like, shape (n,)
+        Samples, any unit.
+    fs : float
+        Sampling rate [Hz].
+    frequency_hz : float
+        Centre of the line [Hz].
+    half_band_hz : float
+        Half-width of the band whose power is summed [Hz]; narrower than the spacing to the
+        next line (e.g. a quarter of the shaft frequency around a mesh line).
+
+    Returns
+    -------
+    float
+        Peak amplitude, in the signal's unit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> t = np.arange(25600) / 25600.0
+    >>> round(signals.line_amplitude(2.0 * np.cos(2 * np.pi * 690.4 * t), 25600.0, 690.0, 5.0), 3)
+    2.0
+    """
     spec = spectrum(as_signal("signal", signal), require_fs(fs), "hann")
     centre = require_positive("frequency_hz", frequency_hz)
     half = require_positive("half_band_hz", half_band_hz)
@@ -181,9 +239,40 @@ def _line_scores(spec: Spectrum, floor: np.ndarray, lines: np.ndarray) -> np.nda
 
 def check_speed(signal, fs, shaft_frequency_hz, teeth, *, harmonic: int = 1,
                 warn: bool = True) -> SpeedCheck:
-    """Check that ``shaft_frequency_hz`` puts mesh harmonic ``harmonic`` where the spectrum has
-    its line; warn (:class:`geardyn.GearDesignWarning`, naming both frequencies) when the line
-    is missing or a constant-speed TSA would keep less than 90 % of it."""
+    """Check that a shaft speed puts the mesh line where the spectrum has it.
+
+    Warns (:class:`geardyn.GearDesignWarning`, naming both frequencies) when the line is missing
+    or a constant-speed TSA at this speed would keep less than 90 % of it.
+
+    Parameters
+    ----------
+    signal : array_like, shape (n,)
+        Vibration samples.
+    fs : float
+        Sampling rate [Hz].
+    shaft_frequency_hz : float
+        The speed to check [Hz].
+    teeth : int
+        Tooth count on that shaft.
+    harmonic : int
+        Mesh harmonic whose line is looked for (searched within +-5 % of h z f_shaft).
+    warn : bool
+        Issue the warning (else only return the check).
+
+    Returns
+    -------
+    SpeedCheck
+
+    Examples
+    --------
+    >>> import numpy as np, warnings
+    >>> from geardyn import signals
+    >>> t = np.arange(4 * 25600) / 25600.0
+    >>> x = np.cos(2 * np.pi * 23 * 29.9 * t)  # nominal 30 Hz, really 29.9 Hz
+    >>> check = signals.check_speed(x, 25600.0, 30.0, 23, warn=False)
+    >>> round(check.found_hz, 1), check.ok
+    (687.7, False)
+    """
     x = as_signal("signal", signal, min_length=16)
     fs = require_fs(fs)
     teeth = require_int("teeth", teeth, low=1)
@@ -239,11 +328,36 @@ def mesh_from_spectrum(signal, fs, teeth, *, shaft_range_hz=(1.0, None), candida
     k z f (k = 1..3) and their first sidebands k z f +- f. The real mesh has both; a resonance or
     a line of another shaft has neither.
 
+    Parameters
+    ----------
+    signal : array_like, shape (n,)
+        Vibration samples (at least 64).
+    fs : float
+        Sampling rate [Hz].
+    teeth : int
+        Tooth count z of the gear on the shaft sought.
+    shaft_range_hz : (float, float or None)
+        Shaft frequencies considered [Hz]; None: up to fs / (2 z).
+    candidates : int
+        How many of the largest and of the most prominent lines are tried.
+
     Returns
     -------
     (shaft_hz, table) : (float, list of dict)
         The best shaft frequency (refined on its mesh line) and every hypothesis scored, best
         first (keys ``line_hz``, ``harmonic``, ``shaft_hz``, ``score_db``, ``amplitude``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> t = np.arange(25600) / 25600.0
+    >>> theta = 30.0 * t  # shaft angle [rev]
+    >>> x = sum(np.cos(2 * np.pi * k * theta) for k in (22, 23, 24, 46))  # mesh, sidebands, 2 f_m
+    >>> x = x + 3 * np.cos(2 * np.pi * 2345.6 * t)  # a larger line without sidebands
+    >>> shaft, table = signals.mesh_from_spectrum(x, 25600.0, teeth=23)
+    >>> round(shaft, 3)
+    30.0
     """
     x = as_signal("signal", signal, min_length=64)
     fs = require_fs(fs)
@@ -323,6 +437,25 @@ def estimate_speed(signal, fs, teeth, harmonic: int = 1, nominal_hz=None, *,
     Returns
     -------
     SpeedEstimate
+
+    Examples
+    --------
+    A speed drifting 0.1 % at 0.5 Hz around 30 Hz, followed from the mesh line's phase; the
+    TSA on the synthetic pulses keeps the unit mesh line whole:
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 25600.0
+    >>> t = np.arange(int(3 * fs)) / fs
+    >>> theta = 30.0 * t + 0.03 * (1 - np.cos(np.pi * t)) / np.pi  # shaft angle [rev]
+    >>> x = np.cos(2 * np.pi * 23 * theta)
+    >>> est = signals.estimate_speed(x, fs, teeth=23, nominal_hz=30.0)
+    >>> lo, hi = est.drift_hz()
+    >>> bool(29.95 < lo < 29.98 and 30.02 < hi < 30.05)
+    True
+    >>> sync = signals.tsa(x, fs, tacho=est.pulses, teeth=23)
+    >>> round(float(sync.order_amplitudes()[23]), 3)
+    1.0
 
     Notes
     -----
