@@ -359,6 +359,20 @@ def test_channel_choice_by_name_index_and_the_listing_when_ambiguous(tmp_path):
     assert one.name == "Acc_X" and set(one.companions) == {"Acc_Y"}
 
 
+def test_a_time_ramp_under_another_name_is_not_analysed_silently(tmp_path):
+    """The issue's friction point: a time column the reader does not recognise was analysed as
+    a signal (crest factor 1.003) without a word; it now comes with a warning naming the fix."""
+    from geardyn import GearDesignWarning
+
+    t, a, _ = _table()
+    path = tmp_path / "ramp.csv"
+    path.write_text("Zeitstempel,acc\n" + _lines(zip(t, a, strict=True), ","))
+    rec = read_recording(path, fs=FS)
+    with pytest.warns(GearDesignWarning, match=r"'Zeitstempel' increases at every sample, like "
+                                                r"a time column: name it 'time'"):
+        rec.channel("Zeitstempel")
+
+
 def test_unknown_binary_file_names_the_formats(tmp_path):
     path = tmp_path / "x.bin"
     path.write_bytes(b"\x00\x01\x02" * 100)

@@ -90,6 +90,28 @@ def read_recording(
     GearDesignError
         A missing, damaged or unsupported file; no rate or a conflicting one; a non-uniform time
         column; an unknown channel (the message lists the channels).
+
+    Examples
+    --------
+    A WAV file: the rate from its header, the channels ``ch0``, ``ch1``..., integer PCM in
+    fractions of full scale:
+
+    >>> import numpy as np, tempfile, pathlib
+    >>> from scipy.io import wavfile
+    >>> from geardyn import read_recording
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "rec.wav"
+    >>> wavfile.write(path, 8000, np.array([[0, 16384], [-16384, 0]] * 8, dtype=np.int16))
+    >>> rec = read_recording(path)
+    >>> rec.format, rec.fs, rec.names, float(rec.data["ch1"][0]), rec.units["ch1"]
+    ('WAV (int16)', 8000.0, ('ch0', 'ch1'), 0.5, 'FS')
+
+    A rate given that the file contradicts is refused:
+
+    >>> try:
+    ...     read_recording(path, fs=44100.0)
+    ... except ValueError as exc:  # GearDesignError
+    ...     print(str(exc)[:64])
+    rec.wav: fs=44100 Hz (--fs) disagrees with the file's WAV header
     """
     path = Path(path)
     if not path.is_file():
@@ -163,9 +185,35 @@ def read_signal(
     path: str | Path, *, fs: float | None = None, column: str | int | None = None,
     encoding: str = "utf-8-sig",
 ) -> SignalRecord:
-    """Read one signal: ``column`` (a channel name or index), else the file's main signal
-    (NetCDF ``signal`` attribute), else its first channel; the other channels of the same length
-    are its ``companions``. See :func:`read_recording` for the formats and the rate."""
+    """Read one signal of a file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file (any format of :func:`read_recording`).
+    fs : float, optional
+        Sampling rate [Hz], as in :func:`read_recording`.
+    column : str or int, optional
+        A channel name or index; default the file's main signal (NetCDF ``signal``
+        attribute), else its first channel.
+    encoding : str
+        Text encoding of a delimited file.
+
+    Returns
+    -------
+    SignalRecord
+        The other channels of the same length are its ``companions``.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> from geardyn.io import read_signal, write_signal
+    >>> path = write_signal(pathlib.Path(tempfile.mkdtemp()) / "s.nc", np.ones(8), 1000.0,
+    ...                     companions={"force": (2 * np.ones(8), "N")})
+    >>> rec = read_signal(path)
+    >>> rec.name, rec.units, rec.fs, sorted(rec.companions)
+    ('acceleration', 'm/s^2', 1000.0, ['force'])
+    """
     recording = read_recording(path, fs=fs, encoding=encoding)
     if column is None:
         column = recording.main if recording.main in recording else recording.names[0]

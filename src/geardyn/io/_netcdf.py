@@ -71,6 +71,15 @@ def write_signal(
     -------
     Path
         The file written.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> from geardyn.io import read_signal, write_signal
+    >>> path = write_signal(pathlib.Path(tempfile.mkdtemp()) / "healthy", np.zeros(4), 51200.0,
+    ...                     case="healthy", attrs={"shaft_frequency_hz": 30.0})
+    >>> path.name, read_signal(path).attrs["shaft_frequency_hz"]
+    ('healthy.nc', 30.0)
     """
     import xarray as xr
 
@@ -129,7 +138,34 @@ def write_signal_csv(
     name: str = "acceleration",
     time_start: float = 0.0,
 ) -> Path:
-    """Write ``time,<name>`` columns as CSV (for spreadsheets; the metadata is not kept)."""
+    """Write ``time,<name>`` columns as CSV (for spreadsheets; the metadata is not kept).
+
+    Parameters
+    ----------
+    path : str or Path
+        Output file.
+    values : array_like, shape (n,)
+        The signal.
+    fs : float
+        Sampling rate [Hz].
+    name : str
+        Column name of the signal.
+    time_start : float
+        Time of the first sample [s].
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> from geardyn.io import write_signal_csv
+    >>> path = write_signal_csv(pathlib.Path(tempfile.mkdtemp()) / "s.csv", [1.0, 2.0], 1000.0)
+    >>> path.read_text().splitlines()
+    ['time,acceleration', '0,1', '0.001,2']
+    """
     values = require_finite_array(name, values, ndim=1)
     fs = require_positive("fs", fs)
     path = Path(path)

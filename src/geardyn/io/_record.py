@@ -33,6 +33,14 @@ class SignalRecord:
         ``time_start``; for a measured file also ``source``, ``fs_source``, ``channel_index``).
     companions : dict
         Other series of the same length in the file, by name.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.io import SignalRecord
+    >>> rec = SignalRecord(np.zeros(512), 25600.0, "acc", "m/s^2", {"time_start": 0.5})
+    >>> rec.duration, float(rec.time[1])
+    (0.02, 0.5000390625)
     """
 
     values: np.ndarray
@@ -83,6 +91,22 @@ class Recording:
     notes : tuple of str
         What the reader decided for the user (a duplicated variable resolved, a time column
         recognised...): shown by ``geardyn analyze``.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> from geardyn.io import read_recording
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "rig.csv"
+    >>> t = np.arange(1000) / 51200.0
+    >>> np.savetxt(path, np.column_stack([t, np.sin(4e3 * t), np.cos(4e3 * t)]), fmt="%.8f",
+    ...            delimiter=",", header="Time (s),acc x,acc y", comments="")
+    >>> rec = read_recording(path)
+    >>> rec.names, rec.fs, rec.fs_source
+    (('acc x', 'acc y'), 51200.0, "time column 'Time (s)'")
+    >>> rec.listing()
+    "0 'acc x', 1 'acc y'"
+    >>> rec.channel(1).name
+    'acc y'
     """
 
     source: Path
@@ -111,12 +135,30 @@ class Recording:
         return name in self.data
 
     def listing(self) -> str:
-        """``0 'Data1', 1 'Data2'`` -- how channels are listed in messages."""
+        """The channels as messages list them.
+
+        Returns
+        -------
+        str
+            ``0 'Data1', 1 'Data2'``: index and name of each channel.
+        """
         return ", ".join(f"{i} {n!r}" for i, n in enumerate(self.data))
 
     def resolve(self, key: str | int | None = None) -> str:
-        """The channel name for ``key``: a name, an index (int or digits), or None for the only
-        channel (or the file's main one); raises listing the channels when ambiguous."""
+        """The channel name for a key; raises listing the channels when it is ambiguous.
+
+        Parameters
+        ----------
+        key : str, int or None
+            A name (exact, else ignoring case, spaces and underscores), an index (int or
+            digits; negative from the end), or None for the only channel (or the file's main
+            one).
+
+        Returns
+        -------
+        str
+            The channel's name.
+        """
         names = self.names
         where = self.source.name
         if key is None:
@@ -154,7 +196,17 @@ class Recording:
         return names[index]
 
     def select(self, keys: str | int | Iterable[str | int] | None = None) -> tuple[str, ...]:
-        """Channel names for several keys (``"all"`` or None = every channel), no repeats."""
+        """Channel names for several keys, in the order given, without repeats.
+
+        Parameters
+        ----------
+        keys : str, int, iterable of them, or None
+            Keys as :meth:`resolve` takes them; ``"all"`` or None: every channel.
+
+        Returns
+        -------
+        tuple of str
+        """
         if keys is None or (isinstance(keys, str) and keys.lower() == "all"):
             return self.names
         if isinstance(keys, (str, int, np.integer)):
@@ -169,8 +221,21 @@ class Recording:
         return tuple(chosen)
 
     def channel(self, key: str | int | None = None) -> SignalRecord:
-        """One channel as a :class:`SignalRecord` (float64, checked finite); the other channels
-        of the same length are its ``companions`` (e.g. a tacho for ``--tacho``)."""
+        """One channel as a :class:`SignalRecord`, float64 and checked finite.
+
+        Parameters
+        ----------
+        key : str, int or None
+            As :meth:`resolve` takes it.
+
+        Returns
+        -------
+        SignalRecord
+            Its ``companions`` are the other channels of the same length (e.g. a tacho), its
+            ``attrs`` the file's with ``source``, ``fs_source``, ``time_start``,
+            ``channel_index`` and ``format``. A channel that increases at every sample (a time
+            column not named as one) is returned with a :class:`geardyn.GearDesignWarning`.
+        """
         name = self.resolve(key)
         raw = self.data[name]
         values = require_finite_array(
@@ -196,6 +261,23 @@ def _fold(name: str) -> str:
 
 
 def safe_stem(text: str) -> str:
-    """``text`` made safe as part of a file name (channel names such as ``Data[0]``, ``a/b``)."""
+    """A channel name made safe as part of a file name.
+
+    Parameters
+    ----------
+    text : str
+        A channel name such as ``Data[0]`` or ``channels/acc 1``.
+
+    Returns
+    -------
+    str
+        Letters, digits, ``.``, ``_`` and ``-`` only (``"channel"`` if nothing is left).
+
+    Examples
+    --------
+    >>> from geardyn.io import safe_stem
+    >>> safe_stem("channels/acc 1"), safe_stem("Data[0]")
+    ('channels_acc_1', 'Data_0')
+    """
     cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", text).strip("._")
     return cleaned or "channel"
