@@ -146,3 +146,8 @@ def test_gear0_speed_and_what_each_tsa_keeps(gear0):
     kept_nominal = nominal.order_amplitudes()[23] / raw
     assert kept_tracked >= 0.95  # measured 0.999
     assert kept_nominal < 0.5  # measured 0.25: 0.69 mesh cycles of error plus the drift
+    # an independent check: channel 11, another sensor on the same gearbox, gives the same
+    # shaft speed (measured: 33.329347 against 33.329345 Hz)
+    other = read_recording(gear0 / "Chan11.mat").channel()
+    assert estimate_speed(other.values, other.fs, 23).mean_hz == pytest.approx(est.mean_hz,
+                                                                               abs=1e-4)
