@@ -180,7 +180,8 @@ def test_batch_over_a_folder_of_multichannel_files_writes_one_table(tmp_path, ca
     (folder / "notes.md").write_text("not a recording")
     table = tmp_path / "all.csv"
     assert main(["analyze", str(folder), "--channel", "all", "--teeth", "23",
-                 "--table", str(table), "--quiet"]) == 0
+                 "--table", str(table), "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert (tmp_path / "o" / "b_Data2_speed.png").is_file()  # the estimated speed, drawn
     rows = pd.read_csv(table)
     assert list(zip(rows["file"].map(lambda p: p.split("/")[-1]), rows["channel"],
                     strict=True)) == [("a.csv", "acc1"), ("a.csv", "acc2"),

@@ -285,6 +285,7 @@ def _speed(record, recording, pulses_name, options, z):
             f"(line at {est.carrier_hz:.6g} Hz found {est.source}, band {est.band_hz[0]:.5g}-"
             f"{est.band_hz[1]:.5g} Hz); {lo:.6g}-{hi:.6g} Hz in 0.1 s windows; TSA by computed "
             f"order tracking over {est.revolutions} revolutions")
+    row["_estimate"] = est
     return None, None, est.pulses, row, text
 
 
@@ -328,8 +329,9 @@ def _analyze_one(console, recording, name, pulses_name, options, stem) -> dict[s
     env = None
     if options.band is not None:
         env = _envelope(console, record, analysis, options.band)
+    estimate = row.pop("_estimate", None)
     if options.out is not None:
-        written = _write(options.out, stem, record, analysis, time_start, env)
+        written = _write(options.out, stem, record, analysis, time_start, env, estimate)
         console.print(f"Wrote {', '.join(str(p) for p in written)}.", markup=False)
     result = {"file": str(recording.source), "channel": name, "units": record.units,
               "fs_hz": record.fs, "fs_source": recording.fs_source,
@@ -378,7 +380,8 @@ def _write_table(path: Path, rows: list[dict[str, Any]]) -> None:
         frame.to_csv(path, index=False, float_format="%.8g")
 
 
-def _write(out: Path, stem: str, record, analysis, time_start: float, env) -> list[Path]:
+def _write(out: Path, stem: str, record, analysis, time_start: float, env,
+           estimate=None) -> list[Path]:
     import pandas as pd
 
     from geardyn.cli._paths import output_folder
@@ -411,6 +414,11 @@ def _write(out: Path, stem: str, record, analysis, time_start: float, env) -> li
         figures.append((plot_spectrum(env[0], max_frequency_hz=min(
             10 * analysis.shaft_hz, env[0].frequency_hz[-1]), title=f"{stem}: envelope spectrum"
             ), "envelope"))
+    if estimate is not None:
+        from geardyn.plots import plot_speed
+
+        figures.append((plot_speed(estimate, title=f"{stem}: shaft speed estimated from mesh "
+                                   f"harmonic {estimate.harmonic}"), "speed"))
     for fig, suffix in figures:
         path = out / f"{stem}_{suffix}.png"
         path.write_bytes(_png(fig))

@@ -17,6 +17,7 @@ _EXPORTS = {
     "plot_waveform": "geardyn.plots.signals",
     "plot_spectrum": "geardyn.plots.signals",
     "plot_tsa": "geardyn.plots.signals",
+    "plot_speed": "geardyn.plots.signals",
     "plot_indicators": "geardyn.plots.signals",
 }
 

@@ -21,7 +21,7 @@ from geardyn.signals.sidebands import sidebands
 from geardyn.signals.spectrum import Spectrum, spectrum
 from geardyn.signals.tsa import TSA, pulse_times
 
-__all__ = ["plot_indicators", "plot_spectrum", "plot_tsa", "plot_waveform"]
+__all__ = ["plot_indicators", "plot_spectrum", "plot_speed", "plot_tsa", "plot_waveform"]
 
 _MARK: dict[str, Any] = {"color": "0.55", "lw": 0.8, "ls": "--", "zorder": 0}
 
@@ -185,6 +185,61 @@ def plot_tsa(result: TSA, *, title: str | None = None, unit: str = "m/s$^2$") ->
     axes[2].set_xlim(0, 360)
     axes[0].set_title(title or f"TSA: {result.revolutions} revolutions, "
                                f"{result.points_per_rev} points/rev, z = {result.teeth}")
+    return fig
+
+
+def plot_speed(estimate, *, title: str | None = None, window_s: float = 0.1) -> Figure:
+    """Shaft speed estimated from the signal over time, and its means over short windows.
+
+    Parameters
+    ----------
+    estimate : geardyn.signals.SpeedEstimate
+        From :func:`geardyn.signals.estimate_speed`.
+    title : str, optional
+        Figure title; default names the mesh harmonic and its line.
+    window_s : float
+        Window of the means drawn over the instantaneous speed [s].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> from geardyn.plots import plot_speed
+    >>> t = np.arange(2 * 25600) / 25600.0
+    >>> est = signals.estimate_speed(np.cos(2 * np.pi * 690.0 * t), 25600.0, teeth=23)
+    >>> fig = plot_speed(est)
+    >>> fig.axes[0].get_ylabel()
+    'shaft speed [Hz]'
+    """
+    from geardyn.signals.speed import SpeedEstimate
+
+    if not isinstance(estimate, SpeedEstimate):
+        raise GearDesignError(
+            f"estimate must be a geardyn.signals.SpeedEstimate; got {type(estimate).__name__}"
+        )
+    window = require_positive("window_s", window_s)
+    step = float(np.median(np.diff(estimate.time)))
+    n = max(1, int(round(window / step)))
+    usable = (estimate.shaft_hz.size // n) * n
+    fig = Figure(figsize=(9, 3.2), layout="constrained")
+    ax = fig.add_subplot()
+    stride = max(1, estimate.time.size // 20000)  # enough points for the eye
+    ax.plot(estimate.time[::stride], estimate.shaft_hz[::stride], lw=0.5, color="0.6",
+            label="instantaneous")
+    if usable:
+        ax.plot(estimate.time[:usable].reshape(-1, n).mean(axis=1),
+                estimate.shaft_hz[:usable].reshape(-1, n).mean(axis=1), lw=1.2,
+                color="tab:blue", label=f"{window:g} s means")
+    ax.axhline(estimate.mean_hz, **_MARK, label=f"mean {estimate.mean_hz:.6g} Hz")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("shaft speed [Hz]")
+    ax.legend(loc="upper right", fontsize="small")
+    ax.set_title(title or f"shaft speed from the phase of mesh harmonic {estimate.harmonic} "
+                          f"({estimate.carrier_hz:.6g} Hz, z = {estimate.teeth})")
     return fig
 
 
