@@ -31,11 +31,13 @@ extensions = [
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
+    "sphinx.ext.extlinks",
     "numpydoc",
     "myst_parser",
     "sphinx_gallery.gen_gallery",
 ]
 
+extlinks = {"doi": ("https://doi.org/%s", "doi:%s")}  # :doi:`10.1115/1.1758252` in references
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
 exclude_patterns = ["_build"]

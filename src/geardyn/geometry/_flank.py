@@ -8,6 +8,7 @@ and methods read it. It is private: use the Gear.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,6 +36,16 @@ class ToothProfile:
         Coordinate along the centre line from the gear centre [m].
     segment : ndarray of int8
         ``FILLET`` (0) or ``INVOLUTE`` (1) for each point. The form point is the last fillet point.
+
+    Examples
+    --------
+    >>> from geardyn.geometry import FILLET, Gear
+    >>> profile = Gear(teeth=23, module=2e-3, face_width=20e-3).tooth_profile(points=100)
+    >>> profile.x.shape, bool(profile.segment[0] == FILLET)
+    ((100,), True)
+    >>> round(float(profile.radius[0]) * 1e3, 6)   # starts on the root circle r_f = 20.5 mm
+    20.5
+    >>> profile.to_csv("tooth.csv")
     """
 
     x: np.ndarray
@@ -48,8 +59,14 @@ class ToothProfile:
         """Distance from the gear centre [m]."""
         return np.hypot(self.x, self.y)
 
-    def to_csv(self, path) -> None:
-        """Write ``x_m, y_m, radius_m, segment`` columns (one row per point) to ``path``."""
+    def to_csv(self, path: str | os.PathLike) -> None:
+        """Write ``x_m, y_m, radius_m, segment`` columns (one row per point) to ``path``.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The CSV file to write (overwritten).
+        """
         names = np.array(self.segment_names)[self.segment]
         with open(path, "w", encoding="utf-8") as handle:
             handle.write("x_m,y_m,radius_m,segment\n")

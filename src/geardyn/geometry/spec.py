@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from geardyn._errors import GearDesignError, GearDesignWarning
@@ -49,6 +50,22 @@ class Material:
         nu [-], in [0, 0.5).
     density : float
         rho [kg/m^3].
+
+    Raises
+    ------
+    GearDesignError
+        E outside [1e6, 1e13] Pa, nu outside [0, 0.5), rho outside (0, 1e5] kg/m^3.
+
+    See Also
+    --------
+    STEEL : E = 206 GPa, nu = 0.3, rho = 7850 kg/m^3, the usual gear steel.
+
+    Examples
+    --------
+    >>> from geardyn.geometry import Material
+    >>> bronze = Material(youngs_modulus=110e9, poisson_ratio=0.34, density=8800.0)
+    >>> round(bronze.shear_modulus / 1e9, 2)   # G = E / (2 (1 + nu)) [GPa]
+    41.04
     """
 
     youngs_modulus: float
@@ -69,7 +86,7 @@ class Material:
         return self.youngs_modulus / (2.0 * (1.0 + self.poisson_ratio))
 
 
-STEEL = Material(206e9, 0.3, 7850.0)  #: the usual gear steel (REFERENCES section 1)
+STEEL = Material(206e9, 0.3, 7850.0)  #: the usual gear steel: E = 206 GPa, nu = 0.3, 7850 kg/m^3
 
 
 @dataclass(frozen=True)
@@ -115,7 +132,7 @@ class Gear:
 
     Notes
     -----
-    Profile (REFERENCES section 2): trochoid of the cutter's tip round from the root circle
+    Profile (user guide, :doc:`/geometry`): trochoid of the cutter's tip round from the root circle
     (gamma = pi/2) to the form point (gamma = alpha_0 without undercut), involute above it.
     Undercut when ``a + rho sin(alpha_0) > r sin^2(alpha_0)`` (the cutter's flank/round junction
     cuts beyond the interference point); the form point is then the trochoid/involute crossing.
@@ -123,9 +140,24 @@ class Gear:
     References
     ----------
     .. [1] F. L. Litvin and A. Fuentes, *Gear Geometry and Applied Theory*, 2nd ed., Cambridge
-       University Press, 2004, ch. 10.
+       University Press, 2004, ch. 10. :doi:`10.1017/CBO9780511547126`
     .. [2] ISO 53:1998, cylindrical gears for general and heavy engineering - standard basic
        rack tooth profile (h_a* = 1, c* = 0.25, rho* = 0.38).
+
+    Examples
+    --------
+    The seed's pinion (23 teeth, m = 2 mm, ISO 53 rack): the fillet meets the involute above
+    the base circle, and the arc thickness on the pitch circle is pi m / 2 for x = 0:
+
+    >>> import math
+    >>> from geardyn.geometry import Gear
+    >>> pinion = Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> round(pinion.root_radius * 1e3, 3), round(pinion.base_radius * 1e3, 3)
+    (20.5, 21.613)
+    >>> round(pinion.form_radius * 1e3, 3)
+    21.707
+    >>> math.isclose(pinion.tooth_thickness(pinion.pitch_radius), math.pi * 2e-3 / 2)
+    True
     """
 
     teeth: int
@@ -315,34 +347,75 @@ class Gear:
                 f"values in [{radius.min():.9g}, {radius.max():.9g}]")
         return np.clip(radius, f.rb, f.ra)
 
-    def half_angle(self, radius):
+    def half_angle(self, radius: ArrayLike) -> np.ndarray | float:
         """Polar half angle psi(R) [rad] of the tooth on the involute at ``radius`` [m].
 
         Defined from the base to the tip circle; below ``form_radius`` the real flank is the
         fillet. The equation is in the user guide, :doc:`/geometry`.
+
+        Parameters
+        ----------
+        radius : float or array_like
+            Radius R [m], in [base_radius, tip_radius].
+
+        Returns
+        -------
+        float or ndarray
+            psi(R) [rad], shaped like ``radius``.
         """
         radius = self._radius_on_involute(radius)
         return _inv.involute_half_angle(radius, *self._flank.inv_args)[()]
 
-    def tooth_thickness(self, radius):
+    def tooth_thickness(self, radius: ArrayLike) -> np.ndarray | float:
         """Arc tooth thickness s(R) = 2 R psi(R) [m] on the involute at ``radius`` [m].
 
         On the pitch circle it is m (pi/2 + 2 x tan(alpha_0)).
+
+        Parameters
+        ----------
+        radius : float or array_like
+            Radius R [m], in [base_radius, tip_radius].
+
+        Returns
+        -------
+        float or ndarray
+            s(R) [m], shaped like ``radius``.
         """
         radius = self._radius_on_involute(radius)
         return (2 * radius * _inv.involute_half_angle(radius, *self._flank.inv_args))[()]
 
-    def involute_point(self, radius):
-        """Tooth coordinates (x, y) [m] of the involute at ``radius`` [m] (base to tip circle)."""
+    def involute_point(self, radius: ArrayLike) -> tuple:
+        """Tooth coordinates (x, y) [m] of the involute at ``radius`` [m] (base to tip circle).
+
+        Parameters
+        ----------
+        radius : float or array_like
+            Radius R [m], in [base_radius, tip_radius].
+
+        Returns
+        -------
+        x, y : float or ndarray
+            Distance from the tooth centre line and coordinate along it from the gear centre [m].
+        """
         radius = self._radius_on_involute(radius)
         x, y = _inv.involute_point(radius, *self._flank.inv_args)
         return x[()], y[()]
 
-    def trochoid_point(self, gamma):
+    def trochoid_point(self, gamma: ArrayLike) -> tuple:
         """Tooth coordinates (x, y) [m] of the fillet at parameter ``gamma`` [rad].
 
-        ``gamma`` in [form_gamma, pi/2]: pi/2 is the root circle, ``form_gamma`` the form point.
         The equations are in the user guide, :doc:`/geometry`.
+
+        Parameters
+        ----------
+        gamma : float or array_like
+            Angle of the fillet normal [rad], in [form_gamma, pi/2]: pi/2 is the root circle,
+            ``form_gamma`` the form point.
+
+        Returns
+        -------
+        x, y : float or ndarray
+            Distance from the tooth centre line and coordinate along it [m].
         """
         gamma = require_finite_array("gamma", gamma)
         f = self._flank
@@ -353,12 +426,22 @@ class Gear:
         x, y = _fil.trochoid_point(np.clip(gamma, f.gamma_g, np.pi / 2), *f.fil_args)
         return x[()], y[()]
 
-    def half_thickness(self, y):
+    def half_thickness(self, y: ArrayLike) -> np.ndarray | float:
         """Half thickness x(y) [m] of the tooth at centre-line coordinate ``y`` [m].
 
         Vectorised and exact on both segments: cubic Hermite look-up of the segment parameter on
         a table uniform in y, then one Newton step on that parameter (rounding-level error).
-        ``y`` must lie in [root_section_y, tip_point[1]].
+
+        Parameters
+        ----------
+        y : float or array_like
+            Coordinate along the tooth centre line from the gear centre [m], in
+            [root_section_y, tip_point[1]].
+
+        Returns
+        -------
+        float or ndarray
+            The half thickness x(y) [m], shaped like ``y``.
 
         Notes
         -----
@@ -380,10 +463,18 @@ class Gear:
         x[~on_fillet] = f.involute_x_of_y(y[~on_fillet])[0]
         return x[()]
 
-    def fillet_point(self, fraction):
+    def fillet_point(self, fraction: ArrayLike) -> tuple:
         """Tooth coordinates (x, y) [m] at ``fraction`` of the fillet arc length.
 
-        0 is the root circle (start of the fillet), 1 the form point.
+        Parameters
+        ----------
+        fraction : float or array_like
+            In [0, 1]: 0 is the root circle (start of the fillet), 1 the form point.
+
+        Returns
+        -------
+        x, y : float or ndarray
+            Distance from the tooth centre line and coordinate along it [m].
         """
         fraction = require_finite_array("fraction", fraction)
         if fraction.size and (fraction.min() < 0 or fraction.max() > 1):
@@ -404,6 +495,16 @@ class Gear:
 
         The fillet is sampled uniformly in arc length, the involute uniformly in radius, each
         with a share of points proportional to its length (at least 8).
+
+        Parameters
+        ----------
+        points : int, optional
+            Number of points, in [16, 1e7].
+
+        Returns
+        -------
+        ToothProfile
+            x, y and the segment (fillet or involute) of each point.
         """
         points = require_int("points", points, 16, 10_000_000)
         f = self._flank
@@ -459,6 +560,21 @@ class GearPair:
     base circle: contact starts where the gear tip crosses it,
     :math:`s_A = a \sin\alpha_w - \sqrt{r_{a2}^2 - r_{b2}^2}`, and ends at the pinion tip,
     :math:`s_E = \sqrt{r_{a1}^2 - r_{b1}^2}`; contact ratio :math:`(s_E - s_A) / p_b`.
+
+    Examples
+    --------
+    The seed's pair: 23/84 teeth at the tight-mesh centre distance (z1 + z2) m / 2 for zero
+    shifts, where the working pressure angle is the rack's 20 deg:
+
+    >>> import math
+    >>> from geardyn.geometry import Gear, GearPair
+    >>> pinion = Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> gear = Gear(teeth=84, module=2e-3, face_width=20e-3, bore_radius=20e-3)
+    >>> pair = GearPair(pinion, gear)
+    >>> round(pair.center_distance * 1e3, 9), round(math.degrees(pair.working_pressure_angle), 9)
+    (107.0, 20.0)
+    >>> round(pair.contact_ratio, 4)
+    1.7118
     """
 
     pinion: Gear
