@@ -57,6 +57,21 @@ def foundation_coefficients(root_half_angle: float,
     .. [1] P. Sainsot, P. Velex and O. Duverger, "Contribution of gear body to tooth
        deflections - a new bidimensional analytical formula," J. Mech. Des., vol. 126,
        no. 4, pp. 748-752, 2004.
+
+    Examples
+    --------
+    The seed's pinion (theta_f = 0.131 rad, just outside the fit's range, which warns):
+
+    >>> import warnings
+    >>> import geardyn
+    >>> from geardyn.stiffness import foundation_coefficients
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     coefs = foundation_coefficients(pinion.root_half_angle,
+    ...                                     pinion.root_radius / pinion.bore_radius)
+    >>> [round(c, 4) for c in coefs]   # L*, M*, P*, Q*
+    [6.8812, 1.1883, 2.6739, 0.4766]
     """
     theta = require_positive("root_half_angle", root_half_angle)
     h_fi = require_positive("rim_ratio", rim_ratio)
@@ -120,6 +135,18 @@ def foundation_compliance(
     References
     ----------
     .. [1] P. Sainsot, P. Velex and O. Duverger, J. Mech. Des. 126:748-752, 2004.
+
+    Examples
+    --------
+    A load line crossing the centre line higher up (larger u_f) bends the body more:
+
+    >>> import numpy as np
+    >>> from geardyn.stiffness import foundation_compliance
+    >>> c = foundation_compliance(np.radians(20.0), np.array([1e-3, 2e-3]), root_thickness=4e-3,
+    ...                           face_width=20e-3, youngs_modulus=2.26e11,
+    ...                           root_half_angle=0.1, rim_ratio=2.0)
+    >>> bool(c[1] > c[0] > 0)
+    True
     """
     s_f = require_positive("root_thickness", root_thickness)
     width = require_positive("face_width", face_width)

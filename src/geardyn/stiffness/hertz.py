@@ -48,6 +48,18 @@ def hertz_stiffness(
     .. [1] D. C. H. Yang and J. Y. Lin, "Hertzian damping, tooth friction and bending
        elasticity in gear impact dynamics," J. Mech. Transm. Autom. Des., vol. 109, no. 2,
        pp. 189-196, 1987.
+
+    Examples
+    --------
+    Two steel teeth over a 20 mm face: k_h = pi E W / (4 (1 - nu^2)).
+
+    >>> import math
+    >>> from geardyn.stiffness import hertz_stiffness
+    >>> k_h = hertz_stiffness(20e-3, 206e9, 0.3)
+    >>> math.isclose(k_h, math.pi * 206e9 * 20e-3 / (4 * (1 - 0.3**2)))
+    True
+    >>> f"{k_h:.4e} N/m"
+    '3.5559e+09 N/m'
     """
     e1 = require_positive("youngs_modulus", youngs_modulus)
     nu1 = require_in_range("poisson_ratio", poisson_ratio, 0.0, 0.5, high_open=True)

@@ -52,6 +52,15 @@ def single_pair_flexibility(teeth_1: float, teeth_2: float, shift_1: float,
     ----------
     .. [1] ISO 6336-1:2019, Calculation of load capacity of spur and helical gears - Part 1,
        clause 9 (tooth stiffness parameters c' and c_gamma), method B.
+
+    Examples
+    --------
+    With zero shifts only C1 + C2/z1 + C3/z2 remain:
+
+    >>> from geardyn.stiffness.iso6336 import single_pair_flexibility
+    >>> q = single_pair_flexibility(23, 84, 0.0, 0.0)
+    >>> round(q, 6), round(0.04723 + 0.15551 / 23 + 0.25791 / 84, 6)
+    (0.057062, 0.057062)
     """
     z1 = require_positive("teeth_1", teeth_1)
     z2 = require_positive("teeth_2", teeth_2)
@@ -74,9 +83,22 @@ def basic_rack_factor(dedendum_coef: float, pressure_angle_deg: float) -> float:
     pressure_angle_deg : float
         alpha_Pn [deg].
 
+    Returns
+    -------
+    float
+        C_B [-].
+
     Notes
     -----
     .. math:: C_B = [1 + 0.5 (1.2 - h_{fP}/m)]\,[1 - 0.02 (20 - \alpha_{Pn})]
+
+    Examples
+    --------
+    The ISO 53 rack (h_fP = 1.25 m, 20 deg): C_B = 1 + 0.5 (1.2 - 1.25) = 0.975.
+
+    >>> from geardyn.stiffness.iso6336 import basic_rack_factor
+    >>> round(basic_rack_factor(1.25, 20.0), 12)
+    0.975
     """
     h_fp = require_positive("dedendum_coef", dedendum_coef)
     alpha = require_in_range("pressure_angle_deg", pressure_angle_deg, 0.0, 45.0, low_open=True)
@@ -101,6 +123,16 @@ class IsoStiffness:
         b [m], the smaller of the two face widths.
     contact_ratio : float
         eps_alpha [-].
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> gear = geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3, bore_radius=20e-3)
+    >>> pair = geardyn.GearPair(pinion, gear)
+    >>> iso = geardyn.iso6336.method_b(pair)
+    >>> round(iso.contact_ratio, 4)
+    1.7118
     """
 
     flexibility: float
@@ -155,6 +187,16 @@ def method_b(pair, *, blank_factor: float = 1.0, correction_factor: float = 0.8)
     References
     ----------
     .. [1] ISO 6336-1:2019, clause 9, method B.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> gear = geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3, bore_radius=20e-3)
+    >>> pair = geardyn.GearPair(pinion, gear)
+    >>> iso = geardyn.iso6336.method_b(pair)
+    >>> round(iso.single_pair * iso.face_width / 1e8, 3), round(iso.mesh * iso.face_width / 1e8, 3)
+    (2.734, 4.193)
     """
     require_instance("pair", pair, GearPair, "a geardyn.GearPair")
     c_r = require_positive("blank_factor", blank_factor)

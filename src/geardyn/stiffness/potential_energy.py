@@ -185,6 +185,29 @@ def effective_moduli(material, elasticity: str = "plane_strain") -> tuple[float,
 
     The in-plane shear modulus is the same in both states (epsilon_z = 0 does not couple to
     in-plane shear), so only the normal-stress terms (bending, axial, foundation) change.
+
+    Parameters
+    ----------
+    material : Material
+        E and nu of the gear.
+    elasticity : {"plane_strain", "plane_stress"}, optional
+        The plane state of the tooth slice (plane strain for a face width large against the
+        module, the default).
+
+    Returns
+    -------
+    e_eff, g : float
+        Effective Young's modulus E' and shear modulus G [Pa].
+
+    Examples
+    --------
+    >>> from geardyn.geometry import STEEL
+    >>> from geardyn.stiffness import effective_moduli
+    >>> e_eff, g = effective_moduli(STEEL)
+    >>> round(e_eff / 206e9 * (1 - 0.3**2), 12), round(g / 1e9, 3)   # E / (1 - nu^2); G
+    (1.0, 79.231)
+    >>> effective_moduli(STEEL, "plane_stress")[0] == STEEL.youngs_modulus
+    True
     """
     require_choice("elasticity", elasticity, ELASTICITY)
     e, nu = material.youngs_modulus, material.poisson_ratio
@@ -392,6 +415,14 @@ class ToothCompliance:
         centre line [m].
     u_f : ndarray
         Height above the root circle where the load line crosses the centre line [m].
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> c = geardyn.tooth_compliance(pinion, 0.023)
+    >>> f"{float(c.total):.4e} m/N"
+    '1.4926e-09 m/N'
     """
 
     bending: np.ndarray
@@ -501,6 +532,19 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
        time-varying mesh stiffness of spur gears," 1987; X. Tian, "Dynamic simulation of
        spur gear with tooth root crack," MSc thesis, U. Alberta, 2004.
     .. [2] P. Sainsot, P. Velex and O. Duverger, J. Mech. Des. 126:748-752, 2004.
+
+    Examples
+    --------
+    The compliance of the seed's pinion tooth grows as the load moves out to the tip:
+
+    >>> import numpy as np
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> c = geardyn.tooth_compliance(pinion, np.array([0.0218, 0.023, 0.0245]))
+    >>> bool(np.all(np.diff(c.total) > 0))
+    True
+    >>> bool(np.allclose(c.total, c.bending + c.shear + c.axial + c.foundation))
+    True
     """
     from geardyn.faults import as_faults
 
@@ -577,11 +621,38 @@ def tooth_compliance_quad(gear, contact_radius, *,
                           elasticity: str = "plane_strain") -> ToothCompliance:
     """Straightforward reference: every beam integral by ``scipy.integrate.quad`` in y.
 
-    Integrates REFERENCES section 3 term by term at each contact radius with
-    ``gear.half_thickness(y)`` (the geometry's own inversion), splitting at the form point.
-    Slow (hundreds of integrand calls per term and position); an independent check of
-    :func:`tooth_compliance` (``root="trochoid"``, healthy tooth) and the baseline of
-    ``benchmarks/bench_tvms.py``.
+    Integrates the beam terms of the potential-energy model (user guide, :doc:`/stiffness`)
+    one by one at each contact radius with ``gear.half_thickness(y)`` (the geometry's own
+    inversion), splitting at the form point. Slow (hundreds of integrand calls per term and
+    position); an independent check of :func:`tooth_compliance` (``root="trochoid"``, healthy
+    tooth) and the baseline of ``benchmarks/bench_tvms.py``.
+
+    Parameters
+    ----------
+    gear : Gear
+        The gear whose tooth is loaded.
+    contact_radius : float or array_like
+        Radii of the contact point on the involute [m].
+    elasticity : {"plane_strain", "plane_stress"}, optional
+        As for :func:`tooth_compliance`.
+
+    Returns
+    -------
+    ToothCompliance
+        The same terms as :func:`tooth_compliance`.
+
+    Examples
+    --------
+    The Gauss-Legendre rule of :func:`tooth_compliance` agrees with adaptive quadrature:
+
+    >>> import numpy as np
+    >>> import geardyn
+    >>> from geardyn.stiffness import tooth_compliance, tooth_compliance_quad
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> radii = np.array([0.022, 0.024])
+    >>> exact = tooth_compliance_quad(pinion, radii).beam
+    >>> bool(np.allclose(tooth_compliance(pinion, radii).beam, exact, rtol=1e-8))
+    True
     """
     e_eff, g_mod = effective_moduli(gear.material, elasticity)
     radii = np.atleast_1d(np.asarray(contact_radius, float)).ravel()

@@ -95,6 +95,19 @@ class MeshStiffness:
     -----
     ``total`` and ``pairs_in_contact`` are the geometric TVMS, on the path of contact only,
     whatever ``extension_gap``: pairs in the extension zones touch only under load.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> gear = geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3, bore_radius=20e-3)
+    >>> pair = geardyn.GearPair(pinion, gear)
+    >>> ms = geardyn.mesh_stiffness(pair, points_per_mesh=50)
+    >>> ms.angle.shape == ms.total.shape, ms.pair_stiffness.shape[1] == ms.angle.size
+    (True, True)
+    >>> frame = ms.to_pandas()
+    >>> list(frame.columns[:2])
+    ['total', 'pairs_in_contact']
     """
 
     pair: GearPair
@@ -129,7 +142,13 @@ class MeshStiffness:
         return 2.0 * math.pi / self.pair.pinion.teeth
 
     def to_xarray(self):
-        """An ``xarray.Dataset`` on dims ``(slot, angle)`` with units in the attributes."""
+        """An ``xarray.Dataset`` on dims ``(slot, angle)`` with units in the attributes.
+
+        Returns
+        -------
+        xarray.Dataset
+            ``total``, ``pairs_in_contact`` and ``pair_stiffness`` [N/m] over the pinion angle.
+        """
         import xarray as xr
 
         slot = np.arange(self.pair_stiffness.shape[0])
@@ -150,7 +169,13 @@ class MeshStiffness:
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
     def to_pandas(self):
-        """A ``pandas.DataFrame`` indexed by ``angle`` [rad]: total, pairs, per-slot columns."""
+        """A ``pandas.DataFrame`` indexed by ``angle`` [rad]: total, pairs, per-slot columns.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``total``, ``pairs_in_contact`` and ``pair_stiffness_<slot>`` [N/m].
+        """
         import pandas as pd
 
         columns = {"total": self.total, "pairs_in_contact": self.pairs_in_contact}
@@ -189,6 +214,19 @@ def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str
     -----
     .. math:: \frac{1}{K} = \frac{1}{k_h} + \sum_{\text{pinion, gear}}
               \left(\frac{1}{k_b} + \frac{1}{k_s} + \frac{1}{k_a} + \frac{1}{k_f}\right)
+
+    Examples
+    --------
+    One tooth pair meshing at the pitch point of the seed's pair:
+
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> gear = geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3, bore_radius=20e-3)
+    >>> pair = geardyn.GearPair(pinion, gear)
+    >>> from geardyn.stiffness import pair_stiffness_at
+    >>> k = pair_stiffness_at(pair, pair.pitch_point_position)
+    >>> f"{float(k):.3e} N/m"
+    '2.611e+08 N/m'
     """
     s = np.asarray(position, dtype=float)
     options: dict[str, Any] = {"root": root, "elasticity": elasticity}
@@ -274,6 +312,27 @@ def mesh_stiffness(pair, revolutions: int | None = None,
     involute contact it replaces, and its load point moves beyond the tip (before A along the
     pinion flank below the active profile) -- accepted because these pairs carry load only
     over the small part of the zone where y > e, next to A and E.
+
+    Examples
+    --------
+    The seed's pair alternates between one and two tooth pairs in contact (contact ratio 1.71):
+
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> gear = geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3, bore_radius=20e-3)
+    >>> pair = geardyn.GearPair(pinion, gear)
+    >>> ms = geardyn.mesh_stiffness(pair, revolutions=1, points_per_mesh=50)
+    >>> sorted(set(ms.pairs_in_contact.tolist()))
+    [1, 2]
+    >>> f"{ms.mean:.3e} N/m"
+    '4.058e+08 N/m'
+
+    A missing tooth removes its pair for its whole contact period:
+
+    >>> broken = geardyn.mesh_stiffness(pair, faults=[geardyn.MissingTooth(gear="pinion", tooth=0)],
+    ...                                 points_per_mesh=50)
+    >>> int(broken.pairs_in_contact.min())
+    0
     """
     from geardyn.faults import as_faults
 
