@@ -3,7 +3,7 @@
 ``run_study()`` computes, for each case of :data:`SEED_CASES` on the reference rig, the mesh
 stiffness over one pinion revolution, the 6-DOF response, the sensor signal and its analysis
 (:func:`analyze_signal`); ``check_claims()`` then states, with the measured numbers, whether each
-qualitative claim of the seed paper (REFERENCES section 7) holds in the simulation. The
+qualitative claim of the seed paper (:doc:`/references`) holds in the simulation. The
 thresholds that turn the seed's words ("dominate", "much weaker", "comparable") into a verdict are
 given in :data:`CLAIM_THRESHOLDS`, fixed before looking at any result, and printed with it; a
 claim that does not hold is reported as such.

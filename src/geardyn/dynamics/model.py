@@ -124,7 +124,8 @@ class GearSystem:
     References
     ----------
     .. [1] The seed paper, "Research on multi-fault dynamic response of spur gears considering
-       tooth root transition curve", equations of motion; REFERENCES.md section 6.
+       tooth root transition curve", equations of motion (corrected as in the user guide,
+       :doc:`/dynamics`).
     """
 
     pair: Any
@@ -284,7 +285,7 @@ def reference_system(**overrides) -> GearSystem:
     - Bearing damping from a 5 % modal ratio on each support, c = 2 (0.05) sqrt(k m):
       469 N s/m (pinion), 1378 N s/m (gear).
     - Friction coefficient 0.05 (lubricated, ground steel teeth: 0.03-0.1).
-    - Mesh damping ratio 0.07 (REFERENCES section 6).
+    - Mesh damping ratio 0.07 (0.05-0.1 is usual; :doc:`/references`).
     - Backlash 0.1 mm along the line of action, a usual normal backlash for m = 2 mm at this
       centre distance (0.05-0.2 mm). It only matters when the teeth separate: after the
       missing-tooth impact the pinion rebounds onto its back flanks instead of flying freely

@@ -27,8 +27,9 @@ For a single strip this is (h_x + h_q)^3 w / 12, the seed's cracked section; for
 seed's Delta I with its parallel-axis term,
 Delta I = W_s h_s^3/12 + A Delta A (h_x - h_s/2)^2 / (A - Delta A), Delta A = W_s h_s.
 
-Crack (seed, REFERENCES section 4): the sections from the height of the crack tip y_q up to where
-the intact half-thickness falls to h_q keep only h_q on the cracked side; the material between
+Crack (seed model, user guide :doc:`/faults`): the sections from the height of the crack tip
+y_q up to where the intact half-thickness falls to h_q keep only h_q on the cracked side; the
+material between
 the crack and the flank is taken to carry nothing, even in the sections between the tip and the
 origin, which the straight crack only partly separates (the seed's simplification). The beam is
 clamped at the root section ``gear.root_section_y``: when the crack tip lies below it, the part of

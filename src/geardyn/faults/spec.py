@@ -48,7 +48,7 @@ def _check_tooth(gear: object, tooth: object) -> tuple[str, int]:
 
 @dataclass(frozen=True)
 class RootCrack:
-    """A straight root crack on one tooth (seed model, REFERENCES section 4).
+    """A straight root crack on one tooth (the seed's model, user guide :doc:`/faults`).
 
     Parameters
     ----------

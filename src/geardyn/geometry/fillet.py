@@ -3,7 +3,7 @@ r"""The trochoidal root fillet cut by the rounded tip of a rack cutter, in tooth
 The rack cutter (hob in its normal section) has addendum ``h_a0 m`` (``h_a0 = dedendum_coef``),
 tip radius ``rho = tip_radius_coef m`` and pressure angle ``alpha_0``; its reference line sits
 ``x m`` outside the gear's pitch circle (profile shift). The centre of the tip round lies
-``a`` below the rolling line and ``b`` from the tooth centre line (REFERENCES section 2):
+``a`` below the rolling line and ``b`` from the tooth centre line (user guide, :doc:`/geometry`):
 
 .. math::
 
@@ -36,7 +36,7 @@ References
 .. [1] F. L. Litvin and A. Fuentes, *Gear Geometry and Applied Theory*, 2nd ed., Cambridge
    University Press, 2004, sec. 10.5 (rack-cutter generation, fillet).
 .. [2] Seed paper, "Research on multi-fault dynamic response of spur gears considering tooth root
-   transition curve", transition-curve equations (corrected as in REFERENCES.md, section 2).
+   transition curve", transition-curve equations (corrected as in the user guide, :doc:`/geometry`).
 """
 
 from __future__ import annotations

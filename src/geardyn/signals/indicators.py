@@ -2,7 +2,7 @@ r"""Gear condition indicators: RMS, peak, crest factor, kurtosis, FM0, FM4, NA4,
 energy ratio and sideband energy ratio.
 
 All are computed on a time-synchronous average (:func:`geardyn.signals.tsa`) and the signals
-derived from it, with the definitions of REFERENCES section 9:
+derived from it, with the definitions of the user guide (:doc:`/signals`):
 
 - x: the TSA over one revolution (N points); y: its regular signal (mesh harmonics);
 - r: residual, x minus mean and mesh harmonics; d: difference, r minus the first-order sidebands.
@@ -285,7 +285,7 @@ def indicators(signal_or_tsa, fs=None, shaft_frequency_hz=None, *, teeth=None, t
     on the difference d: FM4 (Stewart 1977), M6A and M8A (Martin 1989); on the residual r:
     NA4 (Zakrajsek, Townsend & Decker 1993; NA4, not NA4*); energy ratio RMS(d)/RMS(y)
     (Swansson 1980); SER on the TSA's order bins (Hanna et al. 2011). Definitions as in
-    REFERENCES section 9 and the review of Lebold et al. (2000).
+    The user guide (:doc:`/signals`) and the review of Lebold et al. (2000).
 
     References
     ----------

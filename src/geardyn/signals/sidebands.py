@@ -115,8 +115,8 @@ def sidebands(signal_or_spectrum, fs=None, mesh_frequency_hz=None, shaft_frequen
 
     Notes
     -----
-    Sideband energy ratio per harmonic, as in REFERENCES section 9 and the usual industrial
-    definition (sidebands +-1..6 shaft orders, amplitude sum):
+    Sideband energy ratio per harmonic, as in the user guide (:doc:`/signals`) and the usual
+    industrial definition (sidebands +-1..6 shaft orders, amplitude sum):
 
     .. math:: \mathrm{SER}_h = \frac{\sum_{s} (A_{h f_m - s f_r} + A_{h f_m + s f_r})}{A_{h f_m}}
 

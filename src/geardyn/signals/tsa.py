@@ -45,7 +45,7 @@ class TSA:
     mesh_orders : tuple of int
         Mesh orders h z removed from x to form r.
     remove_shaft_orders : int
-        Low shaft orders 1 .. n also removed from r and d (0: none, REFERENCES section 9).
+        Low shaft orders 1 .. n also removed from r and d (0: none; Zakrajsek et al. 1993).
     """
 
     angle: np.ndarray
@@ -211,7 +211,7 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
         Tooth count z of the gear on this shaft: the mesh orders are h z.
     remove_shaft_orders : int
         Also remove shaft orders 1 .. n from the residual and difference (Zakrajsek's variant
-        removes the shaft frequency and its low harmonics); default 0, REFERENCES section 9.
+        removes the shaft frequency and its low harmonics); default 0 (Zakrajsek et al. 1993).
     n_mesh_harmonics : int, optional
         Mesh harmonics in the regular signal; default all below the average's Nyquist order N/2.
 
@@ -235,7 +235,7 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
     or :math:`1/R` (lines of other shafts; exactly 0 for orders k + p/q when q divides R).
     Regular, residual and difference signals are formed by zeroing DFT bins of x: y keeps
     orders :math:`hz`; r drops order 0 and orders :math:`hz`; d also drops orders
-    :math:`hz \pm 1` (REFERENCES section 9).
+    :math:`hz \pm 1` (user guide, :doc:`/signals`).
 
     References
     ----------

@@ -12,7 +12,7 @@ from geardyn._validate import require_positive
 __all__ = ["FIT_RANGE", "foundation_coefficients", "foundation_compliance"]
 
 # Rows L*, M*, P*, Q*; columns A..F of X* = A/theta_f^2 + B h_fi^2 + C h_fi/theta_f
-# + D/theta_f + E h_fi + F  (Sainsot et al. 2004, table 1; REFERENCES section 3).
+# + D/theta_f + E h_fi + F  (Sainsot et al. 2004, table 1).
 _COEFFICIENTS = np.array(
     [
         [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
@@ -56,7 +56,7 @@ def foundation_coefficients(root_half_angle: float,
     ----------
     .. [1] P. Sainsot, P. Velex and O. Duverger, "Contribution of gear body to tooth
        deflections - a new bidimensional analytical formula," J. Mech. Des., vol. 126,
-       no. 4, pp. 748-752, 2004.
+       no. 4, pp. 748-752, 2004. :doi:`10.1115/1.1758252`
 
     Examples
     --------

@@ -41,7 +41,7 @@ def hertz_stiffness(
     .. math:: k_h = \frac{\pi W}{2\,[(1-\nu_1^2)/E_1 + (1-\nu_2^2)/E_2]}
               \;\overset{\text{same material}}{=}\; \frac{\pi E W}{4 (1-\nu^2)}
 
-    It appears exactly once per tooth pair in the pair compliance (REFERENCES section 3).
+    It appears exactly once per tooth pair in the pair compliance (user guide, :doc:`/stiffness`).
 
     References
     ----------

@@ -1,7 +1,8 @@
 """Tooth compliance by the potential energy method: the tooth as a non-uniform cantilever.
 
-The beam integrals of REFERENCES section 3 are written through four cumulative section
-integrals along the centre line, measured from the root section y0 (u = y - y0):
+The beam integrals of the potential-energy model (user guide: stiffness) are written through
+four cumulative section integrals along the centre line, measured from the root section y0
+(u = y - y0):
 
     M_k(d) = integral_0^d u^k / I(u) du   (k = 0, 1, 2),     N(d) = integral_0^d 1 / A(u) du.
 
@@ -47,7 +48,7 @@ __all__ = [
 
 ROOT_MODELS = ("trochoid", "simplified")
 ELASTICITY = ("plane_strain", "plane_stress")
-SHEAR_FACTOR = 1.2  # Timoshenko shear coefficient of a rectangular section (REFERENCES 3)
+SHEAR_FACTOR = 1.2  # Timoshenko shear coefficient of a rectangular section
 
 # Default grid: converged to < 1e-6 relative on the reference pair (tests/stiffness).
 GAUSS_POINTS = 8

@@ -298,12 +298,12 @@ def mesh_stiffness(pair, revolutions: int | None = None,
     -----
     k_m(theta) = sum over the pairs in contact of K_pair(s_k(theta)), with the roll-angle
     relation s_k = s_start + r_bp (theta - 2 pi k / z_p) and K_pair from
-    :func:`pair_stiffness_at` (Hertz once per pair, REFERENCES section 3). A faulted tooth
+    :func:`pair_stiffness_at` (Hertz once per pair, user guide :doc:`/stiffness`). A faulted tooth
     changes its compliance (sections from ``geardyn.faults``) and, on a pit, the Hertz contact
     width: the narrower of the two flanks' widths is used, the pits' positions across the face
     being unknown to each other. A ``MissingTooth`` makes each of its pairs carry 0.
     Independent pair stiffnesses are summed; the coupling of neighbouring loaded teeth through
-    the gear body is not modelled (REFERENCES section 8: about 20 % too stiff in double contact).
+    the gear body is not modelled (:doc:`/references`: about 20 % too stiff in double contact).
 
     **Extension zones** (``extension_gap > 0``): before A the gear's tip corner meets the pinion
     flank, after E the pinion's tip corner the gear flank, once the mesh compression closes

@@ -5,8 +5,9 @@ direction e_b = -(cos alpha_1, sin alpha_1) in tooth coordinates (alpha_1 = alph
 spread over a Hertz-like patch of half width ``patch_half_width`` centred on the flank point
 P_b = (R sin psi, R cos psi). Read-out a (tooth j, radius R_a): the displacement along e_a at
 the point Q_a where that line of action crosses tooth j's centre line,
-(0, R cos psi - R sin psi tan alpha_1). REFERENCES 10: this deflection is bending + shear +
-axial + foundation, insensitive to the patch; the local contact indentation, which is
+(0, R cos psi - R sin psi tan alpha_1). As in the published FE comparisons (user guide:
+references), this deflection is bending + shear + axial + foundation, insensitive to the
+patch; the local contact indentation, which is
 concentrated under the patch, is not in it. The Hertz term is added once per pair by the pair
 model, so nothing is counted twice.
 
@@ -104,7 +105,7 @@ class InfluenceTable:
 
 
 def load_geometry(gear, radii):
-    """(alpha_1, P, Q, e) of contacts at ``radii`` in tooth coordinates (REFERENCES 10).
+    """(alpha_1, P, Q, e) of contacts at ``radii`` in tooth coordinates.
 
     P (n, 2): flank point; Q (n, 2): where the line of action crosses the centre line;
     e (n, 2): unit direction of the normal load (towards the tooth and the gear centre).

@@ -35,7 +35,8 @@ class FEMeshOptions:
         from the tip to ``flank_size`` over ``crack_tip_size * 40``).
     patch_half_width : float
         Half width b of the Hertz-like pressure patch p(s) = p0 sqrt(1 - (s/b)^2) that spreads
-        each unit load on the flank [m / m], in [0.005, 0.5] (REFERENCES 10: 0.05-0.2 mm).
+        each unit load on the flank [m / m], in [0.005, 0.5] (about the Hertz half-width:
+        0.05-0.2 mm).
     face_slices : int
         Number of plane models across the face width for a crack whose depth varies across
         the face (each slice a plane model with the depth at its centre), in [1, 20].

@@ -3,7 +3,7 @@ r"""Plane linear elasticity on a quadratic triangle mesh: stiffness, loads, read
 P2 isoparametric triangles (scikit-fem ``MeshTri2`` + ``ElementVector(ElementTriP2)``) per unit
 thickness. Plane strain uses the Lame constants of E, nu; plane stress the same with
 E -> E (1 + 2 nu) / (1 + nu)^2 and nu -> nu / (1 + nu), i.e. lambda* = 2 lambda mu / (lambda
-+ 2 mu) (the inverse of REFERENCES 10's plane stress -> plane strain map E -> E/(1 - nu^2),
++ 2 mu) (the inverse of the plane stress -> plane strain map E -> E/(1 - nu^2),
 nu -> nu/(1 - nu)). Clamped nodes are removed; the free block is factorised once (SuperLU)
 and every load is a back substitution.
 """
