@@ -449,18 +449,18 @@ class Gear:
         there (steep, not infinite); Newton on gamma stays well conditioned because
         dy/dgamma != 0 along the whole fillet.
         """
-        y = require_finite_array("y", y)
+        given = require_finite_array("y", y)
         f = self._flank
         tol = 1e-12 * f.ra
-        if y.size and (y.min() < f.y_root - tol or y.max() > f.y_tip + tol):
+        if given.size and (given.min() < f.y_root - tol or given.max() > f.y_tip + tol):
             raise GearDesignError(
                 f"y must be in [{f.y_root:.9g}, {f.y_tip:.9g}] m (root section to tip); got "
-                f"values in [{y.min():.9g}, {y.max():.9g}]")
-        y = np.clip(y, f.y_root, f.y_tip)
-        x = np.empty_like(y)
-        on_fillet = y <= f.y_form
-        x[on_fillet] = f.fillet_x_of_y(y[on_fillet])[0]
-        x[~on_fillet] = f.involute_x_of_y(y[~on_fillet])[0]
+                f"values in [{given.min():.9g}, {given.max():.9g}]")
+        yc = np.clip(given, f.y_root, f.y_tip)
+        x = np.empty_like(yc)
+        on_fillet = yc <= f.y_form
+        x[on_fillet] = f.fillet_x_of_y(yc[on_fillet])[0]
+        x[~on_fillet] = f.involute_x_of_y(yc[~on_fillet])[0]
         return x[()]
 
     def fillet_point(self, fraction: ArrayLike) -> tuple:
