@@ -41,13 +41,53 @@ __all__ = [
 
 
 def rms(x) -> float:
-    """Root mean square ``sqrt(mean(x^2))`` (signal unit; the mean is *not* removed)."""
+    """Root mean square ``sqrt(mean(x^2))`` (signal unit; the mean is *not* removed).
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The signal.
+
+    Returns
+    -------
+    float
+        RMS (signal unit).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import rms
+    >>> round(rms(2 * x), 12)   # A / sqrt(2)
+    1.414213562373
+    """
     x = as_signal("x", x, min_length=1)
     return float(np.sqrt(np.mean(x * x)))
 
 
 def crest_factor(x) -> float:
-    """Crest factor ``max|x| / RMS(x)`` [-]; sqrt(2) for a sinusoid."""
+    """Crest factor ``max|x| / RMS(x)`` [-]; sqrt(2) for a sinusoid.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The signal, not identically zero.
+
+    Returns
+    -------
+    float
+        Crest factor [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import crest_factor
+    >>> round(crest_factor(x), 12)   # sqrt(2)
+    1.414213562373
+    """
     x = as_signal("x", x, min_length=1)
     value = rms(x)
     if value == 0.0:
@@ -60,6 +100,29 @@ def normalized_moment(x, power: int, name: str = "x") -> float:
 
     Equal to :math:`m_p / m_2^{p/2}` with the central moments :math:`m_k`; p = 4 is the
     (non-excess) kurtosis. Gaussian values: 3 (p=4), 15 (p=6), 105 (p=8).
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The signal; must vary.
+    power : int
+        p >= 2.
+    name : str, optional
+        The parameter name used in error messages.
+
+    Returns
+    -------
+    float
+        The normalised moment [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import normalized_moment
+    >>> round(normalized_moment(x, 6), 12)   # sinusoid: (5/16) / (1/2)^3 = 2.5
+    2.5
     """
     x = as_signal(name, x)
     power = require_int("power", power, low=2)
@@ -74,7 +137,29 @@ def normalized_moment(x, power: int, name: str = "x") -> float:
 
 
 def kurtosis(x) -> float:
-    """Kurtosis ``m4 / m2^2`` [-] (3 for Gaussian noise, 1.5 for a sinusoid; not excess)."""
+    """Kurtosis ``m4 / m2^2`` [-] (3 for Gaussian noise, 1.5 for a sinusoid; not excess).
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The signal; must vary.
+
+    Returns
+    -------
+    float
+        m4 / m2^2 [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import kurtosis
+    >>> round(kurtosis(x), 12)
+    1.5
+    >>> round(kurtosis(np.random.default_rng(0).normal(size=200_000)), 1)
+    3.0
+    """
     return normalized_moment(x, 4)
 
 
@@ -86,6 +171,28 @@ def fm0(average, teeth: int, n_mesh_harmonics: int | None = None) -> float:
     with :math:`A_{hz}` the peak amplitudes of orders h z (all below N/2 unless
     ``n_mesh_harmonics`` is given). A pure mesh tone gives 2; a heavy wear (loss of the
     mesh tone) or an impact raises it. Stewart (1977), as reviewed by Lebold et al. (2000).
+
+    Parameters
+    ----------
+    average : array_like, shape (N,)
+        The TSA x over one revolution.
+    teeth : int
+        Teeth z of the gear on this shaft.
+    n_mesh_harmonics : int, optional
+        Number of mesh harmonics summed (default: all below N/2).
+
+    Returns
+    -------
+    float
+        FM0 [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import fm0
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> round(fm0(np.cos(23 * angle), teeth=23), 9)   # a pure mesh tone: 2 A / A
+    2.0
     """
     x = as_signal("average", average, min_length=4)
     teeth = require_int("teeth", teeth, low=1)
@@ -114,6 +221,25 @@ def fm4(difference) -> float:
     .. math:: FM4 = \frac{N \sum (d_i - \bar d)^4}{[\sum (d_i - \bar d)^2]^2}
 
     Stewart (1977); Lebold et al. (2000).
+
+    Parameters
+    ----------
+    difference : array_like, shape (N,)
+        The difference signal d of a TSA.
+
+    Returns
+    -------
+    float
+        FM4 [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import fm4
+    >>> round(fm4(x), 12)   # a sinusoid: 1.5; Gaussian d: 3
+    1.5
     """
     return normalized_moment(difference, 4, "difference")
 
@@ -137,6 +263,22 @@ def na4(residual, run_variances: Iterable[float] | None = None) -> float:
     -----
     Zakrajsek, Townsend & Decker (1993). The denominator here is the plain run average (NA4),
     not the NA4* variant that normalises by the variance of a healthy gear.
+
+    Returns
+    -------
+    float
+        NA4 [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import na4
+    >>> round(na4(x), 12)   # one record: the kurtosis of r
+    1.5
+    >>> round(na4(x, run_variances=[0.5, 2.0]), 12)   # the run's residual grew: m4 / 1.25^2
+    0.24
     """
     r = as_signal("residual", residual)
     kurt = normalized_moment(r, 4, "residual")
@@ -159,6 +301,25 @@ def m6a(difference) -> float:
     .. math:: M6A = \frac{N^2 \sum (d_i - \bar d)^6}{[\sum (d_i - \bar d)^2]^3}
 
     Martin (1989); Lebold et al. (2000).
+
+    Parameters
+    ----------
+    difference : array_like, shape (N,)
+        The difference signal d of a TSA.
+
+    Returns
+    -------
+    float
+        M6A [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import m6a
+    >>> round(m6a(x), 12)   # a sinusoid: (5/16) / (1/2)^3
+    2.5
     """
     return normalized_moment(difference, 6, "difference")
 
@@ -169,12 +330,52 @@ def m8a(difference) -> float:
     .. math:: M8A = \frac{N^3 \sum (d_i - \bar d)^8}{[\sum (d_i - \bar d)^2]^4}
 
     Martin (1989); Lebold et al. (2000).
+
+    Parameters
+    ----------
+    difference : array_like, shape (N,)
+        The difference signal d of a TSA.
+
+    Returns
+    -------
+    float
+        M8A [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.sin(5 * angle)   # five whole periods
+    >>> from geardyn.signals import m8a
+    >>> round(m8a(x), 12)   # a sinusoid: (35/128) / (1/2)^4
+    4.375
     """
     return normalized_moment(difference, 8, "difference")
 
 
 def energy_ratio(difference, regular) -> float:
-    """Energy ratio ``RMS(d) / RMS(y)`` [-] (Swansson 1980, as reviewed by Lebold et al. 2000)."""
+    """Energy ratio ``RMS(d) / RMS(y)`` [-] (Swansson 1980, as reviewed by Lebold et al. 2000).
+
+    Parameters
+    ----------
+    difference : array_like, shape (N,)
+        The difference signal d of a TSA.
+    regular : array_like, shape (N,)
+        Its regular signal y (mesh harmonics).
+
+    Returns
+    -------
+    float
+        ER [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import energy_ratio
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> round(energy_ratio(0.1 * np.sin(7 * angle), np.sin(23 * angle)), 12)
+    0.1
+    """
     d = as_signal("difference", difference)
     y = as_signal("regular", regular)
     denominator = rms(y)
@@ -192,6 +393,31 @@ def tsa_sideband_energy_ratio(average, teeth: int, harmonics: Iterable[int] = (1
     The same ratio as :func:`geardyn.signals.sidebands` (Hanna et al. 2011), but on the TSA:
     every shaft order is an exact bin (no window, no leakage) and the non-synchronous noise
     is averaged out.
+
+    Parameters
+    ----------
+    average : array_like, shape (N,)
+        The TSA x over one revolution.
+    teeth : int
+        Teeth z of the gear on this shaft.
+    harmonics : iterable of int, optional
+        Mesh harmonics h.
+    orders : int, optional
+        Sideband orders S on each side.
+
+    Returns
+    -------
+    ndarray, shape (n_harmonics,)
+        SER_h [-], aligned with ``harmonics``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import tsa_sideband_energy_ratio
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> x = np.cos(23 * angle) + 0.1 * np.cos(22 * angle) + 0.1 * np.cos(24 * angle)
+    >>> round(float(tsa_sideband_energy_ratio(x, 23, harmonics=[1])[0]), 12)   # (0.1 + 0.1) / 1
+    0.2
     """
     x = as_signal("average", average, min_length=4)
     teeth = require_int("teeth", teeth, low=1)
@@ -220,8 +446,31 @@ def tsa_sideband_energy_ratio(average, teeth: int, harmonics: Iterable[int] = (1
 
 @dataclass(frozen=True)
 class Indicators:
-    """Condition indicators of one record (see :func:`indicators`); all dimensionless except
-    ``rms`` and ``peak`` (signal unit). ``ser`` is aligned with ``ser_harmonics``."""
+    """Condition indicators of one record (see :func:`indicators`).
+
+    Attributes
+    ----------
+    rms, peak : float
+        RMS and max |x| of the TSA (signal unit).
+    crest_factor, kurtosis, fm0, fm4, na4, m6a, m8a, energy_ratio : float
+        The dimensionless indicators (see each function of the same name).
+    ser : tuple of float
+        Sideband energy ratio of each mesh harmonic of ``ser_harmonics`` [-].
+    ser_harmonics : tuple of int
+        The mesh harmonics of ``ser``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> angle = 2 * np.pi * np.arange(1024) / 1024
+    >>> average = signals.decompose(np.cos(23 * angle) + 0.05 * np.sin(3 * angle), teeth=23)
+    >>> values = signals.indicators(average)
+    >>> round(values.fm0, 3), values.ser_harmonics
+    (2.1, (1, 2, 3))
+    >>> sorted(values.as_dict())[:3]
+    ['crest_factor', 'energy_ratio', 'fm0']
+    """
 
     rms: float
     peak: float
@@ -237,14 +486,24 @@ class Indicators:
     ser_harmonics: tuple[int, ...]
 
     def as_dict(self) -> dict[str, float]:
-        """Flat ``{name: value}``: the scalars, then ``ser_h1``, ``ser_h2``, ... per harmonic."""
+        """Flat ``{name: value}``: the scalars, then ``ser_h1``, ``ser_h2``, ... per harmonic.
+
+        Returns
+        -------
+        dict of str to float
+        """
         values = asdict(self)
         ser, harmonics = values.pop("ser"), values.pop("ser_harmonics")
         values.update({f"ser_h{h}": float(v) for h, v in zip(harmonics, ser, strict=True)})
         return values
 
     def to_pandas(self):
-        """The :meth:`as_dict` values as a pandas Series."""
+        """The :meth:`as_dict` values as a pandas Series.
+
+        Returns
+        -------
+        pandas.Series
+        """
         import pandas as pd
 
         return pd.Series(self.as_dict(), name="indicators")
@@ -302,6 +561,19 @@ def indicators(signal_or_tsa, fs=None, shaft_frequency_hz=None, *, teeth=None, t
     .. [5] N. S. Swansson, "Application of vibration signal analysis techniques to signal
        monitoring," Conference on Friction and Wear in Engineering, Institution of Engineers,
        Australia, pp. 262-267, 1980.
+
+    Examples
+    --------
+    From a raw signal: a 690 Hz mesh tone with a 30 Hz shaft, 1 s at 51.2 kHz:
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> x = np.cos(2 * np.pi * 690 * t) + 0.01 * np.random.default_rng(0).normal(size=t.size)
+    >>> values = signals.indicators(x, fs, shaft_frequency_hz=30.0, teeth=23)
+    >>> round(values.fm0, 1)
+    2.0
     """
     if isinstance(signal_or_tsa, TSA):
         given = {"fs": fs, "shaft_frequency_hz": shaft_frequency_hz, "teeth": teeth,

@@ -50,6 +50,16 @@ def add_noise(signal, snr_db, rng) -> np.ndarray:
 
     so the *expected* SNR is exact; one draw of n samples deviates by about
     :math:`4.3 \sqrt{2/n}` dB.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import add_noise
+    >>> x = np.sin(2 * np.pi * np.arange(100_000) / 100)
+    >>> noisy = add_noise(x, 20.0, rng=0)
+    >>> snr = 10 * np.log10(np.mean(x**2) / np.mean((noisy - x) ** 2))
+    >>> bool(abs(snr - 20.0) < 0.1)
+    True
     """
     x = as_signal("signal", signal, min_length=1)
     snr_db = require_in_range("snr_db", snr_db, -60.0, 200.0)

@@ -48,6 +48,20 @@ class SidebandTable:
         The frequencies used and the peak-search half-width [Hz].
     spectrum : Spectrum
         The spectrum the lines were read from.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> x = (1 + 0.2 * np.cos(2 * np.pi * 30.0 * t)) * np.cos(2 * np.pi * 690.0 * t)
+    >>> table = signals.sidebands(x, fs, mesh_frequency_hz=690.0, shaft_frequency_hz=30.0,
+    ...                           harmonics=[1], orders=[1, 2])
+    >>> table.order.tolist()
+    [-2, -1, 0, 1, 2]
+    >>> table.to_pandas().shape[0]
+    5
     """
 
     harmonic: np.ndarray
@@ -64,11 +78,21 @@ class SidebandTable:
     spectrum: Spectrum
 
     def ser_by_harmonic(self) -> dict[int, float]:
-        """``{harmonic: SER}``."""
+        """``{harmonic: SER}``.
+
+        Returns
+        -------
+        dict of int to float
+        """
         return {h: float(v) for h, v in zip(self.harmonics, self.ser, strict=True)}
 
     def to_pandas(self):
-        """DataFrame with one row per line (columns as the attributes of the same names)."""
+        """DataFrame with one row per line (columns as the attributes of the same names).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         import pandas as pd
 
         return pd.DataFrame({
@@ -127,6 +151,22 @@ def sidebands(signal_or_spectrum, fs=None, mesh_frequency_hz=None, shaft_frequen
     ----------
     .. [1] J. Hanna, C. Hatch, M. Kalb, A. Weiss and H. Luo, "Detection of wind turbine gear
        tooth defects using Sideband Energy Ratio," GE Energy (Bently Nevada), 2011.
+
+    Examples
+    --------
+    Amplitude modulation of depth 0.2 puts two sidebands of 0.1 (-20 dB) at f_m +- f_shaft:
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> x = (1 + 0.2 * np.cos(2 * np.pi * 30.0 * t)) * np.cos(2 * np.pi * 690.0 * t)
+    >>> table = signals.sidebands(x, fs, mesh_frequency_hz=690.0, shaft_frequency_hz=30.0)
+    >>> first = (table.harmonic == 1) & (abs(table.order) == 1)
+    >>> table.relative_db[first].round(6).tolist()
+    [-20.0, -20.0]
+    >>> round(table.ser_by_harmonic()[1], 6)   # (0.1 + 0.1) / 1
+    0.2
     """
     if isinstance(signal_or_spectrum, Spectrum):
         spec = signal_or_spectrum

@@ -68,6 +68,18 @@ class Spectrum:
         Shaft frequency [Hz] for an order axis (set by :func:`order_spectrum`).
     kind : str
         ``"amplitude"`` or ``"envelope"``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> spec = signals.spectrum(np.sin(2 * np.pi * 100.0 * t), fs, db=True)
+    >>> spec.window, spec.n_samples, float(spec.frequency_hz[-1])
+    ('hann', 51200, 25600.0)
+    >>> spec.to_pandas().columns.tolist()
+    ['amplitude', 'level_db']
     """
 
     frequency_hz: np.ndarray
@@ -186,7 +198,12 @@ class Spectrum:
         return found, a[k] / kernel
 
     def to_pandas(self):
-        """DataFrame indexed by ``frequency_hz`` with ``amplitude`` and ``level_db`` columns."""
+        """DataFrame indexed by ``frequency_hz`` with ``amplitude`` and ``level_db`` columns.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         import pandas as pd
 
         frame = pd.DataFrame(
@@ -254,6 +271,19 @@ def spectrum(signal, fs, window: str = "hann", *, nfft: int | None = None, db: b
        estimation by the Discrete Fourier transform (DFT), including a comprehensive list of
        window functions and some new flat-top windows," Max-Planck-Institut fuer
        Gravitationsphysik, 2002 (window HFT95).
+
+    Examples
+    --------
+    The spectrum is amplitude-correct: a sinusoid of amplitude 2 shows as 2 at its frequency.
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> spec = signals.spectrum(2.0 * np.sin(2 * np.pi * 100.0 * t), fs)
+    >>> k = int(np.argmax(spec.amplitude))
+    >>> float(spec.frequency_hz[k]), round(float(spec.amplitude[k]), 9)
+    (100.0, 2.0)
     """
     x = as_signal("signal", signal)
     fs = require_fs(fs)
@@ -298,6 +328,16 @@ def order_spectrum(signal, fs, shaft_frequency_hz, window: str = "hann", *,
     -------
     Spectrum
         With ``shaft_frequency_hz`` set, so that ``.order`` gives the order axis [-].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> spec = signals.order_spectrum(np.cos(2 * np.pi * 690.0 * t), fs, shaft_frequency_hz=30.0)
+    >>> round(float(spec.order[np.argmax(spec.amplitude)]), 6)   # the mesh order z = 23
+    23.0
     """
     fs = require_fs(fs)
     shaft = require_positive("shaft_frequency_hz", shaft_frequency_hz)
@@ -342,6 +382,20 @@ def envelope_spectrum(signal, fs, band, window: str = "hann", *, filter_order: i
     References
     ----------
     .. [1] R. B. Randall, Vibration-based Condition Monitoring, Wiley, 2011, ch. 3.
+
+    Examples
+    --------
+    A 30 Hz amplitude modulation of a 5 kHz resonance shows at 30 Hz in the envelope:
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> x = (1 + 0.5 * np.cos(2 * np.pi * 30.0 * t)) * np.cos(2 * np.pi * 5000.0 * t)
+    >>> env = signals.envelope_spectrum(x, fs, band=(4000.0, 6000.0))
+    >>> k = 1 + int(np.argmax(env.amplitude[1:]))   # past the DC bin
+    >>> float(env.frequency_hz[k])
+    30.0
     """
     x = as_signal("signal", signal, min_length=16)
     fs = require_fs(fs)

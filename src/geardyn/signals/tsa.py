@@ -46,6 +46,17 @@ class TSA:
         Mesh orders h z removed from x to form r.
     remove_shaft_orders : int
         Low shaft orders 1 .. n also removed from r and d (0: none; Zakrajsek et al. 1993).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import decompose
+    >>> angle = 2 * np.pi * np.arange(512) / 512
+    >>> parts = decompose(2.0 * np.cos(23 * angle), teeth=23, shaft_frequency_hz=30.0)
+    >>> round(float(parts.order_amplitudes()[23]), 12)   # the peak amplitude at order 23
+    2.0
+    >>> parts.to_pandas().columns.tolist()
+    ['average', 'regular', 'residual', 'difference']
     """
 
     angle: np.ndarray
@@ -70,11 +81,21 @@ class TSA:
 
         One revolution holds every shaft order on an exact DFT bin (rectangular window, no
         leakage): ``A_k = 2 |X_k| / N`` (``|X_0| / N`` at order 0 and at N/2).
+
+        Returns
+        -------
+        ndarray, shape (N // 2 + 1,)
+            A_k for k = 0 .. N/2.
         """
         return _order_amplitudes(self.average)
 
     def order_spectrum(self) -> Spectrum:
-        """The average's order spectrum as a :class:`Spectrum` (``.order`` = 0, 1, 2, ...)."""
+        """The average's order spectrum as a :class:`Spectrum` (``.order`` = 0, 1, 2, ...).
+
+        Returns
+        -------
+        Spectrum
+        """
         amplitude = self.order_amplitudes()
         order = np.arange(amplitude.size, dtype=float)
         frequency = order * self.shaft_frequency_hz
@@ -84,7 +105,12 @@ class TSA:
                         self.points_per_rev, shaft_frequency_hz=self.shaft_frequency_hz)
 
     def to_pandas(self):
-        """DataFrame indexed by ``angle_deg`` with the four signals as columns."""
+        """DataFrame indexed by ``angle_deg`` with the four signals as columns.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         import pandas as pd
 
         return pd.DataFrame(
@@ -119,6 +145,19 @@ def pulse_times(tacho, fs, threshold: float | None = None) -> np.ndarray:
     ndarray
         Upward crossing times, linearly interpolated between samples [s], first sample at
         t = 0.
+
+    Examples
+    --------
+    A once-per-revolution pulse at 30 Hz, high during the first tenth of each revolution:
+
+    >>> import numpy as np
+    >>> from geardyn.signals import pulse_times
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> tacho = (np.mod(30.0 * t, 1.0) < 0.1).astype(float)
+    >>> times = pulse_times(tacho, fs)
+    >>> bool(np.allclose(np.diff(times), 1 / 30, atol=1 / fs))
+    True
     """
     x = as_signal("tacho", tacho)
     fs = require_fs(fs)
@@ -246,6 +285,23 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
        Meeting of the Society for Machinery Failure Prevention Technology, pp. 623-634, 2000.
     .. [3] M. Unser, "Splines: a perfect fit for signal and image processing," IEEE Signal
        Process. Mag., vol. 16, no. 6, pp. 22-38, 1999.
+
+    Examples
+    --------
+    A mesh tone buried in noise of the same RMS: averaging R = 29 revolutions divides the noise
+    by about sqrt(R), while the synchronous tone stays.
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> tone = np.cos(2 * np.pi * 690 * t)
+    >>> noisy = tone + np.random.default_rng(0).normal(0.0, 1.0, t.size)
+    >>> average = signals.tsa(noisy, fs, shaft_frequency_hz=30.0, teeth=23)
+    >>> average.revolutions
+    29
+    >>> bool(abs(np.std(average.residual) * np.sqrt(average.revolutions) - 1.0) < 0.15)
+    True
     """
     x = as_signal("signal", signal)
     fs = require_fs(fs)
@@ -338,6 +394,23 @@ def decompose(average, teeth, *, revolutions: int = 1, shaft_frequency_hz: float
         Revolutions that were averaged (recorded only).
     shaft_frequency_hz : float
         Shaft frequency [Hz] (recorded, for the order spectrum's frequency axis).
+
+    Returns
+    -------
+    TSA
+        The average and its regular, residual and difference signals.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import decompose
+    >>> angle = 2 * np.pi * np.arange(512) / 512
+    >>> x = np.cos(23 * angle) + 0.1 * np.cos(22 * angle) + 0.01 * np.sin(3 * angle)
+    >>> parts = decompose(x, teeth=23)
+    >>> bool(np.allclose(parts.regular, np.cos(23 * angle)))   # the mesh harmonic
+    True
+    >>> bool(np.allclose(parts.difference, 0.01 * np.sin(3 * angle)))   # minus its sidebands
+    True
     """
     x = as_signal("average", average, min_length=4)
     teeth = require_int("teeth", teeth, low=1)
