@@ -98,6 +98,26 @@ def hunting_period_revolutions(pair) -> int:
     """Pinion revolutions after which the same pinion and gear teeth meet again.
 
     lcm(z_p, z_g) meshes = z_g / gcd(z_p, z_g) pinion revolutions (84 for 23 x 84).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The meshing pair.
+
+    Returns
+    -------
+    int
+        Pinion revolutions.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> from geardyn.faults import hunting_period_revolutions
+    >>> hunting_period_revolutions(pair)   # 23 and 84 share no factor
+    84
     """
     z_p, z_g = pair.pinion.teeth, pair.gear.teeth
     return z_g // math.gcd(z_p, z_g)
@@ -108,13 +128,57 @@ def fault_period_revolutions(pair, faults) -> int:
 
     1 when every fault is on the pinion (or there is none); the hunting period
     (:func:`hunting_period_revolutions`) as soon as one fault is on the gear.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The meshing pair.
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        The faults (empty: healthy).
+
+    Returns
+    -------
+    int
+        Pinion revolutions.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> from geardyn.faults import fault_period_revolutions
+    >>> fault_period_revolutions(pair, [geardyn.MissingTooth(gear="pinion", tooth=0)])
+    1
+    >>> fault_period_revolutions(pair, [geardyn.MissingTooth(gear="gear", tooth=40)])
+    84
     """
     on_gear = any(f.gear == "gear" for f in faults)
     return hunting_period_revolutions(pair) if on_gear else 1
 
 
 def faults_by_tooth(faults) -> dict[tuple[str, int], tuple]:
-    """Group fault specs per tooth: ``{("pinion", 0): (RootCrack(...), SurfacePit(...)), ...}``."""
+    """Group fault specs per tooth: ``{("pinion", 0): (RootCrack(...), SurfacePit(...)), ...}``.
+
+    Parameters
+    ----------
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        The faults.
+
+    Returns
+    -------
+    dict
+        ``(gear, tooth)`` -> the faults on that tooth, in the order given.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.faults import faults_by_tooth
+    >>> groups = faults_by_tooth([geardyn.MissingTooth(gear="gear", tooth=40),
+    ...                           geardyn.MissingTooth(gear="pinion", tooth=3)])
+    >>> sorted(groups)
+    [('gear', 40), ('pinion', 3)]
+    """
     groups: dict[tuple[str, int], list] = defaultdict(list)
     for f in faults:
         groups[(f.gear, f.tooth)].append(f)
@@ -236,6 +300,19 @@ def check_faults(pair, faults: Sequence) -> None:
         or a missing tooth that also carries another fault, two cracks on one tooth, a crack that
         cuts the tooth through (or reaches the rim), a pit off the active flank, outside the face
         width or deeper than the half-thickness, or overlapping pits.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> from geardyn.faults import check_faults
+    >>> check_faults(pair, [geardyn.MissingTooth(gear="pinion", tooth=3)])   # valid: no error
+    >>> check_faults(pair, [geardyn.MissingTooth(gear="pinion", tooth=30)])
+    Traceback (most recent call last):
+    ...
+    geardyn._errors.GearDesignError: ...tooth...
     """
     if isinstance(faults, (str, bytes)) or not isinstance(faults, Sequence):
         raise GearDesignError(

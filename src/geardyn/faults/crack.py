@@ -49,6 +49,17 @@ class CrackSlices:
         (the weakened region then reaches the tip).
     start : tuple of float
         (h_c, y_c): the crack origin on the fillet [m].
+
+    Examples
+    --------
+    A crack whose depth falls linearly across the face is cut into slices:
+
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, depth_end=0.0, slices=10)
+    >>> slices = geardyn.faults.crack_slices(pinion, crack)
+    >>> slices.width.size, round(float(slices.width.sum()), 12)
+    (10, 0.02)
     """
 
     width: np.ndarray
@@ -129,6 +140,16 @@ def crack_slices(gear, crack: RootCrack) -> CrackSlices:
     The upper end of the weakened region solves h_x(y) = h_q on the flank above the crack
     origin, for all slices at once (the half-thickness decreases with y there).
     The result is cached: ``Gear`` and ``RootCrack`` are frozen and hashable.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> from geardyn.faults import crack_slices
+    >>> slices = crack_slices(pinion, crack)
+    >>> float(slices.width.sum()), float(slices.depth[0])   # one slice: constant depth
+    (0.02, 0.001)
     """
     edges, depth = _slice_depths(crack, float(gear.face_width))
     x_c, y_c = (float(v) for v in gear.fillet_point(crack.start))

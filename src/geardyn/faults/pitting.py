@@ -37,6 +37,16 @@ def pit_radii(gear, pit: SurfacePit) -> tuple[float, float]:
     (float, float)
         Radii of the pit's two edges along the profile [m]; an edge that would lie below the
         base circle (no involute there) is NaN, which :func:`check_faults` reports.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pit = geardyn.SurfacePit(gear="pinion", tooth=5, length=1e-3, width=10e-3, depth=0.5e-3)
+    >>> from geardyn.faults import pit_radii
+    >>> low, high = pit_radii(pinion, pit)
+    >>> low < pinion.pitch_radius < high   # centred on the pitch point by default
+    True
     """
     r_b = float(gear.base_radius)
     r_c = float(gear.pitch_radius if pit.center_radius is None else pit.center_radius)
@@ -49,7 +59,30 @@ def pit_radii(gear, pit: SurfacePit) -> tuple[float, float]:
 
 
 def pit_y_range(gear, pit: SurfacePit) -> tuple[float, float]:
-    """Beam coordinates y [m] of the pit's lower and upper edge: y = r cos(theta(r))."""
+    """Beam coordinates y [m] of the pit's lower and upper edge: y = r cos(theta(r)).
+
+    Parameters
+    ----------
+    gear : Gear
+        The gear of the pitted tooth.
+    pit : SurfacePit
+        The pit.
+
+    Returns
+    -------
+    y_low, y_high : float
+        Along the tooth centre line from the gear centre [m].
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pit = geardyn.SurfacePit(gear="pinion", tooth=5, length=1e-3, width=10e-3, depth=0.5e-3)
+    >>> from geardyn.faults import pit_radii, pit_y_range
+    >>> low, high = pit_y_range(pinion, pit)
+    >>> bool(low < high < pit_radii(pinion, pit)[1])   # y = r cos(theta) < r
+    True
+    """
     r = np.array(pit_radii(gear, pit))
     return tuple(float(v) for v in r * np.cos(gear.half_angle(r)))  # type: ignore[return-value]
 
@@ -81,6 +114,15 @@ def contact_width(gear, faults, contact_radius) -> np.ndarray:
     -----
     Seed: while the contact point lies in a pit, the pit's width carries no load, so the Hertz
     stiffness is that of the face width W - W_s.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pit = geardyn.SurfacePit(gear="pinion", tooth=5, length=1e-3, width=10e-3, depth=0.5e-3)
+    >>> from geardyn.faults import contact_width
+    >>> contact_width(pinion, [pit], [0.0215, pinion.pitch_radius]).tolist()   # outside, inside
+    [0.02, 0.01]
     """
     radius = np.asarray(contact_radius, dtype=float)
     width = np.full(radius.shape, float(gear.face_width))

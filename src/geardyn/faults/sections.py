@@ -90,6 +90,16 @@ def strip_section(widths, thicknesses) -> tuple[np.ndarray, np.ndarray]:
     .. math:: I = \sum_j w_j b_j^3 / 3 - \left(\sum_j w_j b_j^2 / 2\right)^2 / A
 
     (moments about the base line, moved to the centroid by the parallel-axis theorem).
+
+    Examples
+    --------
+    One strip of width w and thickness b is the rectangle: A = w b, I = w b^3 / 12.
+
+    >>> import numpy as np
+    >>> from geardyn.faults import strip_section
+    >>> area, inertia = strip_section(np.array([[0.02]]), np.array([[0.004]]))
+    >>> round(float(area[0]), 12), bool(np.isclose(inertia[0], 0.02 * 0.004**3 / 12))
+    (8e-05, True)
     """
     w = np.asarray(widths, dtype=float)
     b = np.asarray(thicknesses, dtype=float)
@@ -139,6 +149,21 @@ def tooth_sections(gear, faults, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     -----
     See the module docstring for the section model. The slices are beams in parallel: the
     stiffness stage adds their stiffnesses, k_beam = sum_i k_i.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> import numpy as np
+    >>> from geardyn.faults import tooth_sections
+    >>> y = np.linspace(pinion.root_section_y, pinion.tip_point[1], 5)
+    >>> area, inertia, width = tooth_sections(pinion, [crack], y)
+    >>> area.shape == inertia.shape == (width.size, y.size)
+    True
+    >>> healthy_area = tooth_sections(pinion, [], y)[0]
+    >>> bool(np.all(area <= healthy_area)) and bool(area[0, 0] < healthy_area[0, 0])
+    True
     """
     crack, pits = _split(faults)
     y = np.asarray(y, dtype=float)
@@ -201,6 +226,16 @@ def section_breaks(gear, faults) -> tuple[float, ...]:
     tuple of float
         Sorted, distinct coordinates strictly between ``gear.root_section_y`` and the tooth tip:
         crack tips (jumps), the upper ends of the cracked regions (kinks) and pit edges (jumps).
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> from geardyn.faults import section_breaks
+    >>> breaks = section_breaks(pinion, [crack])
+    >>> all(pinion.root_section_y <= y <= pinion.tip_point[1] for y in breaks)
+    True
     """
     crack, pits = _split(faults)
     points: list[float] = []

@@ -74,6 +74,20 @@ class RootCrack:
         Number of face-width slices over the cracked length when ``depth_end`` is given (the
         sliced tooth is that many beams in parallel, each with the depth at its centre);
         unused otherwise, where one slice of uniform depth is exact.
+
+    Examples
+    --------
+    The seed's crack: 1 mm deep at 45 deg from the middle of the fillet of pinion tooth 0.
+
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> ms = geardyn.mesh_stiffness(pair, faults=[crack], points_per_mesh=50)
+    >>> healthy = geardyn.mesh_stiffness(pair, points_per_mesh=50)
+    >>> bool(ms.total.min() < healthy.total.min())   # the cracked tooth is softer
+    True
     """
 
     gear: str = "pinion"
@@ -133,6 +147,18 @@ class SurfacePit:
         Position of the pit's centre across the face width, from the face z = 0 [m]; None =
         the middle of the face. It matters only on a tooth that is also sliced by a crack of
         varying depth.
+
+    Examples
+    --------
+    The seed's pit at the pitch point (1 mm x 10 mm x 0.5 mm deep):
+
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pit = geardyn.SurfacePit(gear="pinion", tooth=5, length=1e-3, width=10e-3, depth=0.5e-3)
+    >>> from geardyn.faults import contact_width
+    >>> r_mid = sum(geardyn.faults.pit_radii(pinion, pit)) / 2
+    >>> float(contact_width(pinion, [pit], r_mid)[()])   # 20 mm face minus the 10 mm pit
+    0.01
     """
 
     gear: str = "pinion"
@@ -167,6 +193,17 @@ class MissingTooth:
         Which gear of the pair lacks the tooth.
     tooth : int
         Index of the missing tooth, in mesh order.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> ms = geardyn.mesh_stiffness(pair, faults=[geardyn.MissingTooth(gear="pinion", tooth=0)],
+    ...                             points_per_mesh=50)
+    >>> int(ms.pairs_in_contact.min())   # where the missing tooth would carry alone: no contact
+    0
     """
 
     gear: str = "pinion"
@@ -202,6 +239,14 @@ def parse_fault(text: str) -> Fault:
     ------
     GearDesignError
         Naming the bad part (kind, gear, tooth, key or value), with a typo hint where one fits.
+
+    Examples
+    --------
+    >>> from geardyn.faults import parse_fault
+    >>> parse_fault("missing:gear:40")
+    MissingTooth(gear='gear', tooth=40)
+    >>> parse_fault("crack:pinion:0:depth=1e-3,angle_deg=30").angle_deg
+    30.0
     """
     if not isinstance(text, str):
         raise GearDesignError(
@@ -252,6 +297,26 @@ def format_fault(fault: Fault) -> str:
     """The text form of a fault spec, listing the fields that differ from their defaults.
 
     ``parse_fault(format_fault(f)) == f`` for every valid spec (floats use ``repr``, exact).
+
+    Parameters
+    ----------
+    fault : RootCrack, SurfacePit or MissingTooth
+        The spec.
+
+    Returns
+    -------
+    str
+        ``kind:gear:tooth[:key=value,...]``.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.faults import format_fault, parse_fault
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=2, depth=1.5e-3)
+    >>> format_fault(crack)
+    'crack:pinion:2:depth=0.0015'
+    >>> parse_fault(format_fault(crack)) == crack
+    True
     """
     kinds = {cls: kind for kind, cls in FAULT_KINDS.items()}
     if type(fault) not in kinds:
