@@ -31,6 +31,15 @@ def plot_response(response, direction_deg: float | None = None,
     Returns
     -------
     matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.plots import plot_response
+    >>> response = geardyn.simulate(geardyn.reference_system(), duration=0.05)
+    >>> fig = plot_response(response)
+    >>> len(fig.axes)   # acceleration, mesh force with its transmission-error twin axis, spectrum
+    4
     """
     require_instance("response", response, Response, "a geardyn.Response (from geardyn.simulate)")
     import matplotlib.pyplot as plt

@@ -41,6 +41,14 @@ def plot_tooth(gear, *, ax=None, points: int = 400, circles: bool = True, title:
     matplotlib.figure.Figure
         The figure drawn on. Axes in mm: x = distance from the tooth centre line, y = along it
         from the gear centre. Fillet (trochoid) red, involute blue, form point marked.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> fig = geardyn.plot_tooth(pinion)
+    >>> fig.axes[0].get_xlabel()
+    'x: distance from the tooth centre line [mm]'
     """
     require_instance("gear", gear, Gear, "a geardyn.Gear")
     import matplotlib.pyplot as plt

@@ -48,6 +48,21 @@ def plot_waveform(signal, fs, shaft_frequency_hz=None, *, tacho=None, revolution
         Start of the window [s].
     ylabel, title : str
         Axis label (with unit) and title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The waveform with its revolution marks.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.plots import plot_waveform
+    >>> fs = 51200.0
+    >>> t = np.arange(int(0.2 * fs)) / fs
+    >>> fig = plot_waveform(np.sin(2 * np.pi * 690 * t), fs, shaft_frequency_hz=30.0)
+    >>> len(fig.axes)
+    1
     """
     x = as_signal("signal", signal)
     fs = require_fs(fs)
@@ -105,10 +120,32 @@ def plot_spectrum(spectrum_or_signal, fs=None, *, mesh_frequency_hz=None, shaft_
     zoom : float or (float, float), optional
         Centre [Hz], or (centre, half-width) [Hz]; default half-width
         ``(max order + 1) x shaft_frequency_hz`` (or 5 % of the centre).
+    harmonics, orders : iterable of int, optional
+        Mesh harmonics and sideband orders marked (as in :func:`~geardyn.signals.sidebands`).
     db : bool, optional
         Plot ``level_db``; default the spectrum's own ``db`` flag.
     max_frequency_hz : float, optional
         Upper limit of the full view [Hz]; default 4.5 mesh harmonics or fs/2.
+    window : str, optional
+        Window of the spectrum computed from a signal.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The full view, and a zoom when ``zoom`` is given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.plots import plot_spectrum
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> x = (1 + 0.2 * np.cos(2 * np.pi * 30 * t)) * np.cos(2 * np.pi * 690 * t)
+    >>> fig = plot_spectrum(x, fs, mesh_frequency_hz=690.0, shaft_frequency_hz=30.0, zoom=690.0)
+    >>> bool(fig.axes[0].get_xlim()[0] > 400)   # zoomed on the mesh frequency
+    True
     """
     if isinstance(spectrum_or_signal, Spectrum):
         spec = spectrum_or_signal
@@ -162,6 +199,30 @@ def plot_tsa(result: TSA, *, title: str | None = None, unit: str = "m/s$^2$") ->
     """TSA over one revolution: average with its regular part, residual, difference.
 
     Thin marks every 360/z degrees show the tooth pitch of the gear on that shaft.
+
+    Parameters
+    ----------
+    result : TSA
+        The average and its decomposition (:func:`~geardyn.signals.tsa`).
+    title : str, optional
+        Figure title (default: revolutions, points per revolution and z).
+    unit : str, optional
+        Unit of the signal, for the axis labels.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels sharing the shaft-angle axis.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.plots import plot_tsa
+    >>> from geardyn.signals import decompose
+    >>> angle = 2 * np.pi * np.arange(512) / 512
+    >>> fig = plot_tsa(decompose(np.cos(23 * angle) + 0.1 * np.sin(angle), teeth=23))
+    >>> len(fig.axes)
+    3
     """
     if not isinstance(result, TSA):
         raise GearDesignError(f"result must be a geardyn.signals.TSA; got {type(result).__name__}")
@@ -207,6 +268,21 @@ def plot_indicators(cases: Mapping[str, Indicators | Mapping[str, float]],
         M8A (105).
     ncols : int
         Panels per row.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One bar panel per indicator.
+
+    Examples
+    --------
+    >>> from geardyn.plots import plot_indicators
+    >>> fig = plot_indicators({"healthy": {"fm4": 3.0, "na4": 3.1},
+    ...                        "crack": {"fm4": 4.2, "na4": 9.5}})
+    >>> len([ax for ax in fig.axes if ax.has_data()])
+    2
     """
     if not cases:
         raise GearDesignError("cases must hold at least one case; got an empty mapping")

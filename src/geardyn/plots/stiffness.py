@@ -68,6 +68,18 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
     Background: blue where two pairs carry the load (darker for three), white for one, red
     where none does (a missing tooth). A faulted tooth's contact periods are marked by a bar
     along the top with its name.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3))
+    >>> healthy = geardyn.mesh_stiffness(pair, points_per_mesh=50)
+    >>> cracked = geardyn.mesh_stiffness(pair, faults=[geardyn.RootCrack(gear="pinion", tooth=0)],
+    ...                                  points_per_mesh=50)
+    >>> fig = geardyn.plot_mesh_stiffness(cracked, healthy=healthy)
+    >>> len(fig.axes) >= 1
+    True
     """
     require_instance("ms", ms, MeshStiffness, "a geardyn.MeshStiffness")
     if healthy is not None:
@@ -154,6 +166,15 @@ def plot_tooth_compliance(gear, *, roots=("trochoid", "simplified"), points: int
     -------
     matplotlib.figure.Figure
         Bending, shear, axial, foundation and total [m/N] against the contact radius [mm].
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> from geardyn.plots import plot_tooth_compliance
+    >>> fig = plot_tooth_compliance(pinion, points=40)
+    >>> len(fig.axes) >= 1
+    True
     """
     require_instance("gear", gear, Gear, "a geardyn.Gear")
     import matplotlib.pyplot as plt
