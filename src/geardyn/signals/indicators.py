@@ -451,7 +451,7 @@ class Indicators:
     Attributes
     ----------
     rms, peak : float
-        RMS and max |x| of the TSA (signal unit).
+        RMS and largest absolute value of the TSA (signal unit).
     crest_factor, kurtosis, fm0, fm4, na4, m6a, m8a, energy_ratio : float
         The dimensionless indicators (see each function of the same name).
     ser : tuple of float
