@@ -62,6 +62,16 @@ class Housing:
     After construction both fields hold the mount (k_h and sqrt(k_h / M) / 2 pi). Both may be
     given only if they agree (as ``dataclasses.replace`` passes them); to change the mass, pass
     the mount value you mean to keep and ``None`` for the other.
+
+    Examples
+    --------
+    >>> import math
+    >>> from geardyn.dynamics import Housing
+    >>> housing = Housing(20.0, mount_frequency_hz=300.0)
+    >>> math.isclose(housing.mount_stiffness, 20.0 * (2 * math.pi * 300.0) ** 2)   # M (2 pi f)^2
+    True
+    >>> round(float(abs(housing.accelerance(30e3))) * 20.0, 3)   # far above the mount: 1 / M
+    1.0
     """
 
     mass: float
@@ -154,6 +164,15 @@ def bearing_force(system, displacement, velocity) -> np.ndarray:
     u (the spring pulls the housing along). The mesh force is internal: quasi-statically the two
     bearing forces cancel (-F on the pinion, +F on the gear), and F_b is what remains of the gear
     bodies' inertia, -(m_p u_p'' + m_g u_g'').
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.dynamics import bearing_force
+    >>> system = geardyn.reference_system()
+    >>> response = geardyn.simulate(system, duration=0.02)
+    >>> bearing_force(system, response.displacement, response.velocity).shape
+    (2, 1024)
     """
     (k_px, k_py), (k_gx, k_gy) = system.bearing_stiffness
     (c_px, c_py), (c_gx, c_gy) = system.bearing_damping
@@ -194,6 +213,15 @@ def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.
     The two-way coupled housing then obeys (Z_h + Z_s) u = F_b with F_b the bearing force of the
     fixed-housing (6-DOF) run -- the blocked force of substructuring -- exactly for the linear
     model; ``housing_acceleration(..., gears=...)`` uses it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import geardyn
+    >>> from geardyn.dynamics import gear_interface_stiffness
+    >>> k = gear_interface_stiffness(geardyn.reference_system(), np.array([100.0, 1000.0]), 4e8)
+    >>> k.shape[0]
+    2
     """
     freq = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     mass, damping, stiffness = system.linear_matrices(mesh_stiffness)
@@ -246,6 +274,20 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
     start of the size of the first mesh harmonics' housing response, decaying as
     exp(-zeta omega_h t). The Nyquist bin (even n) keeps Re(H): a real signal has a real
     Nyquist coefficient.
+
+    Examples
+    --------
+    A sinusoidal force of amplitude 1 N far above the mount frequency moves the housing as a free
+    mass: a = F / M.
+
+    >>> import numpy as np
+    >>> from geardyn.dynamics import Housing, housing_acceleration
+    >>> fs, housing = 51200.0, Housing(20.0, mount_frequency_hz=300.0)
+    >>> t = np.arange(51200) / fs
+    >>> force = np.vstack([np.zeros_like(t), np.sin(2 * np.pi * 10e3 * t)])
+    >>> a = housing_acceleration(force, fs, housing)
+    >>> round(float(np.max(np.abs(a[1]))) * 20.0, 2)
+    1.0
     """
     force = require_finite_array("bearing_force", bearing_force)
     if force.ndim == 0 or force.shape[-1] < 2:

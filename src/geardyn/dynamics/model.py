@@ -126,6 +126,19 @@ class GearSystem:
     .. [1] The seed paper, "Research on multi-fault dynamic response of spur gears considering
        tooth root transition curve", equations of motion (corrected as in the user guide,
        :doc:`/dynamics`).
+
+    Examples
+    --------
+    >>> import math
+    >>> import geardyn
+    >>> system = geardyn.reference_system()
+    >>> k = 4e8   # about the mean TVMS of the reference pair [N/m]
+    >>> c_m = system.mesh_damping(k)
+    >>> math.isclose(c_m, 2 * system.mesh_damping_ratio * math.sqrt(k * system.equivalent_mass))
+    True
+    >>> f = system.natural_frequencies_hz(k)
+    >>> f.size, round(float(f[-1]) / 1e3, 1)   # five elastic modes, the mesh mode near 13 kHz
+    (5, 13.0)
     """
 
     pair: Any
@@ -208,7 +221,18 @@ class GearSystem:
                 / (self.pinion_inertia * r_g**2 + self.gear_inertia * r_p**2))
 
     def mesh_damping(self, mean_mesh_stiffness: float) -> float:
-        """c_m = 2 zeta sqrt(k_mean m_e) [N s/m] for a mean mesh stiffness [N/m]."""
+        """c_m = 2 zeta sqrt(k_mean m_e) [N s/m] for a mean mesh stiffness [N/m].
+
+        Parameters
+        ----------
+        mean_mesh_stiffness : float
+            k_mean [N/m], e.g. ``mesh_stiffness(...).mean``.
+
+        Returns
+        -------
+        float
+            c_m [N s/m].
+        """
         k_mean = require_positive("mean_mesh_stiffness", mean_mesh_stiffness)
         return 2.0 * self.mesh_damping_ratio * math.sqrt(k_mean * self.equivalent_mass)
 
@@ -250,13 +274,36 @@ class GearSystem:
         """The five elastic undamped natural frequencies [Hz], ascending, at a mesh stiffness [N/m].
 
         The sixth eigenvalue, zero, is the rigid-body rotation, which the model removes.
+
+        Parameters
+        ----------
+        mesh_stiffness : float
+            Constant mesh stiffness k [N/m].
+
+        Returns
+        -------
+        ndarray, shape (5,)
+            Natural frequencies [Hz].
         """
         mass, _, stiffness = self.linear_matrices(mesh_stiffness, 0.0)
         omega2 = scipy.linalg.eigh(stiffness, mass, eigvals_only=True)
         return np.sqrt(np.clip(np.sort(omega2)[1:], 0.0, None)) / (2.0 * math.pi)
 
     def decay_rates(self, mesh_stiffness: float, mesh_damping: float) -> np.ndarray:
-        """Modal decay rates -Re(lambda) [1/s] of the damped linear model, rigid mode excluded."""
+        """Modal decay rates -Re(lambda) [1/s] of the damped linear model, rigid mode excluded.
+
+        Parameters
+        ----------
+        mesh_stiffness : float
+            Constant mesh stiffness k [N/m].
+        mesh_damping : float
+            c_m [N s/m].
+
+        Returns
+        -------
+        ndarray, shape (10,)
+            -Re(lambda) of the complex-conjugate eigenvalues, ascending [1/s].
+        """
         mass, damping, stiffness = self.linear_matrices(mesh_stiffness, mesh_damping)
         inv_m = np.diag(1.0 / np.diag(mass))
         state = np.block([[np.zeros((6, 6)), np.eye(6)], [-inv_m @ stiffness, -inv_m @ damping]])
@@ -307,6 +354,15 @@ def reference_system(**overrides) -> GearSystem:
     Returns
     -------
     GearSystem
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> system = geardyn.reference_system()
+    >>> system.pair.pinion.teeth, system.pair.gear.teeth, system.pinion_speed_rpm
+    (23, 84, 1800.0)
+    >>> geardyn.reference_system(pinion_torque=50.0).pinion_torque   # any field overridden
+    50.0
     """
     from geardyn.geometry.spec import STEEL, Gear, GearPair
 

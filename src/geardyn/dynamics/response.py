@@ -99,6 +99,17 @@ class Response:
         Pinion angle at each sample [rad]: omega_p (start_time + time) at constant speed, the
         integrated shaft angle with a ``speed_ratio`` (0 mod 2 pi at the start when the settle is
         whole turns); the angle the mesh table was read at, so a tacho can be derived from it.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> response = geardyn.simulate(geardyn.reference_system(), duration=0.02)
+    >>> response.displacement.shape   # the 6 DOF over time
+    (6, 1024)
+    >>> response.signal(location="housing").shape
+    (1024,)
+    >>> sorted(response.to_xarray().data_vars)[:2]
+    ['acceleration', 'contact_loss']
     """
 
     time: np.ndarray
@@ -178,6 +189,11 @@ class Response:
         k_b u + c_b u' and does not act back on the 6 DOF. The record is treated as periodic
         (``geardyn.dynamics.housing.housing_acceleration``): exact when it spans whole periods
         of the mesh table (whole pinion revolutions; the hunting period for a gear fault).
+
+        Returns
+        -------
+        ndarray, shape (2, n)
+            Housing acceleration in x and y [m/s^2].
         """
         from geardyn.dynamics.housing import bearing_force, housing_acceleration
 
@@ -196,7 +212,12 @@ class Response:
 
     def to_xarray(self):
         """An ``xarray.Dataset`` with dims ("dof", "time"), the nominal pinion angle as a second
-        time coordinate, and units in the attributes."""
+        time coordinate, and units in the attributes.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
         import xarray as xr
 
         dof = ("dof", list(DOF_NAMES))

@@ -54,7 +54,15 @@ _BYTES_PER_STORED_SAMPLE = 19 * 8 + 1
 
 
 class SimulationDivergedError(GearDesignError):
-    """The integration produced a non-finite or runaway state (names the DOF and the time)."""
+    """The integration produced a non-finite or runaway state (names the DOF and the time).
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.dynamics import SimulationDivergedError
+    >>> issubclass(SimulationDivergedError, geardyn.GearDesignError)
+    True
+    """
 
 
 # --------------------------------------------------------------------------------------------
@@ -88,6 +96,16 @@ def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
     towards +x relative to the gear before the pitch point and the friction opposes it. Its
     moment arms are s_i (pinion, from T1) and T1T2 - s_i (gear, from T2). Summing over the pairs
     before interpolating makes the table independent of how the pairs are ordered in slots.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.dynamics import mesh_table
+    >>> system = geardyn.reference_system()
+    >>> ms = geardyn.mesh_stiffness(system.pair, points_per_mesh=50)
+    >>> table, period = mesh_table(ms, system.pair)
+    >>> table.shape[0] > 0 and period > 0
+    True
     """
     angle = require_finite_array("stiffness.angle", stiffness.angle, ndim=1)
     total = require_finite_array("stiffness.total", stiffness.total, ndim=1)
@@ -180,6 +198,31 @@ def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> n
 
     In contact, y = T_p / (R_p k(0)) when friction is zero (the static transmission error) in
     the geometric model; the extended model adds the pairs whose corner gap y closes.
+
+    Parameters
+    ----------
+    system : GearSystem
+        The system.
+    stiffness : MeshStiffness, optional
+        Its mesh stiffness record (computed from the pair and ``faults`` if not given).
+    faults : sequence of fault specs, optional
+        The faults (must be those of ``stiffness`` when both are given).
+
+    Returns
+    -------
+    ndarray, shape (6,)
+        Displacements in the order of ``DOF_NAMES`` [m, m, rad, m, m, rad].
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.dynamics import DOF_NAMES, static_deflection
+    >>> system = geardyn.reference_system()
+    >>> q = static_deflection(system)
+    >>> r_p, r_g = system.pinion_base_radius, system.gear_base_radius
+    >>> y = q[1] - q[4] + r_p * q[2] - r_g * q[5]   # mesh compression along the line of action
+    >>> bool(0.5e-6 < y < 5e-6)   # about T / (R_p k) = 20 / (0.0216 x 4e8) m
+    True
     """
     stiffness, faults = _record_for(system, faults, stiffness)
     if system.contact == "extended":
@@ -563,6 +606,19 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
     ------
     GearDesignError
         Bad input; ``SimulationDivergedError`` (a subclass) when the state becomes non-finite.
+
+    Examples
+    --------
+    50 ms of the reference rig with the seed's root crack, sampled at 51.2 kHz after settling:
+
+    >>> import numpy as np
+    >>> import geardyn
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> response = geardyn.simulate(geardyn.reference_system(), duration=0.05, faults=[crack])
+    >>> response.fs, response.signal().shape
+    (51200.0, (2560,))
+    >>> bool(np.all(response.mesh_force >= 0))   # teeth push, never pull
+    True
     """
     plan = _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
                  initial_state, speed_ratio)
@@ -599,6 +655,16 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
     Memory: each run stores 18 rows at 2 fs through its settling time (about 30 MB per
     signal-second), and the responses keep them (views of one batch array) for their lazy
     anti-alias filter; split very large batches.
+
+    Examples
+    --------
+    Several systems (here two speeds) integrated together:
+
+    >>> import geardyn
+    >>> systems = [geardyn.reference_system(pinion_speed_rpm=rpm) for rpm in (1200.0, 1800.0)]
+    >>> responses = geardyn.simulate_batch(systems, duration=0.02)
+    >>> [r.signal().size for r in responses]
+    [1024, 1024]
     """
     systems = list(systems)
     if not systems:
