@@ -43,6 +43,17 @@ class Task:
         keep the base system's value).
     samples : tuple of (int, float, int)
         ``(sample index, snr_db, replicate)``; ``snr_db = inf`` means no noise.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "doc", "seed": 1, "duration": 0.1, "samples_per_combination": 2},
+    ...     "axes": {"pinion_speed_rpm": [1200.0, 1800.0]},
+    ...     "cases": [{"label": "healthy"}, {"label": "missing", "faults": [{"type": "missing"}]}]})
+    >>> task = datasets.plan_sweep(spec).tasks[0]
+    >>> task.case, task.operating, len(task.samples)
+    ('healthy', {'pinion_speed_rpm': 1200.0}, 2)
     """
 
     index: int
@@ -55,7 +66,30 @@ class Task:
 @dataclass(frozen=True)
 class Plan:
     """The expanded sweep: tasks in order, one label column per sample parameter, and every
-    parameter of the base system (``GearSystem`` fields, nested) as plain data."""
+    parameter of the base system (``GearSystem`` fields, nested) as plain data.
+
+    Attributes
+    ----------
+    spec : SweepSpec
+        The sweep.
+    tasks : tuple of Task
+        One per simulation, in store order.
+    coords : dict of str to ndarray
+        One label column per sample (``case``, the axes, the fault fields...).
+    base_system : dict
+        The resolved base system, as stored in the dataset's attributes.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "doc", "seed": 1, "duration": 0.1, "samples_per_combination": 2},
+    ...     "axes": {"pinion_speed_rpm": [1200.0, 1800.0]},
+    ...     "cases": [{"label": "healthy"}, {"label": "missing", "faults": [{"type": "missing"}]}]})
+    >>> plan = datasets.plan_sweep(spec)
+    >>> plan.coords["case"].tolist()[:4]
+    ['healthy', 'healthy', 'healthy', 'healthy']
+    """
 
     spec: SweepSpec
     tasks: tuple[Task, ...]
@@ -118,7 +152,30 @@ def _base(spec: SweepSpec) -> tuple[dict[str, float], dict[str, Any]]:
 
 
 def plan_sweep(spec: SweepSpec) -> Plan:
-    """Expand ``spec`` into its tasks and per-sample label columns (cheap: no simulation)."""
+    """Expand ``spec`` into its tasks and per-sample label columns (cheap: no simulation).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+
+    Returns
+    -------
+    Plan
+        One task per simulation (a combination of case and operating point); its samples
+        differ only in noise.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "doc", "seed": 1, "duration": 0.1, "samples_per_combination": 2},
+    ...     "axes": {"pinion_speed_rpm": [1200.0, 1800.0]},
+    ...     "cases": [{"label": "healthy"}, {"label": "missing", "faults": [{"type": "missing"}]}]})
+    >>> plan = datasets.plan_sweep(spec)
+    >>> len(plan.tasks), plan.n_samples   # 2 cases x 2 speeds, 2 samples each
+    (4, 8)
+    """
     axes = {k: _draw(spec, f"axes.{k}", spec.axes[k]) if k in spec.axes else (None,) for k in AXES}
     if "snr_db" not in spec.axes:
         axes["snr_db"] = (math.inf,)

@@ -51,6 +51,15 @@ class DatasetSummary:
     first_result_time : float
         Seconds from the start of this call to the first finished simulation (start-up costs
         plus one simulation); NaN if nothing was computed.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({"dataset": {"name": "doc", "duration": 0.1},
+    ...                             "cases": [{"label": "healthy"}]})
+    >>> summary = datasets.make_dataset(spec, "one.zarr", workers=1, progress=False)
+    >>> summary.done, summary.failed
+    (1, 0)
     """
 
     path: Path
@@ -266,6 +275,21 @@ def make_dataset(
     ------
     GearDesignError
         For a bad spec, bad options or a store written by another spec, before any work starts.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "doc", "seed": 1, "duration": 0.1, "samples_per_combination": 2},
+    ...     "axes": {"pinion_speed_rpm": [1200.0, 1800.0]},
+    ...     "cases": [{"label": "healthy"}, {"label": "missing", "faults": [{"type": "missing"}]}]})
+    >>> summary = datasets.make_dataset(spec, "doc.zarr", workers=1, progress=False)
+    >>> summary.samples, summary.done, summary.simulations
+    (8, 8, 4)
+    >>> import xarray as xr
+    >>> ds = xr.open_zarr("doc.zarr")
+    >>> ds["acceleration"].shape, sorted(set(ds["case"].values.tolist()))
+    ((8, 5120), ['healthy', 'missing'])
     """
     start = time.perf_counter()
     if not isinstance(spec, SweepSpec):

@@ -36,6 +36,16 @@ class SampleResult:
         Each stored indicator.
     error : str
         Empty on success; otherwise the failure, recorded in the store's ``error`` variable.
+    warnings : tuple of str
+        Warnings raised while computing the sample, shown once by the parent process.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.datasets import SampleResult
+    >>> result = SampleResult(0, signals={"acceleration": np.zeros(8)}, indicators={"rms": 0.0})
+    >>> result.error == ""
+    True
     """
 
     index: int
@@ -47,7 +57,27 @@ class SampleResult:
 
 def noise_rng(spec: SweepSpec, index: int) -> np.random.Generator:
     """The noise generator of sample ``index``: a function of the spec seed and the index only,
-    so the data are bit-identical whatever the number of workers or the order of completion."""
+    so the data are bit-identical whatever the number of workers or the order of completion.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep (its ``seed``).
+    index : int
+        The sample index in the store.
+
+    Returns
+    -------
+    numpy.random.Generator
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({"dataset": {"name": "doc", "duration": 0.1},
+    ...                             "cases": [{"label": "healthy"}]})
+    >>> datasets.noise_rng(spec, 3).normal() == datasets.noise_rng(spec, 3).normal()
+    True
+    """
     return np.random.default_rng(np.random.SeedSequence([spec.seed, index]))
 
 
@@ -80,7 +110,33 @@ def _checked(spec: SweepSpec, task: Task, results: list, n_time: int) -> list[Sa
 
 
 def run_task(task_function, spec: SweepSpec, task: Task) -> list[SampleResult]:
-    """Run one task in a worker; any exception is returned as the error of each of its samples."""
+    """Run one task in a worker; any exception is returned as the error of each of its samples.
+
+    Parameters
+    ----------
+    task_function : callable
+        ``fn(spec, task) -> list[SampleResult]``, e.g. :func:`simulate_task`.
+    spec : SweepSpec
+        The sweep.
+    task : Task
+        The task to run.
+
+    Returns
+    -------
+    list of SampleResult
+        One per sample of the task, checked (a bad result becomes an error).
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({"dataset": {"name": "doc", "duration": 0.1},
+    ...                             "cases": [{"label": "healthy"}]})
+    >>> def broken(spec, task):
+    ...     raise RuntimeError("no such rig")
+    >>> task = datasets.plan_sweep(spec).tasks[0]
+    >>> [r.error for r in datasets.run_task(broken, spec, task)]
+    ['RuntimeError: no such rig']
+    """
     from geardyn.datasets.store import n_time
 
     # Warnings (e.g. a fit range exceeded) go back to the parent, which shows each once,
@@ -142,6 +198,27 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
     Noise (``geardyn.signals.add_noise`` at the sample's ``snr_db``; none for ``inf``) goes on the
     sensor signal only, and the indicators are computed on that noisy signal, as on a
     measurement. Mesh force and transmission error are stored noise-free.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    task : Task
+        The simulation to run and its samples.
+
+    Returns
+    -------
+    list of SampleResult
+        One per sample.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({"dataset": {"name": "doc", "duration": 0.1},
+    ...                             "cases": [{"label": "healthy"}]})
+    >>> results = datasets.simulate_task(spec, datasets.plan_sweep(spec).tasks[0])
+    >>> results[0].error, results[0].signals["acceleration"].shape
+    ('', (5120,))
     """
     from geardyn.scenario import Noise
     from geardyn.signals import indicators

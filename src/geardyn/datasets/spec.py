@@ -92,6 +92,21 @@ class Random:
     distribution : {"uniform", "loguniform", "integers"}
         ``loguniform`` is uniform in log(value) (needs ``low > 0``), the natural choice for
         severities spanning decades.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "random speeds", "seed": 7, "duration": 0.1},
+    ...     "axes": {"pinion_speed_rpm": {"random": "uniform", "low": 1000.0, "high": 2000.0,
+    ...                                   "count": 3}},
+    ...     "cases": [{"label": "healthy"}]})
+    >>> draw = spec.axes["pinion_speed_rpm"]
+    >>> draw.count, draw.to_dict()["random"]
+    (3, 'uniform')
+    >>> speeds = datasets.plan_sweep(spec).coords["pinion_speed_rpm"]
+    >>> bool(((speeds >= 1000.0) & (speeds <= 2000.0)).all()), len(set(speeds.tolist()))
+    (True, 3)
     """
 
     low: float
@@ -100,6 +115,12 @@ class Random:
     distribution: str = "uniform"
 
     def to_dict(self) -> dict[str, Any]:
+        """The draw as its TOML table.
+
+        Returns
+        -------
+        dict
+        """
         return {"random": self.distribution, "low": self.low, "high": self.high,
                 "count": self.count}
 
@@ -119,6 +140,13 @@ class FaultCase:
         Each ``{"type": "crack" | "pit" | "missing", field: Values, ...}`` with the fields of
         ``RootCrack``, ``SurfacePit`` or ``MissingTooth``; a list or :class:`Random` sweeps that
         field. At most one fault of each type per case (each type has its own label columns).
+
+    Examples
+    --------
+    >>> from geardyn.datasets import FaultCase
+    >>> case = FaultCase("cracked", ({"type": "crack", "depth": 1e-3},))
+    >>> case.label, case.faults[0]["type"]
+    ('cracked', 'crack')
     """
 
     label: str
@@ -227,6 +255,18 @@ class SweepSpec:
         config: the base system as overrides of ``geardyn.reference_system()``.
     source : str
         Name used in error messages (the file name); not part of the spec's identity.
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "doc", "seed": 1, "duration": 0.1, "samples_per_combination": 2},
+    ...     "axes": {"pinion_speed_rpm": [1200.0, 1800.0]},
+    ...     "cases": [{"label": "healthy"}, {"label": "missing", "faults": [{"type": "missing"}]}]})
+    >>> spec.axis_values("pinion_speed_rpm"), spec.axis_values("snr_db")   # None: not swept
+    ([1200.0, 1800.0], None)
+    >>> datasets.parse_spec(spec.to_dict()) == spec   # the TOML form reads back equal
+    True
     """
 
     cases: tuple[FaultCase, ...] = (FaultCase("healthy"),)
@@ -367,7 +407,17 @@ class SweepSpec:
                                   f"are stored; got {self.duration!r}")
 
     def axis_values(self, key: str) -> list[Any] | None:
-        """Bounds-relevant values of an axis (draw bounds for a Random), None if not swept."""
+        """Bounds-relevant values of an axis (draw bounds for a Random), None if not swept.
+
+        Parameters
+        ----------
+        key : str
+            An axis name (one of ``AXES``).
+
+        Returns
+        -------
+        list or None
+        """
         value = self.axes.get(key)
         if value is None:
             return None
@@ -377,7 +427,12 @@ class SweepSpec:
 
     # -- identity and text ---------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """The normalised spec as nested TOML tables (defaults filled in)."""
+        """The normalised spec as nested TOML tables (defaults filled in).
+
+        Returns
+        -------
+        dict
+        """
         dataset = {"name": self.name, "seed": self.seed, "duration": self.duration, "fs": self.fs,
                    "samples_per_combination": self.samples_per_combination,
                    "signals": list(self.signals), "indicators": list(self.indicators),
@@ -397,7 +452,12 @@ class SweepSpec:
         return out
 
     def to_toml(self) -> str:
-        """TOML text that :func:`parse_spec` reads back to an equal spec."""
+        """TOML text that :func:`parse_spec` reads back to an equal spec.
+
+        Returns
+        -------
+        str
+        """
         return dump_toml(self.to_dict())
 
     @property
@@ -408,7 +468,29 @@ class SweepSpec:
 
 
 def parse_spec(mapping: Mapping[str, Any], source: str = "<spec>") -> SweepSpec:
-    """Validate a parsed TOML mapping (see the module docstring) and return a :class:`SweepSpec`."""
+    """Validate a parsed TOML mapping (see the module docstring) and return a :class:`SweepSpec`.
+
+    Parameters
+    ----------
+    mapping : mapping
+        The spec's tables: ``dataset``, ``axes``, ``cases`` (and optional ``system``).
+    source : str, optional
+        Where the mapping came from, for error messages.
+
+    Returns
+    -------
+    SweepSpec
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({
+    ...     "dataset": {"name": "doc", "seed": 1, "duration": 0.1, "samples_per_combination": 2},
+    ...     "axes": {"pinion_speed_rpm": [1200.0, 1800.0]},
+    ...     "cases": [{"label": "healthy"}, {"label": "missing", "faults": [{"type": "missing"}]}]})
+    >>> spec.samples_per_combination, [case.label for case in spec.cases]
+    (2, ['healthy', 'missing'])
+    """
     if not isinstance(mapping, Mapping):
         raise GearDesignError(f"{source}: a sweep spec must be a table; "
                               f"got {type(mapping).__name__}")
@@ -426,5 +508,31 @@ def parse_spec(mapping: Mapping[str, Any], source: str = "<spec>") -> SweepSpec:
 
 
 def load_spec(path: str | Path) -> SweepSpec:
-    """Read and validate a sweep spec TOML file; syntax errors become ``GearDesignError``."""
+    """Read and validate a sweep spec TOML file; syntax errors become ``GearDesignError``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file (see ``examples/datasets`` and the user guide, :doc:`/datasets`).
+
+    Returns
+    -------
+    SweepSpec
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from geardyn import datasets
+    >>> _ = Path("spec.toml").write_text('''
+    ... [dataset]
+    ... name = "two speeds"
+    ... duration = 0.1
+    ... [axes]
+    ... pinion_speed_rpm = [1200.0, 1800.0]
+    ... [[cases]]
+    ... label = "healthy"
+    ... ''')
+    >>> datasets.load_spec("spec.toml").axis_values("pinion_speed_rpm")
+    [1200.0, 1800.0]
+    """
     return parse_spec(read_toml(path, kind="spec"), source=Path(path).name)

@@ -227,7 +227,26 @@ class StoreLock:
 
 
 def read_status(path: str | Path) -> np.ndarray:
-    """Per-sample status (PENDING, DONE, FAILED) of a store."""
+    """Per-sample status (PENDING, DONE, FAILED) of a store.
+
+    Parameters
+    ----------
+    path : str or Path
+        The Zarr store.
+
+    Returns
+    -------
+    ndarray of int8, shape (n_samples,)
+
+    Examples
+    --------
+    >>> from geardyn import datasets
+    >>> spec = datasets.parse_spec({"dataset": {"name": "doc", "duration": 0.1},
+    ...                             "cases": [{"label": "healthy"}]})
+    >>> _ = datasets.make_dataset(spec, "small.zarr", workers=1, progress=False)
+    >>> (datasets.read_status("small.zarr") == datasets.DONE).all()
+    np.True_
+    """
     return np.asarray(_open_group(Path(path), "r")["status"][:])
 
 
