@@ -17,6 +17,7 @@ from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_int
@@ -40,7 +41,7 @@ __all__ = [
 ]
 
 
-def rms(x) -> float:
+def rms(x: ArrayLike) -> float:
     """Root mean square ``sqrt(mean(x^2))`` (signal unit; the mean is *not* removed).
 
     Parameters
@@ -66,7 +67,7 @@ def rms(x) -> float:
     return float(np.sqrt(np.mean(x * x)))
 
 
-def crest_factor(x) -> float:
+def crest_factor(x: ArrayLike) -> float:
     """Crest factor ``max|x| / RMS(x)`` [-]; sqrt(2) for a sinusoid.
 
     Parameters
@@ -95,7 +96,7 @@ def crest_factor(x) -> float:
     return float(np.max(np.abs(x)) / value)
 
 
-def normalized_moment(x, power: int, name: str = "x") -> float:
+def normalized_moment(x: ArrayLike, power: int, name: str = "x") -> float:
     r"""Normalised central moment :math:`N^{p/2-1} \sum (x-\bar x)^p / [\sum (x-\bar x)^2]^{p/2}`.
 
     Equal to :math:`m_p / m_2^{p/2}` with the central moments :math:`m_k`; p = 4 is the
@@ -136,7 +137,7 @@ def normalized_moment(x, power: int, name: str = "x") -> float:
     return float(np.mean(centred**power) / m2 ** (power / 2))
 
 
-def kurtosis(x) -> float:
+def kurtosis(x: ArrayLike) -> float:
     """Kurtosis ``m4 / m2^2`` [-] (3 for Gaussian noise, 1.5 for a sinusoid; not excess).
 
     Parameters
@@ -163,7 +164,7 @@ def kurtosis(x) -> float:
     return normalized_moment(x, 4)
 
 
-def fm0(average, teeth: int, n_mesh_harmonics: int | None = None) -> float:
+def fm0(average: ArrayLike, teeth: int, n_mesh_harmonics: int | None = None) -> float:
     r"""FM0: peak-to-peak of the TSA over the sum of its mesh-harmonic amplitudes [-].
 
     .. math:: FM0 = \frac{\max x - \min x}{\sum_{h} A_{hz}}
@@ -215,7 +216,7 @@ def fm0(average, teeth: int, n_mesh_harmonics: int | None = None) -> float:
     return float(peak_to_peak / total)
 
 
-def fm4(difference) -> float:
+def fm4(difference: ArrayLike) -> float:
     r"""FM4: kurtosis of the difference signal d [-] (~3 when healthy).
 
     .. math:: FM4 = \frac{N \sum (d_i - \bar d)^4}{[\sum (d_i - \bar d)^2]^2}
@@ -244,7 +245,7 @@ def fm4(difference) -> float:
     return normalized_moment(difference, 4, "difference")
 
 
-def na4(residual, run_variances: Iterable[float] | None = None) -> float:
+def na4(residual: ArrayLike, run_variances: Iterable[float] | None = None) -> float:
     r"""NA4: kurtosis of the residual r, normalised by the run's mean residual variance [-].
 
     .. math:: NA4 = \frac{N \sum (r_i - \bar r)^4}
@@ -295,7 +296,7 @@ def na4(residual, run_variances: Iterable[float] | None = None) -> float:
     return float(kurt * (m2 / variances.mean()) ** 2)
 
 
-def m6a(difference) -> float:
+def m6a(difference: ArrayLike) -> float:
     r"""M6A: sixth normalised moment of the difference signal [-] (15 for Gaussian d).
 
     .. math:: M6A = \frac{N^2 \sum (d_i - \bar d)^6}{[\sum (d_i - \bar d)^2]^3}
@@ -324,7 +325,7 @@ def m6a(difference) -> float:
     return normalized_moment(difference, 6, "difference")
 
 
-def m8a(difference) -> float:
+def m8a(difference: ArrayLike) -> float:
     r"""M8A: eighth normalised moment of the difference signal [-] (105 for Gaussian d).
 
     .. math:: M8A = \frac{N^3 \sum (d_i - \bar d)^8}{[\sum (d_i - \bar d)^2]^4}
@@ -353,7 +354,7 @@ def m8a(difference) -> float:
     return normalized_moment(difference, 8, "difference")
 
 
-def energy_ratio(difference, regular) -> float:
+def energy_ratio(difference: ArrayLike, regular: ArrayLike) -> float:
     """Energy ratio ``RMS(d) / RMS(y)`` [-] (Swansson 1980, as reviewed by Lebold et al. 2000).
 
     Parameters
@@ -384,7 +385,7 @@ def energy_ratio(difference, regular) -> float:
     return rms(d) / denominator
 
 
-def tsa_sideband_energy_ratio(average, teeth: int, harmonics: Iterable[int] = (1, 2, 3),
+def tsa_sideband_energy_ratio(average: ArrayLike, teeth: int, harmonics: Iterable[int] = (1, 2, 3),
                               orders: int = 6) -> np.ndarray:
     r"""Sideband energy ratio of each mesh harmonic, read on the TSA's exact order bins [-].
 
@@ -509,8 +510,10 @@ class Indicators:
         return pd.Series(self.as_dict(), name="indicators")
 
 
-def indicators(signal_or_tsa, fs=None, shaft_frequency_hz=None, *, teeth=None, tacho=None,
-               revolutions=None, points_per_rev=None, ser_harmonics: Iterable[int] = (1, 2, 3),
+def indicators(signal_or_tsa: ArrayLike | TSA, fs: float | None = None,
+               shaft_frequency_hz: float | None = None, *, teeth: int | None = None,
+               tacho: ArrayLike | None = None, revolutions: int | None = None,
+               points_per_rev: int | None = None, ser_harmonics: Iterable[int] = (1, 2, 3),
                ser_orders: int = 6, run_variances: Iterable[float] | None = None) -> Indicators:
     r"""All condition indicators of one record, from a :class:`TSA` or from a raw signal.
 

@@ -6,6 +6,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_positive
@@ -105,7 +106,8 @@ class SidebandTable:
         })
 
 
-def sidebands(signal_or_spectrum, fs=None, mesh_frequency_hz=None, shaft_frequency_hz=None,
+def sidebands(signal_or_spectrum: ArrayLike | Spectrum, fs: float | None = None,
+              mesh_frequency_hz: float | None = None, shaft_frequency_hz: float | None = None,
               harmonics: Iterable[int] = (1, 2, 3), orders: Iterable[int] = range(1, 7), *,
               tolerance_hz: float | None = None, window: str = "flattop") -> SidebandTable:
     r"""Amplitudes of the mesh harmonics and their sidebands, and the sideband energy ratio.

@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import signal as _sps
 
 from geardyn._errors import GearDesignError
@@ -226,7 +227,8 @@ def _window(name: str, n: int) -> np.ndarray:
     return _sps.get_window(WINDOWS[name], n, fftbins=True)
 
 
-def spectrum(signal, fs, window: str = "hann", *, nfft: int | None = None, db: bool = False,
+def spectrum(signal: ArrayLike, fs: float, window: str = "hann", *, nfft: int | None = None,
+             db: bool = False,
              db_reference: float = 1.0) -> Spectrum:
     r"""One-sided peak-amplitude spectrum, amplitude-correct for a sinusoid.
 
@@ -303,7 +305,7 @@ def spectrum(signal, fs, window: str = "hann", *, nfft: int | None = None, db: b
     return Spectrum(frequency, amplitude, fs, window, n, nfft, bool(db), db_reference)
 
 
-def order_spectrum(signal, fs, shaft_frequency_hz, window: str = "hann", *,
+def order_spectrum(signal: ArrayLike, fs: float, shaft_frequency_hz: float, window: str = "hann", *,
                    nfft: int | None = None, db: bool = False,
                    db_reference: float = 1.0) -> Spectrum:
     """Amplitude spectrum on a shaft-order axis, for a *constant*, known shaft speed.
@@ -347,7 +349,8 @@ def order_spectrum(signal, fs, shaft_frequency_hz, window: str = "hann", *,
                     spec.db, spec.db_reference, shaft_frequency_hz=shaft)
 
 
-def envelope_spectrum(signal, fs, band, window: str = "hann", *, filter_order: int = 4,
+def envelope_spectrum(signal: ArrayLike, fs: float, band: tuple[float, float],
+                      window: str = "hann", *, filter_order: int = 4,
                       nfft: int | None = None, db: bool = False,
                       db_reference: float = 1.0) -> Spectrum:
     r"""Spectrum of the Hilbert envelope of the band-passed signal.

@@ -6,6 +6,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import PchipInterpolator
 from scipy.signal import lfilter
 
@@ -128,7 +129,7 @@ def _order_amplitudes(x: np.ndarray) -> np.ndarray:
     return amplitude
 
 
-def pulse_times(tacho, fs, threshold: float | None = None) -> np.ndarray:
+def pulse_times(tacho: ArrayLike, fs: float, threshold: float | None = None) -> np.ndarray:
     """Times of the rising edges of a once-per-revolution pulse signal [s].
 
     Parameters
@@ -224,8 +225,10 @@ def _default_points(samples_per_rev: float, teeth: int) -> int:
     return int(teeth * np.ceil(samples_per_rev / teeth - 1e-9))
 
 
-def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, points_per_rev=None,
-        *, teeth, remove_shaft_orders: int = 0, n_mesh_harmonics: int | None = None) -> TSA:
+def tsa(signal: ArrayLike, fs: float, shaft_frequency_hz: float | None = None,
+        tacho: ArrayLike | None = None, revolutions: int | None = None,
+        points_per_rev: int | None = None, *, teeth: int, remove_shaft_orders: int = 0,
+        n_mesh_harmonics: int | None = None) -> TSA:
     r"""Time-synchronous average over whole revolutions, resampled in shaft angle.
 
     Parameters
@@ -380,7 +383,8 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
                      remove_shaft_orders=remove_shaft_orders, n_mesh_harmonics=n_mesh_harmonics)
 
 
-def decompose(average, teeth, *, revolutions: int = 1, shaft_frequency_hz: float = 1.0,
+def decompose(average: ArrayLike, teeth: int, *, revolutions: int = 1,
+              shaft_frequency_hz: float = 1.0,
               remove_shaft_orders: int = 0, n_mesh_harmonics: int | None = None) -> TSA:
     """Build a :class:`TSA` from an average already on one revolution (e.g. a simulation).
 
