@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignWarning
 from geardyn._validate import require_positive
@@ -93,8 +94,8 @@ def foundation_coefficients(root_half_angle: float,
 
 
 def foundation_compliance(
-    load_angle,
-    load_line_height,
+    load_angle: ArrayLike,
+    load_line_height: ArrayLike,
     root_thickness: float,
     face_width: float,
     youngs_modulus: float,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._validate import require_in_range, require_positive
 
@@ -10,7 +11,7 @@ __all__ = ["hertz_stiffness"]
 
 
 def hertz_stiffness(
-    contact_width,
+    contact_width: ArrayLike,
     youngs_modulus: float,
     poisson_ratio: float,
     youngs_modulus_2: float | None = None,

@@ -153,7 +153,8 @@ class IsoStiffness:
         return self.mesh * self.face_width
 
 
-def method_b(pair, *, blank_factor: float = 1.0, correction_factor: float = 0.8) -> IsoStiffness:
+def method_b(pair: GearPair, *, blank_factor: float = 1.0,
+             correction_factor: float = 0.8) -> IsoStiffness:
     r"""c' and c_gamma_alpha of a spur pair by ISO 6336-1 method B.
 
     Parameters

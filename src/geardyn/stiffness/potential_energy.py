@@ -23,13 +23,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_choice, require_finite_array, require_instance, require_int
-from geardyn.geometry.spec import Gear
+from geardyn.geometry.spec import Gear, Material
 from geardyn.stiffness.foundation import foundation_compliance
 
 __all__ = [
@@ -181,7 +183,7 @@ def beam_compliance(integrals: np.ndarray, d, h, load_angle, youngs_modulus, she
     return bending, shear, axial
 
 
-def effective_moduli(material, elasticity: str = "plane_strain") -> tuple[float, float]:
+def effective_moduli(material: Material, elasticity: str = "plane_strain") -> tuple[float, float]:
     """(E', G) [Pa]: E' = E / (1 - nu^2) in plane strain, E in plane stress; G = E / (2(1 + nu)).
 
     The in-plane shear modulus is the same in both states (epsilon_z = 0 does not couple to
@@ -471,8 +473,9 @@ def _compliance_from(gear, grid, integrals, contact_radius, elasticity):
     return ToothCompliance(bending, shear, axial, np.asarray(foundation), load_angle, d, h, u_f)
 
 
-def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
-                     elasticity: str = "plane_strain", faults=(), gauss_points: int = GAUSS_POINTS,
+def tooth_compliance(gear: Gear, contact_radius: ArrayLike, *, root: str = "trochoid",
+                     elasticity: str = "plane_strain", faults: Any = (),
+                     gauss_points: int = GAUSS_POINTS,
                      fillet_segments: int = FILLET_SEGMENTS,
                      involute_segments: int = INVOLUTE_SEGMENTS, model: str = "pe",
                      mesh=None) -> ToothCompliance:
@@ -618,7 +621,7 @@ def _quad_beam(gear, radius, e_eff, g_mod):
             alpha, y_load - y0, h)
 
 
-def tooth_compliance_quad(gear, contact_radius, *,
+def tooth_compliance_quad(gear: Gear, contact_radius: ArrayLike, *,
                           elasticity: str = "plane_strain") -> ToothCompliance:
     """Straightforward reference: every beam integral by ``scipy.integrate.quad`` in y.
 

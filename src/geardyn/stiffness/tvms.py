@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import (
@@ -194,7 +195,8 @@ def _hertz(pair, width):
                            g.youngs_modulus, g.poisson_ratio)
 
 
-def pair_stiffness_at(pair, position, *, root: str = "trochoid", elasticity: str = "plane_strain"):
+def pair_stiffness_at(pair: GearPair, position: ArrayLike, *, root: str = "trochoid",
+                      elasticity: str = "plane_strain") -> np.ndarray:
     r"""Stiffness of one healthy tooth pair touching at positions s on the line of action.
 
     Parameters
@@ -255,8 +257,8 @@ def extended_grid(pair, revolutions, points_per_mesh, extension_gap):
     return mesh_grid(pair, revolutions, points_per_mesh, extension), extension
 
 
-def mesh_stiffness(pair, revolutions: int | None = None,
-                   points_per_mesh: int = DEFAULT_POINTS_PER_MESH, faults=(),
+def mesh_stiffness(pair: GearPair, revolutions: int | None = None,
+                   points_per_mesh: int = DEFAULT_POINTS_PER_MESH, faults: Any = (),
                    root: str = "trochoid", elasticity: str = "plane_strain",
                    extension_gap: float = 0.0, model: str = "pe") -> MeshStiffness:
     r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
