@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from geardyn._errors import GearDesignError
 from geardyn.faults.crack import crack_slices
 from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
 from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import GearPair
 
 __all__ = [
     "as_faults",
@@ -94,7 +97,7 @@ def as_faults(faults: Any, name: str = "faults") -> tuple:
     return faults
 
 
-def hunting_period_revolutions(pair) -> int:
+def hunting_period_revolutions(pair: GearPair) -> int:
     """Pinion revolutions after which the same pinion and gear teeth meet again.
 
     lcm(z_p, z_g) meshes = z_g / gcd(z_p, z_g) pinion revolutions (84 for 23 x 84).
@@ -123,7 +126,7 @@ def hunting_period_revolutions(pair) -> int:
     return z_g // math.gcd(z_p, z_g)
 
 
-def fault_period_revolutions(pair, faults) -> int:
+def fault_period_revolutions(pair: GearPair, faults: Sequence) -> int:
     """Smallest whole number of pinion revolutions over which the faulted TVMS is periodic.
 
     1 when every fault is on the pinion (or there is none); the hunting period
@@ -157,7 +160,7 @@ def fault_period_revolutions(pair, faults) -> int:
     return hunting_period_revolutions(pair) if on_gear else 1
 
 
-def faults_by_tooth(faults) -> dict[tuple[str, int], tuple]:
+def faults_by_tooth(faults: Sequence) -> dict[tuple[str, int], tuple]:
     """Group fault specs per tooth: ``{("pinion", 0): (RootCrack(...), SurfacePit(...)), ...}``.
 
     Parameters
@@ -283,7 +286,7 @@ def _check_pits_together(key, gear, pits) -> None:
             )
 
 
-def check_faults(pair, faults: Sequence) -> None:
+def check_faults(pair: GearPair, faults: Sequence) -> None:
     """Raise :class:`GearDesignError` on any fault that does not fit this gear pair.
 
     Parameters

@@ -16,10 +16,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from geardyn.faults.spec import RootCrack
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import Gear
 
 __all__ = ["CrackSlices", "crack_slices", "tooth_top_y"]
 
@@ -121,7 +125,7 @@ def _solve_half_thickness(gear, target: np.ndarray, y_low: float, y_high: float)
 
 
 @lru_cache(maxsize=512)
-def crack_slices(gear, crack: RootCrack) -> CrackSlices:
+def crack_slices(gear: Gear, crack: RootCrack) -> CrackSlices:
     """Resolve a crack on a gear: slice widths, crack tip and weakened region per slice.
 
     Parameters

@@ -15,14 +15,21 @@ shorter on the reference pinion at its pitch point).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn.faults.spec import SurfacePit
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import Gear
 
 __all__ = ["contact_width", "pit_face_range", "pit_radii", "pit_y_range"]
 
 
-def pit_radii(gear, pit: SurfacePit) -> tuple[float, float]:
+def pit_radii(gear: Gear, pit: SurfacePit) -> tuple[float, float]:
     """Lowest and highest flank radius covered by the pit [m] (NaN below the base circle).
 
     Parameters
@@ -58,7 +65,7 @@ def pit_radii(gear, pit: SurfacePit) -> tuple[float, float]:
     return float(r[0]), float(r[1])
 
 
-def pit_y_range(gear, pit: SurfacePit) -> tuple[float, float]:
+def pit_y_range(gear: Gear, pit: SurfacePit) -> tuple[float, float]:
     """Beam coordinates y [m] of the pit's lower and upper edge: y = r cos(theta(r)).
 
     Parameters
@@ -93,7 +100,7 @@ def pit_face_range(gear, pit: SurfacePit) -> tuple[float, float]:
     return centre - 0.5 * pit.width, centre + 0.5 * pit.width
 
 
-def contact_width(gear, faults, contact_radius) -> np.ndarray:
+def contact_width(gear: Gear, faults: Sequence, contact_radius: ArrayLike) -> np.ndarray:
     r"""Face width left for Hertzian contact at each contact radius [m].
 
     Parameters

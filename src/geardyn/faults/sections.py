@@ -48,12 +48,19 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn.faults.crack import crack_slices, tooth_top_y
 from geardyn.faults.pitting import pit_face_range, pit_y_range
 from geardyn.faults.spec import RootCrack, SurfacePit
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import Gear
 
 __all__ = ["section_breaks", "strip_section", "tooth_sections"]
 
@@ -68,7 +75,7 @@ def _split(faults) -> tuple[RootCrack | None, list[SurfacePit]]:
     return (cracks[0] if cracks else None), [f for f in faults if isinstance(f, SurfacePit)]
 
 
-def strip_section(widths, thicknesses) -> tuple[np.ndarray, np.ndarray]:
+def strip_section(widths: ArrayLike, thicknesses: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     r"""Area and second moment about the centroid of side-by-side strips with a common base.
 
     Parameters
@@ -117,7 +124,8 @@ def _slices(gear, crack: RootCrack | None):
     return cs.z_edges, cs
 
 
-def tooth_sections(gear, faults, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def tooth_sections(gear: Gear, faults: Sequence,
+                   y: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Area and second moment of each face-width slice of a faulted tooth at beam coordinates y.
 
     Parameters
@@ -211,7 +219,7 @@ def _names(faults) -> str:
     return "(" + ", ".join(type(f).__name__ for f in faults) + ")"
 
 
-def section_breaks(gear, faults) -> tuple[float, ...]:
+def section_breaks(gear: Gear, faults: Sequence) -> tuple[float, ...]:
     """Beam coordinates y [m] where the sections of a faulted tooth change abruptly.
 
     Parameters
