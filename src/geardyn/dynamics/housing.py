@@ -28,12 +28,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_finite_array, require_in_range
+
+if TYPE_CHECKING:  # model.py imports this module
+    from geardyn.dynamics.model import GearSystem
 
 __all__ = ["Housing", "bearing_force", "gear_interface_stiffness", "housing_acceleration"]
 
@@ -141,7 +145,8 @@ class Housing:
                             + 1j * omega * self.mount_damping)
 
 
-def bearing_force(system, displacement, velocity) -> np.ndarray:
+def bearing_force(system: GearSystem, displacement: ArrayLike,
+                  velocity: ArrayLike) -> np.ndarray:
     r"""Sum of the two bearing forces on the housing, per direction [N].
 
     Parameters
@@ -182,7 +187,8 @@ def bearing_force(system, displacement, velocity) -> np.ndarray:
     return np.stack([f_x, f_y])
 
 
-def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.ndarray:
+def gear_interface_stiffness(system: GearSystem, frequency_hz: ArrayLike,
+                             mesh_stiffness: float) -> np.ndarray:
     r"""Dynamic stiffness of the gears on their bearings seen from the housing, Z_s (n_f, 2, 2).
 
     The force the bearings pass to the housing per unit rigid displacement of the housing
@@ -238,7 +244,8 @@ def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.
     return e.T @ be - np.swapaxes(be, 1, 2) @ np.linalg.solve(dynamic, be)
 
 
-def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
+def housing_acceleration(bearing_force: ArrayLike, fs: float, housing: Housing,
+                         gears: GearSystem | None = None,
                          mesh_stiffness: float | None = None) -> np.ndarray:
     r"""Steady-state housing acceleration for a periodic record of the bearing force [m/s^2].
 

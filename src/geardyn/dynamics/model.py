@@ -312,7 +312,7 @@ class GearSystem:
         return np.sort(-elastic.real)
 
 
-def reference_system(**overrides) -> GearSystem:
+def reference_system(**overrides: Any) -> GearSystem:
     r"""The seed's test rig, with every value the paper leaves open chosen and justified.
 
     From the seed's table: 23/84 teeth, module 2 mm, 20 deg, face width 20 mm, masses

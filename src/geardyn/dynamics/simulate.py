@@ -193,7 +193,8 @@ def _static_state(system: GearSystem, table_column: np.ndarray) -> np.ndarray:
     return np.linalg.lstsq(lhs, rhs, rcond=None)[0]
 
 
-def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> np.ndarray:
+def static_deflection(system: GearSystem, stiffness: Any = None,
+                      faults: Any = ()) -> np.ndarray:
     """Static deflection (6,) [m, rad] at pinion angle 0, the default initial state of ``simulate``.
 
     In contact, y = T_p / (R_p k(0)) when friction is zero (the static transmission error) in
@@ -551,7 +552,7 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
 # --------------------------------------------------------------------------------------------
 # public API
 # --------------------------------------------------------------------------------------------
-def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0,
+def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 51200.0,
              settle: float | None = None, stiffness: Any = None, *,
              time_step: float | None = None, anti_alias: bool = True,
              initial_state: Any = None, speed_ratio: Any = None) -> Response:
@@ -629,7 +630,7 @@ def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0
     return _finish(plan, q, v, a, force, loss)
 
 
-def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
+def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 51200.0,
                    settle: float | None = None, stiffness: Any = None, *,
                    anti_alias: bool = True, workers: int | None = None) -> list[Response]:
     """Run many systems in one call, in parallel threads (numba ``prange``) over all cores.
