@@ -2,18 +2,24 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from geardyn._schema import DEFAULT_SENSOR_LOCATION
 from geardyn._validate import require_instance
 from geardyn.dynamics.response import Response
 
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
+    from matplotlib.figure import Figure
+
 __all__ = ["plot_response"]
 
 
-def plot_response(response, direction_deg: float | None = None,
+def plot_response(response: Response, direction_deg: float | None = None,
                   location: str = DEFAULT_SENSOR_LOCATION,
-                  max_frequency_hz: float | None = None, figsize=(9.0, 8.0)):
+                  max_frequency_hz: float | None = None,
+                  figsize: tuple[float, float] = (9.0, 8.0)) -> Figure:
     """Three panels: the sensor acceleration, the mesh force with the dynamic transmission error,
     and the amplitude spectrum of the acceleration with the mesh harmonics marked.
 

@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from geardyn._validate import require_instance
 from geardyn.geometry.spec import Gear
+
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
 
 __all__ = ["plot_tooth"]
 
@@ -20,7 +26,8 @@ _CIRCLES = (  # (attribute, label, line style)
 )
 
 
-def plot_tooth(gear, *, ax=None, points: int = 400, circles: bool = True, title: str | None = None):
+def plot_tooth(gear: Gear, *, ax: Axes | None = None, points: int = 400, circles: bool = True,
+               title: str | None = None):
     """Draw one tooth of ``gear`` in tooth coordinates [mm], both flanks, circles labelled.
 
     Parameters
@@ -54,6 +61,8 @@ def plot_tooth(gear, *, ax=None, points: int = 400, circles: bool = True, title:
     import matplotlib.pyplot as plt
 
     from geardyn.geometry import FILLET, INVOLUTE
+
+    fig: Figure | SubFigure  # the SubFigure that holds ``ax``, if it is in one
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.0, 5.2), layout="constrained")

@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from geardyn._validate import require_instance
 from geardyn.geometry.spec import Gear
 from geardyn.stiffness.tvms import MeshStiffness
+
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
 
 __all__ = ["plot_mesh_stiffness", "plot_tooth_compliance"]
 
@@ -41,7 +47,8 @@ def _zones(ax, angle, pairs, to_x):
                        lw=0, zorder=0)
 
 
-def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
+def plot_mesh_stiffness(ms: MeshStiffness, healthy: MeshStiffness | None = None, *,
+                        ax: Axes | None = None, per_pair: bool = True,
                         angle_unit: str = "deg", title: str | None = None):
     """Plot a TVMS: total, each tooth pair's curve, single/double contact zones, faulted teeth.
 
@@ -96,6 +103,8 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
     def to_x(a):
         return np.asarray(a) * scale
 
+    fig: Figure | SubFigure  # the SubFigure that holds ``ax``, if it is in one
+
     if ax is None:
         fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
     else:
@@ -148,8 +157,9 @@ def plot_mesh_stiffness(ms, healthy=None, *, ax=None, per_pair: bool = True,
     return fig
 
 
-def plot_tooth_compliance(gear, *, roots=("trochoid", "simplified"), points: int = 120,
-                          elasticity: str = "plane_strain", ax=None):
+def plot_tooth_compliance(gear: Gear, *, roots: tuple[str, ...] = ("trochoid", "simplified"),
+                          points: int = 120, elasticity: str = "plane_strain",
+                          ax: Axes | None = None):
     """Plot the compliance terms of one tooth along its involute, for each root model.
 
     Parameters
@@ -180,6 +190,8 @@ def plot_tooth_compliance(gear, *, roots=("trochoid", "simplified"), points: int
     import matplotlib.pyplot as plt
 
     from geardyn.stiffness.potential_energy import tooth_compliance
+
+    fig: Figure | SubFigure  # the SubFigure that holds ``ax``, if it is in one
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(7, 4.2), layout="constrained")
