@@ -28,12 +28,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_finite_array, require_in_range
+
+if TYPE_CHECKING:  # model.py imports this module
+    from geardyn.dynamics.model import GearSystem
 
 __all__ = ["Housing", "bearing_force", "gear_interface_stiffness", "housing_acceleration"]
 
@@ -62,6 +66,16 @@ class Housing:
     After construction both fields hold the mount (k_h and sqrt(k_h / M) / 2 pi). Both may be
     given only if they agree (as ``dataclasses.replace`` passes them); to change the mass, pass
     the mount value you mean to keep and ``None`` for the other.
+
+    Examples
+    --------
+    >>> import math
+    >>> from geardyn.dynamics import Housing
+    >>> housing = Housing(20.0, mount_frequency_hz=300.0)
+    >>> math.isclose(housing.mount_stiffness, 20.0 * (2 * math.pi * 300.0) ** 2)   # M (2 pi f)^2
+    True
+    >>> round(float(abs(housing.accelerance(30e3))) * 20.0, 3)   # far above the mount: 1 / M
+    1.0
     """
 
     mass: float
@@ -131,7 +145,8 @@ class Housing:
                             + 1j * omega * self.mount_damping)
 
 
-def bearing_force(system, displacement, velocity) -> np.ndarray:
+def bearing_force(system: GearSystem, displacement: ArrayLike,
+                  velocity: ArrayLike) -> np.ndarray:
     r"""Sum of the two bearing forces on the housing, per direction [N].
 
     Parameters
@@ -154,6 +169,15 @@ def bearing_force(system, displacement, velocity) -> np.ndarray:
     u (the spring pulls the housing along). The mesh force is internal: quasi-statically the two
     bearing forces cancel (-F on the pinion, +F on the gear), and F_b is what remains of the gear
     bodies' inertia, -(m_p u_p'' + m_g u_g'').
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.dynamics import bearing_force
+    >>> system = geardyn.reference_system()
+    >>> response = geardyn.simulate(system, duration=0.02)
+    >>> bearing_force(system, response.displacement, response.velocity).shape
+    (2, 1024)
     """
     (k_px, k_py), (k_gx, k_gy) = system.bearing_stiffness
     (c_px, c_py), (c_gx, c_gy) = system.bearing_damping
@@ -163,7 +187,8 @@ def bearing_force(system, displacement, velocity) -> np.ndarray:
     return np.stack([f_x, f_y])
 
 
-def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.ndarray:
+def gear_interface_stiffness(system: GearSystem, frequency_hz: ArrayLike,
+                             mesh_stiffness: float) -> np.ndarray:
     r"""Dynamic stiffness of the gears on their bearings seen from the housing, Z_s (n_f, 2, 2).
 
     The force the bearings pass to the housing per unit rigid displacement of the housing
@@ -194,6 +219,15 @@ def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.
     The two-way coupled housing then obeys (Z_h + Z_s) u = F_b with F_b the bearing force of the
     fixed-housing (6-DOF) run -- the blocked force of substructuring -- exactly for the linear
     model; ``housing_acceleration(..., gears=...)`` uses it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import geardyn
+    >>> from geardyn.dynamics import gear_interface_stiffness
+    >>> k = gear_interface_stiffness(geardyn.reference_system(), np.array([100.0, 1000.0]), 4e8)
+    >>> k.shape[0]
+    2
     """
     freq = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     mass, damping, stiffness = system.linear_matrices(mesh_stiffness)
@@ -210,7 +244,8 @@ def gear_interface_stiffness(system, frequency_hz, mesh_stiffness: float) -> np.
     return e.T @ be - np.swapaxes(be, 1, 2) @ np.linalg.solve(dynamic, be)
 
 
-def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
+def housing_acceleration(bearing_force: ArrayLike, fs: float, housing: Housing,
+                         gears: GearSystem | None = None,
                          mesh_stiffness: float | None = None) -> np.ndarray:
     r"""Steady-state housing acceleration for a periodic record of the bearing force [m/s^2].
 
@@ -246,6 +281,20 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
     start of the size of the first mesh harmonics' housing response, decaying as
     exp(-zeta omega_h t). The Nyquist bin (even n) keeps Re(H): a real signal has a real
     Nyquist coefficient.
+
+    Examples
+    --------
+    A sinusoidal force of amplitude 1 N far above the mount frequency moves the housing as a free
+    mass: a = F / M.
+
+    >>> import numpy as np
+    >>> from geardyn.dynamics import Housing, housing_acceleration
+    >>> fs, housing = 51200.0, Housing(20.0, mount_frequency_hz=300.0)
+    >>> t = np.arange(51200) / fs
+    >>> force = np.vstack([np.zeros_like(t), np.sin(2 * np.pi * 10e3 * t)])
+    >>> a = housing_acceleration(force, fs, housing)
+    >>> round(float(np.max(np.abs(a[1]))) * 20.0, 2)
+    1.0
     """
     force = require_finite_array("bearing_force", bearing_force)
     if force.ndim == 0 or force.shape[-1] < 2:

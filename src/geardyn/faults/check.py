@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections import defaultdict
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from geardyn._errors import GearDesignError
 from geardyn.faults.crack import crack_slices
 from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
 from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import GearPair
 
 __all__ = [
     "as_faults",
@@ -94,27 +97,91 @@ def as_faults(faults: Any, name: str = "faults") -> tuple:
     return faults
 
 
-def hunting_period_revolutions(pair) -> int:
+def hunting_period_revolutions(pair: GearPair) -> int:
     """Pinion revolutions after which the same pinion and gear teeth meet again.
 
     lcm(z_p, z_g) meshes = z_g / gcd(z_p, z_g) pinion revolutions (84 for 23 x 84).
+
+    Parameters
+    ----------
+    pair : GearPair
+        The meshing pair.
+
+    Returns
+    -------
+    int
+        Pinion revolutions.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> from geardyn.faults import hunting_period_revolutions
+    >>> hunting_period_revolutions(pair)   # 23 and 84 share no factor
+    84
     """
     z_p, z_g = pair.pinion.teeth, pair.gear.teeth
     return z_g // math.gcd(z_p, z_g)
 
 
-def fault_period_revolutions(pair, faults) -> int:
+def fault_period_revolutions(pair: GearPair, faults: Sequence) -> int:
     """Smallest whole number of pinion revolutions over which the faulted TVMS is periodic.
 
     1 when every fault is on the pinion (or there is none); the hunting period
     (:func:`hunting_period_revolutions`) as soon as one fault is on the gear.
+
+    Parameters
+    ----------
+    pair : GearPair
+        The meshing pair.
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        The faults (empty: healthy).
+
+    Returns
+    -------
+    int
+        Pinion revolutions.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> from geardyn.faults import fault_period_revolutions
+    >>> fault_period_revolutions(pair, [geardyn.MissingTooth(gear="pinion", tooth=0)])
+    1
+    >>> fault_period_revolutions(pair, [geardyn.MissingTooth(gear="gear", tooth=40)])
+    84
     """
     on_gear = any(f.gear == "gear" for f in faults)
     return hunting_period_revolutions(pair) if on_gear else 1
 
 
-def faults_by_tooth(faults) -> dict[tuple[str, int], tuple]:
-    """Group fault specs per tooth: ``{("pinion", 0): (RootCrack(...), SurfacePit(...)), ...}``."""
+def faults_by_tooth(faults: Sequence) -> dict[tuple[str, int], tuple]:
+    """Group fault specs per tooth: ``{("pinion", 0): (RootCrack(...), SurfacePit(...)), ...}``.
+
+    Parameters
+    ----------
+    faults : sequence of RootCrack, SurfacePit, MissingTooth
+        The faults.
+
+    Returns
+    -------
+    dict
+        ``(gear, tooth)`` -> the faults on that tooth, in the order given.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.faults import faults_by_tooth
+    >>> groups = faults_by_tooth([geardyn.MissingTooth(gear="gear", tooth=40),
+    ...                           geardyn.MissingTooth(gear="pinion", tooth=3)])
+    >>> sorted(groups)
+    [('gear', 40), ('pinion', 3)]
+    """
     groups: dict[tuple[str, int], list] = defaultdict(list)
     for f in faults:
         groups[(f.gear, f.tooth)].append(f)
@@ -219,7 +286,7 @@ def _check_pits_together(key, gear, pits) -> None:
             )
 
 
-def check_faults(pair, faults: Sequence) -> None:
+def check_faults(pair: GearPair, faults: Sequence) -> None:
     """Raise :class:`GearDesignError` on any fault that does not fit this gear pair.
 
     Parameters
@@ -236,6 +303,19 @@ def check_faults(pair, faults: Sequence) -> None:
         or a missing tooth that also carries another fault, two cracks on one tooth, a crack that
         cuts the tooth through (or reaches the rim), a pit off the active flank, outside the face
         width or deeper than the half-thickness, or overlapping pits.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> pair = geardyn.GearPair(pinion, geardyn.Gear(teeth=84, module=2e-3, face_width=20e-3,
+    ...                                              bore_radius=20e-3))
+    >>> from geardyn.faults import check_faults
+    >>> check_faults(pair, [geardyn.MissingTooth(gear="pinion", tooth=3)])   # valid: no error
+    >>> check_faults(pair, [geardyn.MissingTooth(gear="pinion", tooth=30)])
+    Traceback (most recent call last):
+    ...
+    geardyn._errors.GearDesignError: ...tooth...
     """
     if isinstance(faults, (str, bytes)) or not isinstance(faults, Sequence):
         raise GearDesignError(

@@ -27,8 +27,9 @@ For a single strip this is (h_x + h_q)^3 w / 12, the seed's cracked section; for
 seed's Delta I with its parallel-axis term,
 Delta I = W_s h_s^3/12 + A Delta A (h_x - h_s/2)^2 / (A - Delta A), Delta A = W_s h_s.
 
-Crack (seed, REFERENCES section 4): the sections from the height of the crack tip y_q up to where
-the intact half-thickness falls to h_q keep only h_q on the cracked side; the material between
+Crack (seed model, user guide :doc:`/faults`): the sections from the height of the crack tip
+y_q up to where the intact half-thickness falls to h_q keep only h_q on the cracked side; the
+material between
 the crack and the flank is taken to carry nothing, even in the sections between the tip and the
 origin, which the straight crack only partly separates (the seed's simplification). The beam is
 clamped at the root section ``gear.root_section_y``: when the crack tip lies below it, the part of
@@ -47,12 +48,19 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn.faults.crack import crack_slices, tooth_top_y
 from geardyn.faults.pitting import pit_face_range, pit_y_range
 from geardyn.faults.spec import RootCrack, SurfacePit
+
+if TYPE_CHECKING:
+    from geardyn.geometry.spec import Gear
 
 __all__ = ["section_breaks", "strip_section", "tooth_sections"]
 
@@ -67,7 +75,7 @@ def _split(faults) -> tuple[RootCrack | None, list[SurfacePit]]:
     return (cracks[0] if cracks else None), [f for f in faults if isinstance(f, SurfacePit)]
 
 
-def strip_section(widths, thicknesses) -> tuple[np.ndarray, np.ndarray]:
+def strip_section(widths: ArrayLike, thicknesses: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     r"""Area and second moment about the centroid of side-by-side strips with a common base.
 
     Parameters
@@ -89,6 +97,16 @@ def strip_section(widths, thicknesses) -> tuple[np.ndarray, np.ndarray]:
     .. math:: I = \sum_j w_j b_j^3 / 3 - \left(\sum_j w_j b_j^2 / 2\right)^2 / A
 
     (moments about the base line, moved to the centroid by the parallel-axis theorem).
+
+    Examples
+    --------
+    One strip of width w and thickness b is the rectangle: A = w b, I = w b^3 / 12.
+
+    >>> import numpy as np
+    >>> from geardyn.faults import strip_section
+    >>> area, inertia = strip_section(np.array([[0.02]]), np.array([[0.004]]))
+    >>> round(float(area[0]), 12), bool(np.isclose(inertia[0], 0.02 * 0.004**3 / 12))
+    (8e-05, True)
     """
     w = np.asarray(widths, dtype=float)
     b = np.asarray(thicknesses, dtype=float)
@@ -106,7 +124,8 @@ def _slices(gear, crack: RootCrack | None):
     return cs.z_edges, cs
 
 
-def tooth_sections(gear, faults, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def tooth_sections(gear: Gear, faults: Sequence,
+                   y: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Area and second moment of each face-width slice of a faulted tooth at beam coordinates y.
 
     Parameters
@@ -138,6 +157,21 @@ def tooth_sections(gear, faults, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     -----
     See the module docstring for the section model. The slices are beams in parallel: the
     stiffness stage adds their stiffnesses, k_beam = sum_i k_i.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> import numpy as np
+    >>> from geardyn.faults import tooth_sections
+    >>> y = np.linspace(pinion.root_section_y, pinion.tip_point[1], 5)
+    >>> area, inertia, width = tooth_sections(pinion, [crack], y)
+    >>> area.shape == inertia.shape == (width.size, y.size)
+    True
+    >>> healthy_area = tooth_sections(pinion, [], y)[0]
+    >>> bool(np.all(area <= healthy_area)) and bool(area[0, 0] < healthy_area[0, 0])
+    True
     """
     crack, pits = _split(faults)
     y = np.asarray(y, dtype=float)
@@ -185,7 +219,7 @@ def _names(faults) -> str:
     return "(" + ", ".join(type(f).__name__ for f in faults) + ")"
 
 
-def section_breaks(gear, faults) -> tuple[float, ...]:
+def section_breaks(gear: Gear, faults: Sequence) -> tuple[float, ...]:
     """Beam coordinates y [m] where the sections of a faulted tooth change abruptly.
 
     Parameters
@@ -200,6 +234,16 @@ def section_breaks(gear, faults) -> tuple[float, ...]:
     tuple of float
         Sorted, distinct coordinates strictly between ``gear.root_section_y`` and the tooth tip:
         crack tips (jumps), the upper ends of the cracked regions (kinks) and pit edges (jumps).
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> crack = geardyn.RootCrack(gear="pinion", tooth=0, depth=1e-3, angle_deg=45.0, start=0.5)
+    >>> from geardyn.faults import section_breaks
+    >>> breaks = section_breaks(pinion, [crack])
+    >>> all(pinion.root_section_y <= y <= pinion.tip_point[1] for y in breaks)
+    True
     """
     crack, pits = _split(faults)
     points: list[float] = []

@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from geardyn._validate import require_instance
 from geardyn.geometry.spec import Gear
+
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure, SubFigure
 
 __all__ = ["plot_tooth"]
 
@@ -20,7 +26,8 @@ _CIRCLES = (  # (attribute, label, line style)
 )
 
 
-def plot_tooth(gear, *, ax=None, points: int = 400, circles: bool = True, title: str | None = None):
+def plot_tooth(gear: Gear, *, ax: Axes | None = None, points: int = 400, circles: bool = True,
+               title: str | None = None):
     """Draw one tooth of ``gear`` in tooth coordinates [mm], both flanks, circles labelled.
 
     Parameters
@@ -41,11 +48,21 @@ def plot_tooth(gear, *, ax=None, points: int = 400, circles: bool = True, title:
     matplotlib.figure.Figure
         The figure drawn on. Axes in mm: x = distance from the tooth centre line, y = along it
         from the gear centre. Fillet (trochoid) red, involute blue, form point marked.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> fig = geardyn.plot_tooth(pinion)
+    >>> fig.axes[0].get_xlabel()
+    'x: distance from the tooth centre line [mm]'
     """
     require_instance("gear", gear, Gear, "a geardyn.Gear")
     import matplotlib.pyplot as plt
 
     from geardyn.geometry import FILLET, INVOLUTE
+
+    fig: Figure | SubFigure  # the SubFigure that holds ``ax``, if it is in one
 
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.0, 5.2), layout="constrained")

@@ -6,6 +6,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import PchipInterpolator
 from scipy.signal import lfilter
 
@@ -45,7 +46,18 @@ class TSA:
     mesh_orders : tuple of int
         Mesh orders h z removed from x to form r.
     remove_shaft_orders : int
-        Low shaft orders 1 .. n also removed from r and d (0: none, REFERENCES section 9).
+        Low shaft orders 1 .. n also removed from r and d (0: none; Zakrajsek et al. 1993).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import decompose
+    >>> angle = 2 * np.pi * np.arange(512) / 512
+    >>> parts = decompose(2.0 * np.cos(23 * angle), teeth=23, shaft_frequency_hz=30.0)
+    >>> round(float(parts.order_amplitudes()[23]), 12)   # the peak amplitude at order 23
+    2.0
+    >>> parts.to_pandas().columns.tolist()
+    ['average', 'regular', 'residual', 'difference']
     """
 
     angle: np.ndarray
@@ -70,11 +82,21 @@ class TSA:
 
         One revolution holds every shaft order on an exact DFT bin (rectangular window, no
         leakage): ``A_k = 2 |X_k| / N`` (``|X_0| / N`` at order 0 and at N/2).
+
+        Returns
+        -------
+        ndarray, shape (N // 2 + 1,)
+            A_k for k = 0 .. N/2.
         """
         return _order_amplitudes(self.average)
 
     def order_spectrum(self) -> Spectrum:
-        """The average's order spectrum as a :class:`Spectrum` (``.order`` = 0, 1, 2, ...)."""
+        """The average's order spectrum as a :class:`Spectrum` (``.order`` = 0, 1, 2, ...).
+
+        Returns
+        -------
+        Spectrum
+        """
         amplitude = self.order_amplitudes()
         order = np.arange(amplitude.size, dtype=float)
         frequency = order * self.shaft_frequency_hz
@@ -84,7 +106,12 @@ class TSA:
                         self.points_per_rev, shaft_frequency_hz=self.shaft_frequency_hz)
 
     def to_pandas(self):
-        """DataFrame indexed by ``angle_deg`` with the four signals as columns."""
+        """DataFrame indexed by ``angle_deg`` with the four signals as columns.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         import pandas as pd
 
         return pd.DataFrame(
@@ -102,7 +129,7 @@ def _order_amplitudes(x: np.ndarray) -> np.ndarray:
     return amplitude
 
 
-def pulse_times(tacho, fs, threshold: float | None = None) -> np.ndarray:
+def pulse_times(tacho: ArrayLike, fs: float, threshold: float | None = None) -> np.ndarray:
     """Times of the rising edges of a once-per-revolution pulse signal [s].
 
     Parameters
@@ -119,6 +146,19 @@ def pulse_times(tacho, fs, threshold: float | None = None) -> np.ndarray:
     ndarray
         Upward crossing times, linearly interpolated between samples [s], first sample at
         t = 0.
+
+    Examples
+    --------
+    A once-per-revolution pulse at 30 Hz, high during the first tenth of each revolution:
+
+    >>> import numpy as np
+    >>> from geardyn.signals import pulse_times
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> tacho = (np.mod(30.0 * t, 1.0) < 0.1).astype(float)
+    >>> times = pulse_times(tacho, fs)
+    >>> bool(np.allclose(np.diff(times), 1 / 30, atol=1 / fs))
+    True
     """
     x = as_signal("tacho", tacho)
     fs = require_fs(fs)
@@ -185,8 +225,10 @@ def _default_points(samples_per_rev: float, teeth: int) -> int:
     return int(teeth * np.ceil(samples_per_rev / teeth - 1e-9))
 
 
-def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, points_per_rev=None,
-        *, teeth, remove_shaft_orders: int = 0, n_mesh_harmonics: int | None = None) -> TSA:
+def tsa(signal: ArrayLike, fs: float, shaft_frequency_hz: float | None = None,
+        tacho: ArrayLike | None = None, revolutions: int | None = None,
+        points_per_rev: int | None = None, *, teeth: int, remove_shaft_orders: int = 0,
+        n_mesh_harmonics: int | None = None) -> TSA:
     r"""Time-synchronous average over whole revolutions, resampled in shaft angle.
 
     Parameters
@@ -211,7 +253,7 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
         Tooth count z of the gear on this shaft: the mesh orders are h z.
     remove_shaft_orders : int
         Also remove shaft orders 1 .. n from the residual and difference (Zakrajsek's variant
-        removes the shaft frequency and its low harmonics); default 0, REFERENCES section 9.
+        removes the shaft frequency and its low harmonics); default 0 (Zakrajsek et al. 1993).
     n_mesh_harmonics : int, optional
         Mesh harmonics in the regular signal; default all below the average's Nyquist order N/2.
 
@@ -235,7 +277,7 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
     or :math:`1/R` (lines of other shafts; exactly 0 for orders k + p/q when q divides R).
     Regular, residual and difference signals are formed by zeroing DFT bins of x: y keeps
     orders :math:`hz`; r drops order 0 and orders :math:`hz`; d also drops orders
-    :math:`hz \pm 1` (REFERENCES section 9).
+    :math:`hz \pm 1` (user guide, :doc:`/signals`).
 
     References
     ----------
@@ -246,6 +288,23 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
        Meeting of the Society for Machinery Failure Prevention Technology, pp. 623-634, 2000.
     .. [3] M. Unser, "Splines: a perfect fit for signal and image processing," IEEE Signal
        Process. Mag., vol. 16, no. 6, pp. 22-38, 1999.
+
+    Examples
+    --------
+    A mesh tone buried in noise of the same RMS: averaging R = 29 revolutions divides the noise
+    by about sqrt(R), while the synchronous tone stays.
+
+    >>> import numpy as np
+    >>> from geardyn import signals
+    >>> fs = 51200.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> tone = np.cos(2 * np.pi * 690 * t)
+    >>> noisy = tone + np.random.default_rng(0).normal(0.0, 1.0, t.size)
+    >>> average = signals.tsa(noisy, fs, shaft_frequency_hz=30.0, teeth=23)
+    >>> average.revolutions
+    29
+    >>> bool(abs(np.std(average.residual) * np.sqrt(average.revolutions) - 1.0) < 0.15)
+    True
     """
     x = as_signal("signal", signal)
     fs = require_fs(fs)
@@ -324,7 +383,8 @@ def tsa(signal, fs, shaft_frequency_hz=None, tacho=None, revolutions=None, point
                      remove_shaft_orders=remove_shaft_orders, n_mesh_harmonics=n_mesh_harmonics)
 
 
-def decompose(average, teeth, *, revolutions: int = 1, shaft_frequency_hz: float = 1.0,
+def decompose(average: ArrayLike, teeth: int, *, revolutions: int = 1,
+              shaft_frequency_hz: float = 1.0,
               remove_shaft_orders: int = 0, n_mesh_harmonics: int | None = None) -> TSA:
     """Build a :class:`TSA` from an average already on one revolution (e.g. a simulation).
 
@@ -338,6 +398,23 @@ def decompose(average, teeth, *, revolutions: int = 1, shaft_frequency_hz: float
         Revolutions that were averaged (recorded only).
     shaft_frequency_hz : float
         Shaft frequency [Hz] (recorded, for the order spectrum's frequency axis).
+
+    Returns
+    -------
+    TSA
+        The average and its regular, residual and difference signals.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.signals import decompose
+    >>> angle = 2 * np.pi * np.arange(512) / 512
+    >>> x = np.cos(23 * angle) + 0.1 * np.cos(22 * angle) + 0.01 * np.sin(3 * angle)
+    >>> parts = decompose(x, teeth=23)
+    >>> bool(np.allclose(parts.regular, np.cos(23 * angle)))   # the mesh harmonic
+    True
+    >>> bool(np.allclose(parts.difference, 0.01 * np.sin(3 * angle)))   # minus its sidebands
+    True
     """
     x = as_signal("average", average, min_length=4)
     teeth = require_int("teeth", teeth, low=1)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignWarning
 from geardyn._validate import require_positive
@@ -12,7 +13,7 @@ from geardyn._validate import require_positive
 __all__ = ["FIT_RANGE", "foundation_coefficients", "foundation_compliance"]
 
 # Rows L*, M*, P*, Q*; columns A..F of X* = A/theta_f^2 + B h_fi^2 + C h_fi/theta_f
-# + D/theta_f + E h_fi + F  (Sainsot et al. 2004, table 1; REFERENCES section 3).
+# + D/theta_f + E h_fi + F  (Sainsot et al. 2004, table 1).
 _COEFFICIENTS = np.array(
     [
         [-5.574e-5, -1.9986e-3, -2.3015e-4, 4.7702e-3, 0.0271, 6.8045],
@@ -56,7 +57,22 @@ def foundation_coefficients(root_half_angle: float,
     ----------
     .. [1] P. Sainsot, P. Velex and O. Duverger, "Contribution of gear body to tooth
        deflections - a new bidimensional analytical formula," J. Mech. Des., vol. 126,
-       no. 4, pp. 748-752, 2004.
+       no. 4, pp. 748-752, 2004. :doi:`10.1115/1.1758252`
+
+    Examples
+    --------
+    The seed's pinion (theta_f = 0.131 rad, just outside the fit's range, which warns):
+
+    >>> import warnings
+    >>> import geardyn
+    >>> from geardyn.stiffness import foundation_coefficients
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("ignore")
+    ...     coefs = foundation_coefficients(pinion.root_half_angle,
+    ...                                     pinion.root_radius / pinion.bore_radius)
+    >>> [round(c, 4) for c in coefs]   # L*, M*, P*, Q*
+    [6.8812, 1.1883, 2.6739, 0.4766]
     """
     theta = require_positive("root_half_angle", root_half_angle)
     h_fi = require_positive("rim_ratio", rim_ratio)
@@ -78,8 +94,8 @@ def foundation_coefficients(root_half_angle: float,
 
 
 def foundation_compliance(
-    load_angle,
-    load_line_height,
+    load_angle: ArrayLike,
+    load_line_height: ArrayLike,
     root_thickness: float,
     face_width: float,
     youngs_modulus: float,
@@ -120,6 +136,18 @@ def foundation_compliance(
     References
     ----------
     .. [1] P. Sainsot, P. Velex and O. Duverger, J. Mech. Des. 126:748-752, 2004.
+
+    Examples
+    --------
+    A load line crossing the centre line higher up (larger u_f) bends the body more:
+
+    >>> import numpy as np
+    >>> from geardyn.stiffness import foundation_compliance
+    >>> c = foundation_compliance(np.radians(20.0), np.array([1e-3, 2e-3]), root_thickness=4e-3,
+    ...                           face_width=20e-3, youngs_modulus=2.26e11,
+    ...                           root_half_angle=0.1, rim_ratio=2.0)
+    >>> bool(c[1] > c[0] > 0)
+    True
     """
     s_f = require_positive("root_thickness", root_thickness)
     width = require_positive("face_width", face_width)

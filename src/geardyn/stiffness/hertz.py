@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from geardyn._validate import require_in_range, require_positive
 
@@ -10,7 +11,7 @@ __all__ = ["hertz_stiffness"]
 
 
 def hertz_stiffness(
-    contact_width,
+    contact_width: ArrayLike,
     youngs_modulus: float,
     poisson_ratio: float,
     youngs_modulus_2: float | None = None,
@@ -41,13 +42,25 @@ def hertz_stiffness(
     .. math:: k_h = \frac{\pi W}{2\,[(1-\nu_1^2)/E_1 + (1-\nu_2^2)/E_2]}
               \;\overset{\text{same material}}{=}\; \frac{\pi E W}{4 (1-\nu^2)}
 
-    It appears exactly once per tooth pair in the pair compliance (REFERENCES section 3).
+    It appears exactly once per tooth pair in the pair compliance (user guide, :doc:`/stiffness`).
 
     References
     ----------
     .. [1] D. C. H. Yang and J. Y. Lin, "Hertzian damping, tooth friction and bending
        elasticity in gear impact dynamics," J. Mech. Transm. Autom. Des., vol. 109, no. 2,
        pp. 189-196, 1987.
+
+    Examples
+    --------
+    Two steel teeth over a 20 mm face: k_h = pi E W / (4 (1 - nu^2)).
+
+    >>> import math
+    >>> from geardyn.stiffness import hertz_stiffness
+    >>> k_h = hertz_stiffness(20e-3, 206e9, 0.3)
+    >>> math.isclose(k_h, math.pi * 206e9 * 20e-3 / (4 * (1 - 0.3**2)))
+    True
+    >>> f"{k_h:.4e} N/m"
+    '3.5559e+09 N/m'
     """
     e1 = require_positive("youngs_modulus", youngs_modulus)
     nu1 = require_in_range("poisson_ratio", poisson_ratio, 0.0, 0.5, high_open=True)

@@ -1,7 +1,8 @@
 """Tooth compliance by the potential energy method: the tooth as a non-uniform cantilever.
 
-The beam integrals of REFERENCES section 3 are written through four cumulative section
-integrals along the centre line, measured from the root section y0 (u = y - y0):
+The beam integrals of the potential-energy model (user guide: stiffness) are written through
+four cumulative section integrals along the centre line, measured from the root section y0
+(u = y - y0):
 
     M_k(d) = integral_0^d u^k / I(u) du   (k = 0, 1, 2),     N(d) = integral_0^d 1 / A(u) du.
 
@@ -22,13 +23,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_choice, require_finite_array, require_instance, require_int
-from geardyn.geometry.spec import Gear
+from geardyn.geometry.spec import Gear, Material
 from geardyn.stiffness.foundation import foundation_compliance
 
 __all__ = [
@@ -47,7 +50,7 @@ __all__ = [
 
 ROOT_MODELS = ("trochoid", "simplified")
 ELASTICITY = ("plane_strain", "plane_stress")
-SHEAR_FACTOR = 1.2  # Timoshenko shear coefficient of a rectangular section (REFERENCES 3)
+SHEAR_FACTOR = 1.2  # Timoshenko shear coefficient of a rectangular section
 
 # Default grid: converged to < 1e-6 relative on the reference pair (tests/stiffness).
 GAUSS_POINTS = 8
@@ -180,11 +183,34 @@ def beam_compliance(integrals: np.ndarray, d, h, load_angle, youngs_modulus, she
     return bending, shear, axial
 
 
-def effective_moduli(material, elasticity: str = "plane_strain") -> tuple[float, float]:
+def effective_moduli(material: Material, elasticity: str = "plane_strain") -> tuple[float, float]:
     """(E', G) [Pa]: E' = E / (1 - nu^2) in plane strain, E in plane stress; G = E / (2(1 + nu)).
 
     The in-plane shear modulus is the same in both states (epsilon_z = 0 does not couple to
     in-plane shear), so only the normal-stress terms (bending, axial, foundation) change.
+
+    Parameters
+    ----------
+    material : Material
+        E and nu of the gear.
+    elasticity : {"plane_strain", "plane_stress"}, optional
+        The plane state of the tooth slice (plane strain for a face width large against the
+        module, the default).
+
+    Returns
+    -------
+    e_eff, g : float
+        Effective Young's modulus E' and shear modulus G [Pa].
+
+    Examples
+    --------
+    >>> from geardyn.geometry import STEEL
+    >>> from geardyn.stiffness import effective_moduli
+    >>> e_eff, g = effective_moduli(STEEL)
+    >>> round(e_eff / 206e9 * (1 - 0.3**2), 12), round(g / 1e9, 3)   # E / (1 - nu^2); G
+    (1.0, 79.231)
+    >>> effective_moduli(STEEL, "plane_stress")[0] == STEEL.youngs_modulus
+    True
     """
     require_choice("elasticity", elasticity, ELASTICITY)
     e, nu = material.youngs_modulus, material.poisson_ratio
@@ -392,6 +418,14 @@ class ToothCompliance:
         centre line [m].
     u_f : ndarray
         Height above the root circle where the load line crosses the centre line [m].
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> c = geardyn.tooth_compliance(pinion, 0.023)
+    >>> f"{float(c.total):.4e} m/N"
+    '1.4926e-09 m/N'
     """
 
     bending: np.ndarray
@@ -439,8 +473,9 @@ def _compliance_from(gear, grid, integrals, contact_radius, elasticity):
     return ToothCompliance(bending, shear, axial, np.asarray(foundation), load_angle, d, h, u_f)
 
 
-def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
-                     elasticity: str = "plane_strain", faults=(), gauss_points: int = GAUSS_POINTS,
+def tooth_compliance(gear: Gear, contact_radius: ArrayLike, *, root: str = "trochoid",
+                     elasticity: str = "plane_strain", faults: Any = (),
+                     gauss_points: int = GAUSS_POINTS,
                      fillet_segments: int = FILLET_SEGMENTS,
                      involute_segments: int = INVOLUTE_SEGMENTS, model: str = "pe",
                      mesh=None) -> ToothCompliance:
@@ -501,6 +536,19 @@ def tooth_compliance(gear, contact_radius, *, root: str = "trochoid",
        time-varying mesh stiffness of spur gears," 1987; X. Tian, "Dynamic simulation of
        spur gear with tooth root crack," MSc thesis, U. Alberta, 2004.
     .. [2] P. Sainsot, P. Velex and O. Duverger, J. Mech. Des. 126:748-752, 2004.
+
+    Examples
+    --------
+    The compliance of the seed's pinion tooth grows as the load moves out to the tip:
+
+    >>> import numpy as np
+    >>> import geardyn
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> c = geardyn.tooth_compliance(pinion, np.array([0.0218, 0.023, 0.0245]))
+    >>> bool(np.all(np.diff(c.total) > 0))
+    True
+    >>> bool(np.allclose(c.total, c.bending + c.shear + c.axial + c.foundation))
+    True
     """
     from geardyn.faults import as_faults
 
@@ -573,15 +621,42 @@ def _quad_beam(gear, radius, e_eff, g_mod):
             alpha, y_load - y0, h)
 
 
-def tooth_compliance_quad(gear, contact_radius, *,
+def tooth_compliance_quad(gear: Gear, contact_radius: ArrayLike, *,
                           elasticity: str = "plane_strain") -> ToothCompliance:
     """Straightforward reference: every beam integral by ``scipy.integrate.quad`` in y.
 
-    Integrates REFERENCES section 3 term by term at each contact radius with
-    ``gear.half_thickness(y)`` (the geometry's own inversion), splitting at the form point.
-    Slow (hundreds of integrand calls per term and position); an independent check of
-    :func:`tooth_compliance` (``root="trochoid"``, healthy tooth) and the baseline of
-    ``benchmarks/bench_tvms.py``.
+    Integrates the beam terms of the potential-energy model (user guide, :doc:`/stiffness`)
+    one by one at each contact radius with ``gear.half_thickness(y)`` (the geometry's own
+    inversion), splitting at the form point. Slow (hundreds of integrand calls per term and
+    position); an independent check of :func:`tooth_compliance` (``root="trochoid"``, healthy
+    tooth) and the baseline of ``benchmarks/bench_tvms.py``.
+
+    Parameters
+    ----------
+    gear : Gear
+        The gear whose tooth is loaded.
+    contact_radius : float or array_like
+        Radii of the contact point on the involute [m].
+    elasticity : {"plane_strain", "plane_stress"}, optional
+        As for :func:`tooth_compliance`.
+
+    Returns
+    -------
+    ToothCompliance
+        The same terms as :func:`tooth_compliance`.
+
+    Examples
+    --------
+    The Gauss-Legendre rule of :func:`tooth_compliance` agrees with adaptive quadrature:
+
+    >>> import numpy as np
+    >>> import geardyn
+    >>> from geardyn.stiffness import tooth_compliance, tooth_compliance_quad
+    >>> pinion = geardyn.Gear(teeth=23, module=2e-3, face_width=20e-3, bore_radius=10e-3)
+    >>> radii = np.array([0.022, 0.024])
+    >>> exact = tooth_compliance_quad(pinion, radii).beam
+    >>> bool(np.allclose(tooth_compliance(pinion, radii).beam, exact, rtol=1e-8))
+    True
     """
     e_eff, g_mod = effective_moduli(gear.material, elasticity)
     radii = np.atleast_1d(np.asarray(contact_radius, float)).ravel()
