@@ -483,10 +483,24 @@ def read_toml(path: str | Path, kind: str = "config") -> dict:
     naming the file (``kind``: what the file is, for the message)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except OSError as exc:
         raise GearDesignError(f"{kind} file {str(path)!r} cannot be read: {exc.strerror}") from None
-    return _loads(text, path.name)
+    return _loads(_decode(data, f"{kind} file {str(path)!r}"), path.name)
+
+
+def _decode(data: bytes, what: str) -> str:
+    """TOML is UTF-8; a UTF-8 byte-order mark (Windows editors write one) is dropped."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise GearDesignError(f"{what} must be UTF-8 text; got UTF-16 (it starts with a UTF-16 "
+                              "byte-order mark): re-save it as UTF-8")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise GearDesignError(
+            f"{what} must be UTF-8 text; got byte 0x{data[exc.start]:02x} at offset {exc.start} "
+            f"(line {line}), which is not UTF-8: re-save it as UTF-8") from None
 
 
 def _loads(text: str, source: str) -> dict:

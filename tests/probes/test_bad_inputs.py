@@ -313,6 +313,8 @@ def _files(tmp: Path) -> SimpleNamespace:
     (tmp / "bad_key.toml").write_text("[system]\npinion_mas = 1.0\n")
     (tmp / "long.toml").write_text("[simulation]\nduration = 3600.0\n")
     (tmp / "fine.toml").write_text("[stiffness]\nrevolutions = 100000\npoints_per_mesh = 100000\n")
+    (tmp / "latin1.toml").write_bytes("[simulation]\nduration = 0.2 # café\n".encode("latin-1"))
+    (tmp / "utf16.toml").write_bytes("[simulation]\nduration = 0.2\n".encode("utf-16"))
     (tmp / "spec.toml").write_text(
         '[dataset]\nname = "probe"\nduration = 0.1\n[[cases]]\nlabel = "healthy"\n')
     return SimpleNamespace(**{p.stem: str(p) for p in tmp.iterdir()}, dir=str(tmp))
@@ -374,6 +376,10 @@ CLI = [
     ("simulate-out-is-a-file", lambda f: ["simulate", f.ok, "--out", f.a_file], "--out"),
     ("simulate-same-stem-twice", lambda f: ["simulate", f.ok, f.ok, "--out", f.dir], "configs"),
     ("simulate-config-typo", lambda f: ["simulate", f.bad_key, "--out", f.dir], "pinion_mas"),
+    ("simulate-latin-1-config", lambda f: ["simulate", f.latin1, "--out", f.dir], "UTF-8"),
+    ("simulate-utf-16-config", lambda f: ["simulate", f.utf16, "--out", f.dir], "UTF-16"),
+    ("tvms-latin-1-config", lambda f: ["tvms", "--config", f.latin1, "--out", f.dir], "latin1"),
+    ("dataset-latin-1-spec", lambda f: ["dataset", f.latin1, "--out", f.dir + "/s"], "UTF-8"),
     ("simulate-an-hour", lambda f: ["simulate", f.long, "--out", f.dir, "--no-plots"],
      "duration"),
     ("simulate-stiffness-too-fine", lambda f: ["simulate", f.fine, "--out", f.dir, "--no-plots"],

@@ -92,3 +92,15 @@ def test_failed_samples_are_said_even_with_quiet_and_all_failing_exits_1(
     assert out == ""
     [line] = err.strip().splitlines()  # one line, with the first failure's message
     assert line.startswith(said) and "FloatingPointError: probe: diverged" in line
+
+
+def test_a_config_saved_with_a_byte_order_mark_reads_as_without(tmp_path):
+    # Windows editors (Notepad) write UTF-8 with a BOM; tomllib saw "Invalid statement" at 1:1
+    from geardyn.config import load_simulation_config
+
+    text = "[simulation]\nduration = 0.25\n[operation]\npinion_speed_rpm = 1200.0\n"
+    (tmp_path / "plain.toml").write_bytes(text.encode())
+    (tmp_path / "bom.toml").write_bytes(b"\xef\xbb\xbf" + text.encode())
+    plain, bom = (load_simulation_config(tmp_path / n) for n in ("plain.toml", "bom.toml"))
+    assert bom.to_dict() == plain.to_dict()
+    assert bom.simulation.duration == 0.25
