@@ -317,6 +317,17 @@ def _files(tmp: Path) -> SimpleNamespace:
     (tmp / "utf16.toml").write_bytes("[simulation]\nduration = 0.2\n".encode("utf-16"))
     (tmp / "spec.toml").write_text(
         '[dataset]\nname = "probe"\nduration = 0.1\n[[cases]]\nlabel = "healthy"\n')
+    spec = '[dataset]\nname = "probe"\nduration = 0.1\n'
+    (tmp / "tooth50.toml").write_text(spec + '[[cases]]\nlabel = "m"\n[[cases.faults]]\n'
+                                      'type = "missing"\ntooth = [0, 50]\n')
+    (tmp / "crack9.toml").write_text(spec + '[[cases]]\nlabel = "c"\n[[cases.faults]]\n'
+                                     'type = "crack"\ndepth = [1e-3, 9e-3]\n')
+    (tmp / "torque.toml").write_text(spec + "[axes]\npinion_torque = [20.0, 1e9]\n")
+    (tmp / "huge.toml").write_text(
+        spec + "samples_per_combination = 100000\n[axes]\npinion_torque = "
+        '{random = "uniform", low = 5.0, high = 20.0, count = 100000}\n')
+    (tmp / "disk.toml").write_text(  # 1e5 samples of an hour at 51.2 kHz: 74 TB of float32
+        spec.replace("0.1", "3600.0") + "samples_per_combination = 100000\n")
     return SimpleNamespace(**{p.stem: str(p) for p in tmp.iterdir()}, dir=str(tmp))
 
 
@@ -395,6 +406,14 @@ CLI = [
      "--scheduler"),
     ("dataset-workers-zero", lambda f: ["dataset", f.spec, "--out", f.dir + "/s", "-j", "0"],
      "--workers"),
+    ("dataset-tooth-50-of-23", lambda f: ["dataset", f.tooth50, "--out", f.dir + "/s"],
+     "tooth"),
+    ("dataset-crack-9-mm", lambda f: ["dataset", f.crack9, "--out", f.dir + "/s"], "depth"),
+    ("dataset-torque-1e9", lambda f: ["dataset", f.torque, "--out", f.dir + "/s"],
+     "pinion_torque"),
+    ("dataset-1e10-samples", lambda f: ["dataset", f.huge, "--out", f.dir + "/s"],
+     "samples_per_combination"),
+    ("dataset-74-tb-store", lambda f: ["dataset", f.disk, "--out", f.dir + "/s"], "--out"),
     ("dataset-out-under-a-file", lambda f: ["dataset", f.spec, "--out", f.a_file + "/s.zarr"],
      "--out"),
     # analyze: measured files (readers of issue 14), options that contradict the file

@@ -18,12 +18,17 @@ from typing import Any
 
 import numpy as np
 
+from geardyn._errors import GearDesignError
+from geardyn._validate import require_memory
 from geardyn.config import FAULT_TYPES
 from geardyn.datasets.spec import AXES, Random, SweepSpec
 
-__all__ = ["Plan", "Task", "plan_sweep"]
+__all__ = ["Plan", "Task", "check_plan", "count_samples", "plan_sweep"]
 
 _OPERATING = ("pinion_speed_rpm", "pinion_torque", "friction_coefficient")
+# memory of the plan per sample while it is built: its label row (a dict of ~15 entries) and
+# its share of the task tuples (tracemalloc peak 487 B for a one-case spec)
+_BYTES_PER_SAMPLE = 600
 
 
 @dataclass(frozen=True)
@@ -117,8 +122,39 @@ def _base(spec: SweepSpec) -> tuple[dict[str, float], dict[str, Any]]:
     return {k: float(getattr(system, k)) for k in _OPERATING}, _plain(system)
 
 
+def _count(value: Any) -> int:
+    if isinstance(value, Random):
+        return int(value.count)
+    return len(value) if isinstance(value, tuple) else 1
+
+
+def count_samples(spec: SweepSpec) -> int:
+    """Samples in the dataset of ``spec``, counted without expanding it."""
+    per_case = 0
+    for case in spec.cases:
+        grid = 1
+        for fault in case.faults:
+            for name, value in fault.items():
+                if name != "type":
+                    grid *= _count(value)
+        per_case += grid
+    axes = math.prod(_count(spec.axes[k]) for k in AXES if k in spec.axes)
+    return per_case * axes * spec.samples_per_combination
+
+
 def plan_sweep(spec: SweepSpec) -> Plan:
-    """Expand ``spec`` into its tasks and per-sample label columns (cheap: no simulation)."""
+    """Expand ``spec`` into its tasks and per-sample label columns (cheap: no simulation).
+
+    Raises
+    ------
+    GearDesignError
+        If the plan alone would not fit in memory (``geardyn._validate.memory_limit``).
+    """
+    n = count_samples(spec)
+    require_memory("the dataset plan", float(n) * _BYTES_PER_SAMPLE,
+                   {"samples_per_combination": spec.samples_per_combination},
+                   f"{n:.3g} samples = cases x fault-field grids x axes x "
+                   "samples_per_combination: the axes' counts count too")
     axes = {k: _draw(spec, f"axes.{k}", spec.axes[k]) if k in spec.axes else (None,) for k in AXES}
     if "snr_db" not in spec.axes:
         axes["snr_db"] = (math.inf,)
@@ -180,3 +216,56 @@ def plan_sweep(spec: SweepSpec) -> Plan:
         else:
             coords[name] = np.array([math.nan if v is None else float(v) for v in column])
     return Plan(spec, tuple(tasks), coords, base_system)
+
+
+def check_plan(plan: Plan) -> None:
+    """Refuse, before any store or worker exists, a sample that could only fail.
+
+    Every distinct fault combination is checked against the gear pair (tooth numbers, a crack
+    through the tooth, a pit off the flank...: ``geardyn.faults.check_faults``) and every
+    distinct operating point against the system's limits (``GearSystem`` ranges, and the
+    torque whose static mesh deflection exceeds 5 % of the module: ``simulate`` refuses it),
+    so that a spec with ``tooth = [0, 50]`` on a 23-tooth pinion, a 9 mm crack or a torque of
+    1e9 N m is an error now rather than a store of failed samples.
+    """
+    import geardyn.faults as fault_specs
+    from geardyn.config import parse_simulation_config
+    from geardyn.dynamics.simulate import check_load
+    from geardyn.faults import check_faults
+    from geardyn.stiffness.tvms import mesh_stiffness
+
+    spec = plan.spec
+    system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
+    k_mean = None
+    seen_faults: set = set()
+    seen_operating: set = set()
+    for task in plan.tasks:
+        where = f"{spec.source}: cases[{_case_index(spec, task.case)}] ({task.case!r})"
+        key = tuple(tuple(sorted(f.items())) for f in task.faults)
+        if key not in seen_faults:
+            seen_faults.add(key)
+            try:
+                built = tuple(getattr(fault_specs, FAULT_TYPES[f["type"]][0])(
+                    **{k: v for k, v in f.items() if k != "type"}) for f in task.faults)
+                check_faults(system.pair, built)
+            except GearDesignError as exc:
+                raise GearDesignError(f"{where} with {_fields(task.faults)}: {exc}") from None
+        op = tuple(sorted(task.operating.items()))
+        if op not in seen_operating:
+            seen_operating.add(op)
+            try:
+                run = dataclasses.replace(system, **task.operating)
+                if k_mean is None:  # the healthy record's mean: faults only lower it
+                    k_mean = mesh_stiffness(system.pair).mean
+                check_load(run, k_mean)
+            except GearDesignError as exc:
+                given = ", ".join(f"{k} = {v:g}" for k, v in task.operating.items())
+                raise GearDesignError(f"{spec.source}: axes ({given}): {exc}") from None
+
+
+def _case_index(spec: SweepSpec, label: str) -> int:
+    return next(i for i, case in enumerate(spec.cases) if case.label == label)
+
+
+def _fields(faults: tuple[dict, ...]) -> str:
+    return "; ".join(", ".join(f"{k} = {v!r}" for k, v in f.items()) for f in faults) or "none"

@@ -20,7 +20,7 @@ from typing import Any
 
 from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import require_int
-from geardyn.datasets.plan import Plan, Task, plan_sweep
+from geardyn.datasets.plan import Plan, Task, check_plan, plan_sweep
 from geardyn.datasets.sample import run_task, simulate_task
 from geardyn.datasets.spec import SweepSpec, load_spec
 from geardyn.datasets.store import DONE, FAILED, PENDING, StoreLock, StoreWriter, create_or_resume
@@ -278,10 +278,39 @@ def make_dataset(
                               f"got {scheduler!r}")
     fn = task_function or simulate_task
     plan = plan_sweep(spec)  # builds the base system: a bad base is refused here
+    if task_function is None:  # geardyn's own simulation: its faults and limits, before any run
+        check_plan(plan)
+    _require_disk(plan, Path(out))
     path = create_or_resume(plan, out)
     with StoreLock(path):
         return _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console,
                     start)
+
+
+def _require_disk(plan: Plan, out: Path) -> None:
+    """Refuse a store that cannot fit on its disk: its signals, uncompressed (noisy floats do
+    not compress), against the free space where it will be written."""
+    import shutil
+
+    import numpy as np
+
+    from geardyn._validate import format_bytes
+    from geardyn.datasets.store import n_time
+
+    spec = plan.spec
+    need = plan.n_samples * n_time(spec) * len(spec.signals) * np.dtype(spec.dtype).itemsize
+    where = out
+    while not where.exists() and where != where.parent:
+        where = where.parent
+    free = shutil.disk_usage(where).free
+    if out.exists():
+        return  # a resume: the store's arrays are already allocated
+    if need > free:
+        raise GearDesignError(
+            f"--out needs about {format_bytes(need)} for the signals ({plan.n_samples} samples x "
+            f"{n_time(spec)} points x {len(spec.signals)} signals x {spec.dtype}) and "
+            f"{str(where)!r} has {format_bytes(free)} free: lower samples_per_combination, the "
+            f"axes' counts or duration, or write elsewhere; got --out {str(out)!r}")
 
 
 def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console, start):

@@ -39,8 +39,8 @@ from geardyn.dynamics.model import DOF_NAMES, GearSystem
 from geardyn.dynamics.response import Response, _Channels
 from geardyn.faults import as_faults, fault_period_revolutions
 
-__all__ = ["Response", "SimulationDivergedError", "mesh_table", "simulate", "simulate_batch",
-           "static_deflection"]
+__all__ = ["Response", "SimulationDivergedError", "check_load", "mesh_table", "simulate",
+           "simulate_batch", "static_deflection"]
 
 STEP_OMEGA = 0.5        # omega_max * dt for the default step
 STABLE_OMEGA = 2.0      # largest omega_max * dt accepted for a user step (RK4 limit ~2.83)
@@ -300,7 +300,7 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     stiffness, faults = _record_for(system, faults, stiffness)
     table, period = mesh_table(stiffness, system.pair)
     k_max, k_mean = float(table[0].max()), float(table[0].mean())
-    _require_load(system, k_mean)
+    check_load(system, k_mean)
     c_mesh = system.mesh_damping(k_mean)
     params = _pack_params(system, c_mesh, period)
 
@@ -426,7 +426,7 @@ def _require_run_memory(system: GearSystem, duration: float, settle, fs: float,
                    f"{n_store:.3g} stored states = (settle + duration) x {oversample} x fs")
 
 
-def _require_load(system: GearSystem, k_mean: float) -> None:
+def check_load(system: GearSystem, k_mean: float) -> None:
     """Refuse a torque whose static mesh deflection y = T_p / (r_bp k_mean) exceeds 5 % of the
     module: the linear elastic tooth of the stiffness model is then far outside its range, and
     a steel tooth has broken long before (a nominal root stress F_t Y_FS / (b m) of 500 MPa,
