@@ -147,8 +147,8 @@ def test_specs_are_frozen_hashable_picklable():
     (dict(dedendum_coef=0.9), r"dedendum_coef must be in \(1, 3\]; got 0.9"),
     (dict(tip_radius_coef=0.6), r"tip_radius_coef must be in \[0, 0.47\d*\]; got 0.6 \(the "
                                 r"upper bound is the full round tip"),
-    (dict(bore_radius=20.5e-3), r"bore_radius must be in \(0, 0.0205\) m; got 0.0205"),
-    (dict(bore_radius=0.0), r"bore_radius must be in \(0, 0.0205\) m; got 0.0"),
+    (dict(bore_radius=20.5e-3), r"bore_radius must be in \[0.000205, 0.0205\) m; got 0.0205"),
+    (dict(bore_radius=0.0), r"bore_radius must be in \[0.000205, 0.0205\) m; got 0.0"),
     (dict(material="steel"), r"material must be a geardyn.Material; got str"),
     (dict(teeth=12, profile_shift=1.0), r"profile_shift must be < 0.8202 for teeth=12.*pointed"),
     (dict(teeth=8, profile_shift=-1.5), r"profile_shift must be > -1.2412 for the tip circle"),

@@ -32,6 +32,7 @@ from geardyn import (
     tooth_compliance,
 )
 from geardyn import signals as sg
+from geardyn.dynamics.housing import Housing
 from geardyn.faults import check_faults, parse_fault
 
 NAN, INF = math.nan, math.inf
@@ -265,6 +266,10 @@ API = [
      "time_step"),
     ("duration-below-one-sample", lambda c: simulate(c.system, 1e-300, stiffness=c.record),
      "duration"),
+    ("bore-1e-300", lambda c: _gear(bore_radius=1e-300), "bore_radius"),
+    ("housing-undamped", lambda c: dataclasses.replace(c.response, system=dataclasses.replace(
+        c.system, housing=Housing(20.0, mount_frequency_hz=300.0, damping_ratio=0.0))).signal(
+        location="housing"), "damping_ratio"),
     ("default-settle-of-a-frozen-mesh", lambda c: simulate(dataclasses.replace(
         c.system, pinion_speed_rpm=1e-6), 0.01, stiffness=c.record), "settle"),
 ]
@@ -313,6 +318,7 @@ def _files(tmp: Path) -> SimpleNamespace:
     (tmp / "bad_key.toml").write_text("[system]\npinion_mas = 1.0\n")
     (tmp / "long.toml").write_text("[simulation]\nduration = 3600.0\n")
     (tmp / "fine.toml").write_text("[stiffness]\nrevolutions = 100000\npoints_per_mesh = 100000\n")
+    (tmp / "unloaded.toml").write_text("[operation]\npinion_torque = 0.0\n")
     (tmp / "latin1.toml").write_bytes("[simulation]\nduration = 0.2 # café\n".encode("latin-1"))
     (tmp / "utf16.toml").write_bytes("[simulation]\nduration = 0.2\n".encode("utf-16"))
     (tmp / "spec.toml").write_text(
@@ -387,6 +393,7 @@ CLI = [
     ("simulate-out-is-a-file", lambda f: ["simulate", f.ok, "--out", f.a_file], "--out"),
     ("simulate-same-stem-twice", lambda f: ["simulate", f.ok, f.ok, "--out", f.dir], "configs"),
     ("simulate-config-typo", lambda f: ["simulate", f.bad_key, "--out", f.dir], "pinion_mas"),
+    ("simulate-unloaded", lambda f: ["simulate", f.unloaded, "--out", f.dir], "pinion_torque"),
     ("simulate-latin-1-config", lambda f: ["simulate", f.latin1, "--out", f.dir], "UTF-8"),
     ("simulate-utf-16-config", lambda f: ["simulate", f.utf16, "--out", f.dir], "UTF-16"),
     ("tvms-latin-1-config", lambda f: ["tvms", "--config", f.latin1, "--out", f.dir], "latin1"),

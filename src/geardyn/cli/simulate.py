@@ -143,6 +143,10 @@ def _require_analysable(cfg, system, option: str | None) -> None:
     from geardyn.signals.sidebands import BINS_PER_SIDEBAND
 
     settings = cfg.simulation
+    if system.pinion_torque < 1e-6:  # the response scales with the load: none, no vibration
+        raise GearDesignError(
+            f"{cfg.source}: operation.pinion_torque must be >= 1e-06 N m for the analysis (an "
+            f"unloaded pair does not vibrate: its signal is zero); got {system.pinion_torque!r}")
     shaft_hz = system.pinion_speed_rpm / 60.0
     settle = 0.0 if settings.settle is None else settings.settle
     wait = (math.ceil(settle * shaft_hz - 1e-9) - settle * shaft_hz) / shaft_hz

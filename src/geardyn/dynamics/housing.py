@@ -258,10 +258,12 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
     freq = np.fft.rfftfreq(n, 1.0 / fs)
     spectrum = np.fft.rfft(force, axis=-1)
     if gears is None:
-        gain = housing.accelerance(freq)
-        if n % 2 == 0:
-            gain[-1] = gain[-1].real
-        return np.fft.irfft(spectrum * gain, n=n, axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # refused below
+            gain = housing.accelerance(freq)
+            if n % 2 == 0:
+                gain[-1] = gain[-1].real
+            acceleration = np.fft.irfft(spectrum * gain, n=n, axis=-1)
+        return _finite(acceleration, housing)
     if force.shape != (2, n):
         raise GearDesignError(f"bearing_force must be (2, n), rows x and y, with gears; got "
                               f"shape {force.shape}")
@@ -278,3 +280,17 @@ def housing_acceleration(bearing_force, fs: float, housing: Housing, gears=None,
     if n % 2 == 0:
         accel[:, -1] = accel[:, -1].real
     return np.fft.irfft(accel, n=n, axis=-1)
+
+
+def _finite(acceleration: np.ndarray, housing: Housing) -> np.ndarray:
+    """The periodic (steady-state) housing response exists only where the mount's receptance is
+    finite at every record frequency: an undamped mount resonating on a record line, or a mass or
+    mount so small that the FRF overflows, gives inf/NaN; refuse it instead of returning NaN."""
+    if not np.all(np.isfinite(acceleration)):
+        raise GearDesignError(
+            f"the housing response is not finite for Housing(mass={housing.mass!r}, "
+            f"mount_frequency_hz={housing.mount_frequency_hz!r}, damping_ratio="
+            f"{housing.damping_ratio!r}): damping_ratio must be > 0 and mass and "
+            "mount_frequency_hz of a real housing (kg, Hz), so that its periodic response at "
+            "every record frequency is finite; got non-finite values")
+    return acceleration

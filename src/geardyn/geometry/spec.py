@@ -185,8 +185,10 @@ class Gear:
                 f"{flank.ra:.6g} m); profile_shift must be >= {self._undercut_free_shift():.4f} "
                 "to avoid undercut")
         if self.bore_radius is not None:
-            set_("bore_radius", _in_range("bore_radius", self.bore_radius, 0.0, flank.rf, "m",
-                                          low_open=True, high_open=True))
+            # >= 1 % of the root radius: the Sainsot foundation fit is made for r_f / r_int up to
+            # 7 (warned beyond) and its polynomial in r_f / r_int overflows near 1e300
+            set_("bore_radius", _in_range("bore_radius", self.bore_radius, 0.01 * flank.rf,
+                                          flank.rf, "m", high_open=True))
         if flank.undercut:
             warnings.warn(
                 f"Gear(teeth={self.teeth}, profile_shift={self.profile_shift:g}) is undercut: "
