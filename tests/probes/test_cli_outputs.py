@@ -104,3 +104,28 @@ def test_a_config_saved_with_a_byte_order_mark_reads_as_without(tmp_path):
     plain, bom = (load_simulation_config(tmp_path / n) for n in ("plain.toml", "bom.toml"))
     assert bom.to_dict() == plain.to_dict()
     assert bom.simulation.duration == 0.25
+
+
+def test_a_resume_compares_specs_by_meaning_not_text(tmp_path):
+    # issue 13: writing a default out (mesh_damping_ratio = 0.07, the reference rig's) made a
+    # resume refuse the spec as changed; a real change must still be refused
+    from geardyn import GearDesignError
+    from geardyn.datasets import make_dataset, parse_spec
+
+    def spec(extra):
+        text = _SPEC + extra
+        import tomllib
+
+        return parse_spec(tomllib.loads(text), source="spec.toml")
+
+    fake = functools.partial(_failing_at, ())
+    out = tmp_path / "s.zarr"
+    first = make_dataset(spec(""), out, workers=1, task_function=fake, progress=False)
+    assert (first.done, first.computed) == (2, 2)
+    same = spec("[system]\nmesh_damping_ratio = 0.07\n[stiffness]\npoints_per_mesh = 200\n")
+    again = make_dataset(same, out, workers=1, task_function=fake, progress=False)
+    assert (again.done, again.computed) == (2, 0)  # resumed: nothing to do
+    with pytest.raises(GearDesignError, match=r"written by a different spec .*changed: "
+                                              r"system.mesh_damping_ratio"):
+        make_dataset(spec("[system]\nmesh_damping_ratio = 0.08\n"), out, workers=1,
+                     task_function=fake, progress=False)

@@ -29,6 +29,7 @@ import os
 import shutil
 import time
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
@@ -143,7 +144,7 @@ def create_or_resume(plan: Plan, path: str | Path) -> Path:
         if "spec_hash" not in attrs:
             raise GearDesignError(f"--out {str(path)!r} exists and is not a geardyn dataset; "
                                   "choose another path")
-        if attrs["spec_hash"] != spec.hash:
+        if attrs["spec_hash"] != spec.hash and not _same_meaning(attrs, plan):
             raise GearDesignError(
                 f"--out {str(path)!r} was written by a different spec (spec hash "
                 f"{attrs['spec_hash'][:12]} there, {spec.hash[:12]} now; changed: "
@@ -163,6 +164,38 @@ def create_or_resume(plan: Plan, path: str | Path) -> Path:
         shutil.rmtree(tmp, ignore_errors=True)
         return create_or_resume(plan, path)
     return path
+
+
+def _meaning(spec: SweepSpec, base_system: Any) -> str:
+    """A spec as what it means: the resolved base system (every GearSystem value) instead of the
+    tables that override the reference rig, and the stiffness options with their defaults."""
+    import dataclasses
+
+    from geardyn.datasets.spec import _BASE_TABLES
+    from geardyn.scenario import StiffnessOptions
+
+    tables = spec.to_dict()
+    base = {k: tables.pop(k) for k in _BASE_TABLES if k in tables}
+    stiffness = dataclasses.asdict(StiffnessOptions(**base.get("stiffness", {})))
+    return json.dumps({**tables, "stiffness": stiffness, "base_system": base_system},
+                      sort_keys=True, allow_nan=True)
+
+
+def _same_meaning(attrs: Mapping[str, Any], plan: Plan) -> bool:
+    """Whether the store's spec and ``plan``'s differ only in how they are written: a default
+    written out (``mesh_damping_ratio = 0.07``), a value in another notation, an override equal
+    to the reference rig's. Compared through the resolved system, never the text."""
+    import tomllib
+
+    from geardyn.datasets.spec import parse_spec
+
+    try:
+        old = parse_spec(tomllib.loads(attrs.get("spec_toml", "")), source="the stored spec")
+        stored_system = json.loads(attrs["base_system_json"])
+    except (GearDesignError, KeyError, TypeError, ValueError):
+        return False  # unreadable or from an older geardyn: compared by hash only
+    now = json.loads(json.dumps(plan.base_system, sort_keys=True))  # tuples as lists, as stored
+    return _meaning(old, stored_system) == _meaning(plan.spec, now)
 
 
 def _changed_keys(old_toml: str, spec: SweepSpec) -> str:
