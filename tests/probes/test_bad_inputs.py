@@ -32,6 +32,7 @@ from geardyn import (
     tooth_compliance,
 )
 from geardyn import signals as sg
+from geardyn.dynamics.housing import Housing
 from geardyn.faults import check_faults, parse_fault
 
 NAN, INF = math.nan, math.inf
@@ -265,6 +266,10 @@ API = [
      "time_step"),
     ("duration-below-one-sample", lambda c: simulate(c.system, 1e-300, stiffness=c.record),
      "duration"),
+    ("bore-1e-300", lambda c: _gear(bore_radius=1e-300), "bore_radius"),
+    ("housing-undamped", lambda c: dataclasses.replace(c.response, system=dataclasses.replace(
+        c.system, housing=Housing(20.0, mount_frequency_hz=300.0, damping_ratio=0.0))).signal(
+        location="housing"), "damping_ratio"),
     ("default-settle-of-a-frozen-mesh", lambda c: simulate(dataclasses.replace(
         c.system, pinion_speed_rpm=1e-6), 0.01, stiffness=c.record), "settle"),
 ]
@@ -313,8 +318,22 @@ def _files(tmp: Path) -> SimpleNamespace:
     (tmp / "bad_key.toml").write_text("[system]\npinion_mas = 1.0\n")
     (tmp / "long.toml").write_text("[simulation]\nduration = 3600.0\n")
     (tmp / "fine.toml").write_text("[stiffness]\nrevolutions = 100000\npoints_per_mesh = 100000\n")
+    (tmp / "unloaded.toml").write_text("[operation]\npinion_torque = 0.0\n")
+    (tmp / "latin1.toml").write_bytes("[simulation]\nduration = 0.2 # café\n".encode("latin-1"))
+    (tmp / "utf16.toml").write_bytes("[simulation]\nduration = 0.2\n".encode("utf-16"))
     (tmp / "spec.toml").write_text(
         '[dataset]\nname = "probe"\nduration = 0.1\n[[cases]]\nlabel = "healthy"\n')
+    spec = '[dataset]\nname = "probe"\nduration = 0.1\n'
+    (tmp / "tooth50.toml").write_text(spec + '[[cases]]\nlabel = "m"\n[[cases.faults]]\n'
+                                      'type = "missing"\ntooth = [0, 50]\n')
+    (tmp / "crack9.toml").write_text(spec + '[[cases]]\nlabel = "c"\n[[cases.faults]]\n'
+                                     'type = "crack"\ndepth = [1e-3, 9e-3]\n')
+    (tmp / "torque.toml").write_text(spec + "[axes]\npinion_torque = [20.0, 1e9]\n")
+    (tmp / "huge.toml").write_text(
+        spec + "samples_per_combination = 100000\n[axes]\npinion_torque = "
+        '{random = "uniform", low = 5.0, high = 20.0, count = 100000}\n')
+    (tmp / "disk.toml").write_text(  # 1e5 samples of an hour at 51.2 kHz: 74 TB of float32
+        spec.replace("0.1", "3600.0") + "samples_per_combination = 100000\n")
     return SimpleNamespace(**{p.stem: str(p) for p in tmp.iterdir()}, dir=str(tmp))
 
 
@@ -374,6 +393,11 @@ CLI = [
     ("simulate-out-is-a-file", lambda f: ["simulate", f.ok, "--out", f.a_file], "--out"),
     ("simulate-same-stem-twice", lambda f: ["simulate", f.ok, f.ok, "--out", f.dir], "configs"),
     ("simulate-config-typo", lambda f: ["simulate", f.bad_key, "--out", f.dir], "pinion_mas"),
+    ("simulate-unloaded", lambda f: ["simulate", f.unloaded, "--out", f.dir], "pinion_torque"),
+    ("simulate-latin-1-config", lambda f: ["simulate", f.latin1, "--out", f.dir], "UTF-8"),
+    ("simulate-utf-16-config", lambda f: ["simulate", f.utf16, "--out", f.dir], "UTF-16"),
+    ("tvms-latin-1-config", lambda f: ["tvms", "--config", f.latin1, "--out", f.dir], "latin1"),
+    ("dataset-latin-1-spec", lambda f: ["dataset", f.latin1, "--out", f.dir + "/s"], "UTF-8"),
     ("simulate-an-hour", lambda f: ["simulate", f.long, "--out", f.dir, "--no-plots"],
      "duration"),
     ("simulate-stiffness-too-fine", lambda f: ["simulate", f.fine, "--out", f.dir, "--no-plots"],
@@ -389,6 +413,14 @@ CLI = [
      "--scheduler"),
     ("dataset-workers-zero", lambda f: ["dataset", f.spec, "--out", f.dir + "/s", "-j", "0"],
      "--workers"),
+    ("dataset-tooth-50-of-23", lambda f: ["dataset", f.tooth50, "--out", f.dir + "/s"],
+     "tooth"),
+    ("dataset-crack-9-mm", lambda f: ["dataset", f.crack9, "--out", f.dir + "/s"], "depth"),
+    ("dataset-torque-1e9", lambda f: ["dataset", f.torque, "--out", f.dir + "/s"],
+     "pinion_torque"),
+    ("dataset-1e10-samples", lambda f: ["dataset", f.huge, "--out", f.dir + "/s"],
+     "samples_per_combination"),
+    ("dataset-74-tb-store", lambda f: ["dataset", f.disk, "--out", f.dir + "/s"], "--out"),
     ("dataset-out-under-a-file", lambda f: ["dataset", f.spec, "--out", f.a_file + "/s.zarr"],
      "--out"),
     # analyze: measured files (readers of issue 14), options that contradict the file
