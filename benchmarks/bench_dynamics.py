@@ -1,10 +1,13 @@
 """Speed of the 6-DOF integrator, as ratios against baselines run in the same process.
 
-1. ``simulate`` for 1 s of 51.2 kHz signal of the reference system: ratio to real time.
-2. The same equations (the kernel's right-hand side as plain Python, ``rhs.py_func``) under
-   ``scipy.integrate.solve_ivp`` (DOP853), its cost interpolated (log-log) at exactly our error
-   against a step/8 reference, timed on a 20 ms window and scaled to 1 s; compared with
-   ``simulate`` returning the same point samples, and with the full DAQ-filtered pipeline.
+1. ``simulate`` for 1 s of 51.2 kHz signal of the reference system with both integrators
+   (``integrator="events"``, the default, and ``"rk4"``), interleaved: ratio to real time, and
+   the budget split of a run (plan, kernel, point samples, filter, housing path).
+2. Each integrator's error against a step/16 reference, and the same equations (the kernel's
+   right-hand side as plain Python, ``rhs.py_func``) under ``scipy.integrate.solve_ivp``
+   (DOP853), its cost interpolated (log-log) at exactly that error, timed on a 20 ms window and
+   scaled to 1 s; compared with ``simulate`` returning the same point samples, and with the
+   full DAQ-filtered pipeline.
 3. ``simulate_batch`` throughput in signal-seconds per wall-second (each run read as its sensor
    signal: the anti-alias filter runs on first access), all cores vs one, and the same runs
    on a process pool.
@@ -55,6 +58,32 @@ def python_rhs(plan):
     return f
 
 
+def _error(response, reference, scale):
+    return np.sqrt(np.mean((response.acceleration[1] - reference.acceleration[1]) ** 2)) / scale
+
+
+def budget(system, tvms, integrator, repeat=5):
+    """Best-of times [s] of the parts of one 1 s run read as its sensor signals."""
+    from geardyn.dynamics.simulate import _allocate, _finish, _integrator
+
+    kernel = _integrator(integrator)
+    t_plan, plan = best_of(repeat, lambda: _plan(system, 1.0, (), 51200.0, None, tvms, None, True,
+                                                 None))
+
+    def run_kernel():
+        q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
+        kernel(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
+               plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
+        return q, v, a, force, loss
+
+    t_kernel, out = best_of(repeat, run_kernel)
+    t_finish, _ = best_of(repeat, lambda: _finish(plan, *out))
+    t_filter, _ = best_of(repeat, lambda: _finish(plan, *out).signal())
+    t_housing, _ = best_of(repeat, lambda: _finish(plan, *out).signal(location="housing"))
+    return {"plan": t_plan, "kernel": t_kernel, "point samples": t_finish,
+            "filter (2 rows)": t_filter - t_finish, "housing": t_housing - t_finish}
+
+
 def main():
     warnings.simplefilter("ignore", geardyn.GearDesignWarning)
     # the default contact model (extended); ``--contact geometric`` for the seed's model
@@ -63,9 +92,11 @@ def main():
     print(f"contact model: {system.contact}; load average {os.getloadavg()[0]:.2f}")
     tvms = geardyn.mesh_stiffness(system.pair)
     fs = 51200.0
-    simulate(system, 0.01, stiffness=tvms)  # load (or compile) the kernels
+    integrators = ("events", "rk4")  # the default first
+    for name in integrators:
+        simulate(system, 0.01, stiffness=tvms, integrator=name)  # load (or compile) the kernels
 
-    # 1. one second of signal -------------------------------------------------------------
+    # 1. one second of signal, both integrators, interleaved ----------------------------------
     def with_signal(response):  # the filter is lazy: time the sensor signal a user reads
         response.signal(location="pinion")
         return response
@@ -74,42 +105,66 @@ def main():
         response.displacement, response.velocity, response.acceleration  # noqa: B018
         return response
 
-    t_sim, response = best_of(5, lambda: with_signal(simulate(system, 1.0, stiffness=tvms)))
-    print(f"simulate + signal(), 1 s at 51.2 kHz (settle {response.start_time * 1e3:.1f} ms, "
-          f"step {response.time_step * 1e6:.3f} us): {t_sim * 1e3:.1f} ms wall "
-          f"= {1.0 / t_sim:.1f}x faster than real time")
+    t_sim = {name: math.inf for name in integrators}
+    t_points = dict(t_sim)
+    for _ in range(5):
+        for name in integrators:
+            t, response = best_of(1, lambda n=name: with_signal(simulate(
+                system, 1.0, stiffness=tvms, integrator=n)))
+            t_sim[name] = min(t_sim[name], t)
+            t, _ = best_of(1, lambda n=name: with_signal(simulate(
+                system, 1.0, stiffness=tvms, integrator=n, anti_alias=False)))
+            t_points[name] = min(t_points[name], t)
+    for name in integrators:
+        print(f"[{name}] simulate + signal(), 1 s at 51.2 kHz (settle "
+              f"{response.start_time * 1e3:.1f} ms, step {response.time_step * 1e6:.3f} us): "
+              f"{t_sim[name] * 1e3:.1f} ms wall = {1.0 / t_sim[name]:.1f}x faster than real time;"
+              f" point samples {t_points[name] * 1e3:.1f} ms")
+    print(f"  ratio rk4 / events, simulate + signal: {t_sim['rk4'] / t_sim['events']:.2f}")
     t_rows, _ = best_of(3, lambda: with_all_rows(simulate(system, 1.0, stiffness=tvms)))
-    print(f"  with all 18 state rows filtered: {t_rows * 1e3:.1f} ms = {1.0 / t_rows:.1f}x")
+    print(f"  default with all 18 state rows filtered: {t_rows * 1e3:.1f} ms = {1.0 / t_rows:.1f}x")
+    for name in integrators:
+        parts = budget(system, tvms, name)
+        total = sum(parts.values())
+        print(f"  [{name}] budget (best of 5 each): " + ", ".join(
+            f"{part} {t * 1e3:.1f} ms ({t / total:.0%})" for part, t in parts.items()))
 
-    # 2. solve_ivp on the same equations, same accuracy ------------------------------------
+    # 2. accuracy, and solve_ivp on the same equations at the same accuracy -------------------
     window = 0.02  # s, after the settling time, point samples at fs (no filter on either side)
-    ours = simulate(system, window, stiffness=tvms, anti_alias=False)
-    fine = simulate(system, window, stiffness=tvms, anti_alias=False,
-                    time_step=ours.time_step / 8)
+    ours = {name: simulate(system, window, stiffness=tvms, anti_alias=False, integrator=name)
+            for name in integrators}
+    step = ours["rk4"].time_step
+    # the reference: the event integrator at step/16 (it converges at second order or better;
+    # plain RK4 is first order across the friction reversals, so a step/8 RK4 run is 1e-3 off)
+    fine = simulate(system, window, stiffness=tvms, anti_alias=False, time_step=step / 16)
+    fine_rk4 = simulate(system, window, stiffness=tvms, anti_alias=False, time_step=step / 8,
+                        integrator="rk4")
     scale = np.sqrt(np.mean(fine.acceleration[1] ** 2))
-    our_error = np.sqrt(np.mean((ours.acceleration[1] - fine.acceleration[1]) ** 2)) / scale
+    errors = {name: _error(r, fine, scale) for name, r in ours.items()}
+    for name in integrators:
+        old = _error(ours[name], fine_rk4, scale)
+        print(f"[{name}] error at the default step vs the step/16 reference: {errors[name]:.2e} "
+              f"(RMS of y_p acceleration); vs a step/8 rk4 reference {old:.2e}")
     plan = _plan(system, window, (), fs, None, tvms, None, False, None)
     f = python_rhs(plan)
-    state0 = np.concatenate([ours.displacement[:, 0], ours.velocity[:, 0]])
-    t_eval = ours.start_time + ours.time
-    # like for like: the same point samples at fs as solve_ivp's t_eval, no DAQ filter
-    t_points, _ = best_of(3, lambda: with_signal(simulate(system, 1.0, stiffness=tvms,
-                                                          anti_alias=False)))
-    print(f"our RK4 error vs step/8 reference: {our_error:.2e} (RMS of y_p acceleration)")
+    state0 = np.concatenate([ours["rk4"].displacement[:, 0], ours["rk4"].velocity[:, 0]])
+    t_eval = ours["rk4"].start_time + ours["rk4"].time
     compiled = {name: getattr(K, name) for name in ("accel", "accel_extended", "accel_any",
                                                      "table_position", "table_value")}
     for name, kernel in compiled.items():  # an all-Python baseline: no compiled code inside
         setattr(K, name, kernel.py_func)
     try:
-        chosen = _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, our_error, window)
+        chosen = {name: _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, errors[name],
+                                                   window) for name in integrators}
     finally:
         for name, kernel in compiled.items():
             setattr(K, name, kernel)
-    per_second = chosen / window
-    print(f"solve_ivp at our accuracy (interpolated): {per_second:.1f} s per signal-second (from "
-          f"{window * 1e3:.0f} ms)\n  -> simulate with point samples (same output as solve_ivp): "
-          f"{t_points * 1e3:.1f} ms, {per_second / t_points:.0f}x faster\n  -> simulate with the "
-          f"anti-alias FIR: {per_second / t_sim:.0f}x faster")
+    for name in integrators:
+        per_second = chosen[name] / window
+        print(f"[{name}] solve_ivp at its accuracy {errors[name]:.2e} (interpolated): "
+              f"{per_second:.1f} s per signal-second (from {window * 1e3:.0f} ms)\n  -> point "
+              f"samples (same output as solve_ivp): {per_second / t_points[name]:.0f}x faster; "
+              f"with the anti-alias FIR and signal(): {per_second / t_sim[name]:.0f}x faster")
 
     # 3. batch throughput: threads (prange) and processes, each run read as a sensor signal ---
     n_runs, duration = 8, 0.5

@@ -261,7 +261,9 @@ def _reference_rhs_extended(system, record, revolutions=1):
     return f
 
 
-def test_rk4_agrees_with_solve_ivp_on_independent_extended_equations(extended_system, tables):
+@pytest.mark.parametrize("integrator", ["events", "rk4"])
+def test_rk4_agrees_with_solve_ivp_on_independent_extended_equations(extended_system, tables,
+                                                                      integrator):
     # rectangular wave of constant pairs (K = 2e8 N/m, 200 points per mesh), so that the
     # reference needs no stiffness interpolation; the corner gaps come from the geometry.
     record = tables.rectangular_wave(extended_system.pair, points_per_mesh=200)
@@ -270,7 +272,7 @@ def test_rk4_agrees_with_solve_ivp_on_independent_extended_equations(extended_sy
     q0 = static_deflection(extended_system, record)
     state0 = np.vstack([q0, np.zeros(6)])
     r = simulate(extended_system, n / fs, stiffness=record, fs=fs, settle=0.0,
-                 anti_alias=False, initial_state=state0)
+                 anti_alias=False, initial_state=state0, integrator=integrator)
     rhs = _reference_rhs_extended(extended_system, record)
     sol = scipy.integrate.solve_ivp(rhs, (0.0, r.time[-1]), state0.ravel(), method="DOP853",
                                     t_eval=r.time, rtol=1e-10, atol=1e-14)
@@ -288,10 +290,12 @@ def test_rk4_agrees_with_solve_ivp_on_independent_extended_equations(extended_sy
     assert np.sqrt(np.mean(np.square(mismatch))) < 2e-4
     for dof in (0, 1, 2, 4):
         error = np.sqrt(np.mean((r.acceleration[dof] - acc[dof]) ** 2))
-        # measured 7.7e-3 (x, friction), 3.6e-3 (y), 4.0e-3 (theta_p), 3.6e-3 (y_g): RK4 over
-        # the kinks of max(0, y - e) at every engagement, and the interpolated e above (a
-        # floor: dt/4 gives 4.4e-3 / 2.1e-3); the geometric model reaches 1.7e-3
-        assert error / np.sqrt(np.mean(acc[dof] ** 2)) < 1e-2, dof
+        # rk4: measured 7.7e-3 (x, friction), 3.6e-3 (y), 4.0e-3 (theta_p), 3.6e-3 (y_g): RK4
+        # over the friction reversals (first order) and the kinks of max(0, y - e) at every
+        # engagement, and the interpolated e above (a floor: dt/4 gives 4.4e-3 / 2.1e-3).
+        # events (the reversals as step boundaries): 1.0e-4 (x), 2.2e-3, 2.5e-3, 2.2e-3
+        tolerance = 1e-3 if integrator == "events" and dof == 0 else 1e-2
+        assert error / np.sqrt(np.mean(acc[dof] ** 2)) < tolerance, dof
 
 
 def test_undamped_extended_run_conserves_energy_through_corner_contact(extended_system, tvms):

@@ -25,17 +25,16 @@ def _run(integrate, plan):
     return status, q, v, a, force, loss
 
 
-def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
-    status_c, *compiled = _run(K.integrate, short_plan)
+@pytest.mark.parametrize("integrator", ["integrate", "integrate_events"])
+def test_compiled_and_python_kernels_agree(short_plan, integrator, monkeypatch):
+    status_c, *compiled = _run(getattr(K, integrator), short_plan)
     # the pure-Python path: every kernel it calls replaced by its Python source too
-    monkeypatch.setattr(K, "accel", K.accel.py_func)
-    monkeypatch.setattr(K, "accel_extended", K.accel_extended.py_func)
-    monkeypatch.setattr(K, "accel_any", K.accel_any.py_func)
-    monkeypatch.setattr(K, "shaft_angle", K.shaft_angle.py_func)
-    monkeypatch.setattr(K, "_runaway", K._runaway.py_func)
-    monkeypatch.setattr(K, "table_value", K.table_value.py_func)
-    monkeypatch.setattr(K, "table_position", K.table_position.py_func)
-    status_p, *python = _run(K.integrate.py_func, short_plan)
+    from numba.core.registry import CPUDispatcher
+
+    for name, value in list(vars(K).items()):
+        if isinstance(value, CPUDispatcher):
+            monkeypatch.setattr(K, name, value.py_func)
+    status_p, *python = _run(getattr(K, integrator), short_plan)
     assert list(status_c) == list(status_p) == [0, 0, 0]
     for c, p in zip(compiled, python, strict=True):
         # same operations in the same order: agreement to a few ulps

@@ -1,0 +1,72 @@
+"""The two integrators: ``integrator="events"`` (default) and ``"rk4"`` (the previous default).
+
+The verification tests of test_verification.py run the geometric model, where both integrators
+are the same arithmetic (checked here bit for bit); the extended model's solve_ivp check runs
+both (test_extended_contact.py). Here: the convergence orders that motivate the event split.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import geardyn
+from geardyn import GearDesignError
+from geardyn.dynamics.simulate import simulate, simulate_batch
+
+
+@pytest.fixture(scope="module")
+def tvms(extended_system):
+    return geardyn.mesh_stiffness(extended_system.pair)
+
+
+def _error(run, reference):
+    a, ref = run.acceleration[1], reference.acceleration[1]
+    return np.sqrt(np.mean((a - ref) ** 2)) / np.sqrt(np.mean(ref**2))
+
+
+def test_events_converge_faster_than_rk4_across_friction_reversals(extended_system, tvms):
+    # extended contact, real TVMS, 10 ms of point samples after the default settle. Each pair's
+    # friction force flips at the pitch point, a jump of the right-hand side: plain RK4 across
+    # it is first order (error halves with the step: measured ratio 2.1), the event split
+    # restores the smooth-problem order (measured 5.4; not 16: the kinks of max(0, y - e) at the
+    # corner engagements remain), and at the default step it is 2.6x more accurate.
+    def run(integrator, step=None):
+        return simulate(extended_system, 0.01, stiffness=tvms, anti_alias=False,
+                        time_step=step, integrator=integrator)
+
+    coarse = run("rk4")
+    dt = coarse.time_step
+    reference = run("events", dt / 16)
+    # both integrators converge to one solution: RK4 at dt/32 is within 2e-4 of it
+    assert _error(run("rk4", dt / 32), reference) < 5e-4
+    rk4 = [_error(coarse, reference), _error(run("rk4", dt / 2), reference)]
+    events = [_error(run("events"), reference), _error(run("events", dt / 2), reference)]
+    assert rk4[0] / rk4[1] < 2.6
+    assert events[0] / events[1] > 3.5
+    assert events[0] < 0.5 * rk4[0]
+
+
+def test_geometric_model_is_the_same_arithmetic_in_both(system, tables):
+    # the geometric model's friction factors are a C1 table: no events, plain RK4 bit for bit
+    tvms = tables.rectangular_wave(system.pair, points_per_mesh=16)
+    runs = [simulate(system, 0.005, stiffness=tvms, integrator=name) for name in ("events", "rk4")]
+    assert np.array_equal(runs[0].acceleration, runs[1].acceleration)
+    assert np.array_equal(runs[0].mesh_force, runs[1].mesh_force)
+
+
+def test_batch_uses_the_chosen_integrator(extended_system, tvms):
+    systems = [extended_system, dataclasses.replace(extended_system, pinion_torque=10.0)]
+    for name in ("events", "rk4"):
+        batch = simulate_batch(systems, 0.005, stiffness=tvms, workers=1, integrator=name)
+        for one, many in zip((simulate(s, 0.005, stiffness=tvms, integrator=name)
+                              for s in systems), batch, strict=True):
+            assert np.array_equal(one.acceleration, many.acceleration)
+
+
+def test_unknown_integrator_is_refused(extended_system, tvms):
+    with pytest.raises(GearDesignError, match=r"integrator must be one of 'events', 'rk4'; "
+                                              r"got 'euler'"):
+        simulate(extended_system, 0.001, stiffness=tvms, integrator="euler")
