@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from geardyn.dynamics import _integrate as KI
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.simulate import _allocate, _plan
 
@@ -27,14 +28,15 @@ def _run(integrate, plan):
 
 @pytest.mark.parametrize("integrator", ["integrate", "integrate_events"])
 def test_compiled_and_python_kernels_agree(short_plan, integrator, monkeypatch):
-    status_c, *compiled = _run(getattr(K, integrator), short_plan)
+    status_c, *compiled = _run(getattr(KI, integrator), short_plan)
     # the pure-Python path: every kernel it calls replaced by its Python source too
     from numba.core.registry import CPUDispatcher
 
-    for name, value in list(vars(K).items()):
-        if isinstance(value, CPUDispatcher):
-            monkeypatch.setattr(K, name, value.py_func)
-    status_p, *python = _run(getattr(K, integrator), short_plan)
+    for module in (K, KI):
+        for name, value in list(vars(module).items()):
+            if isinstance(value, CPUDispatcher):
+                monkeypatch.setattr(module, name, value.py_func)
+    status_p, *python = _run(getattr(KI, integrator), short_plan)
     assert list(status_c) == list(status_p) == [0, 0, 0]
     for c, p in zip(compiled, python, strict=True):
         # same operations in the same order: agreement to a few ulps
@@ -67,7 +69,7 @@ def test_table_position_is_periodic_and_linear(kernel):
     assert i == n - 1 and 0.0 <= frac <= 1.0
 
 
-@pytest.mark.parametrize("kernel", [K.fir_decimate, K.fir_decimate.py_func])
+@pytest.mark.parametrize("kernel", [KI.fir_decimate, KI.fir_decimate.py_func])
 def test_fir_decimate_equals_a_plain_convolution(kernel):
     rng = np.random.default_rng(5)
     x = rng.standard_normal((3, 401))

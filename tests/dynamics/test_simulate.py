@@ -10,7 +10,7 @@ import pytest
 
 import geardyn
 from geardyn import GearDesignError
-from geardyn.dynamics import _kernels as K
+from geardyn.dynamics import _integrate as KI
 from geardyn.dynamics.simulate import (
     SimulationDivergedError,
     _allocate,
@@ -133,7 +133,7 @@ def test_divergence_names_the_dof_and_the_time(system, tvms):
     # bypass the step check: 3.2x the RK4 stability limit for the 12.8 kHz mode
     coarse = dataclasses.replace(plan, dt=plan.dt * 80 / plan.n_sub, n_sub=1)
     q, v, a, force, loss = (x[0] for x in _allocate(1, coarse.n_store))
-    status = K.integrate(coarse.q0, coarse.v0, coarse.t0, coarse.dt, 1, coarse.n_store,
+    status = KI.integrate(coarse.q0, coarse.v0, coarse.t0, coarse.dt, 1, coarse.n_store,
                          coarse.params, coarse.table, coarse.table.shape[0], coarse.speed, q, v,
                          a, force, loss)
     assert status[0] == 1

@@ -23,7 +23,6 @@ faulted tooth get their own.
 from __future__ import annotations
 
 import math
-import weakref
 from functools import lru_cache
 from typing import Any
 
@@ -38,16 +37,9 @@ __all__ = ["pair_table"]
 EMPTY_GAP = 1.0  # [m] gap of the padding nodes: no compression ever reaches it
 
 
-# pair_table per record: a dataset reuses one MeshStiffness for every operating point of a
-# fault combination, and building the table costs ~5 ms of a ~70 ms run. Keyed by the record's
-# identity (records are frozen; a weak reference checks that it is still the same object).
-_TABLES: dict = {}
-_TABLES_MAX = 16
-
-
 def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
-               gap_limit: float = DEFAULT_GAP_LIMIT) -> tuple[np.ndarray, dict]:
-    """The packed kernel table of the extended contact model and its parameter entries.
+               gap_limit: float = DEFAULT_GAP_LIMIT) -> tuple[np.ndarray, K.ExtendedLayout]:
+    """The packed kernel table of the extended contact model and where its parts are.
 
     Parameters
     ----------
@@ -58,7 +50,7 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
         extension is rebuilt here from the geometry.
     pair : GearPair
     geometric_table : ndarray (n, 8)
-        The kernel's geometric table (``simulate.mesh_table`` transposed), kept first in the
+        The kernel's geometric table (``mesh_plan.mesh_table`` transposed), kept first in the
         packed table for the back flank.
     gap_limit : float
         Largest gap of the extension zones [m].
@@ -66,31 +58,16 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     Returns
     -------
     table : ndarray (rows, 8)
-        Geometric rows, one map row per pair (column 0: first row of its curve), curve rows.
-    entries : dict
-        ``{parameter index: value}`` for the ``P_EXT_*``, ``P_LOA``, ``P_PITCH``,
-        ``P_N_ANGLE``, ``P_N_GEOM`` entries of the parameter vector.
+        Geometric rows, one map row per pair (column 0: first row of its curve), curve rows,
+        lookup rows.
+    layout : _kernels.ExtendedLayout
+        Offsets, sizes and pair kinematics, by name; ``_kernels.pack_params`` puts them where
+        the kernel reads them (this module does not know the parameter vector's layout).
 
     Notes
     -----
-    The table is cached per record (the same object) and shared: the kernels only read it.
+    Not cached here: ``mesh_plan.mesh_plan`` keeps the result on the record.
     """
-    hit = _TABLES.get(id(stiffness))
-    if hit is not None and hit[0]() is stiffness and hit[1] == (pair, gap_limit):
-        return hit[2], dict(hit[3])
-    table, entries = _pair_table(stiffness, pair, geometric_table, gap_limit)
-    try:
-        ref = weakref.ref(stiffness)
-    except TypeError:  # a record type without weak references: not cached
-        return table, entries
-    while len(_TABLES) >= _TABLES_MAX:
-        _TABLES.pop(next(iter(_TABLES)))
-    _TABLES[id(stiffness)] = (ref, (pair, gap_limit), table, dict(entries))
-    return table, entries
-
-
-def _pair_table(stiffness, pair, geometric_table, gap_limit):
-    """``pair_table`` without the cache."""
     angle = np.asarray(stiffness.angle, dtype=float)
     n = angle.size
     z_p = pair.pinion.teeth
@@ -165,16 +142,13 @@ def _pair_table(stiffness, pair, geometric_table, gap_limit):
     lookup = _pair_lookup(n, n_before + 1, points, n_pairs, n_loc, map_rows[:, 0],
                           unique[curve_of_pair])
     table = np.ascontiguousarray(np.vstack([geometric_table, map_rows, rows, lookup]))
-    entries = {
-        K.P_MODE: K.MODE_EXTENDED, K.P_EXT_MAP: n_geom, K.P_EXT_N_PAIRS: n_pairs,
-        K.P_EXT_POINTS: points, K.P_EXT_N_LOC: n_loc,
-        K.P_EXT_S0: start - (n_before + 1) * step, K.P_EXT_H: step,
-        K.P_EXT_OFFSET: n_before + 1, K.P_LOA: float(pair.line_of_action_length),
-        K.P_PITCH: float(pair.pitch_point_position), K.P_N_ANGLE: n, K.P_N_GEOM: n_geom,
-        K.P_EXT_LOOKUP: n_geom + n_pairs + rows.shape[0],
-        K.P_EXT_LOOKUP_ROWS: lookup.shape[0] // (n + 1),
-    }
-    return table, entries
+    layout = K.ExtendedLayout(
+        map_row=n_geom, n_pairs=n_pairs, points=points, n_local=n_loc,
+        s_first=start - (n_before + 1) * step, s_step=step, offset=n_before + 1,
+        line_of_action=float(pair.line_of_action_length),
+        pitch=float(pair.pitch_point_position), n_angle=n, n_geometric=n_geom,
+        lookup_row=n_geom + n_pairs + rows.shape[0], lookup_rows=lookup.shape[0] // (n + 1))
+    return table, layout
 
 
 def _pair_lookup(n, offset, points, n_pairs, n_loc, curve_start, curves):
@@ -217,7 +191,7 @@ def static_state_extended(system: Any, params: np.ndarray, table: np.ndarray,
     """Static deflection (6,) at t = 0 of the extended model, from a nearby start.
 
     The mesh force sum_i K_i max(0, y - e_i) is piecewise linear in q, so the geometric static
-    state (``simulate._static_state``) is refined by least squares on the kernel's own
+    state (``mesh_plan._static_state_geometric``) is refined by least squares on the kernel's own
     right-hand side at rest: the six generalised forces M a (torques over the base radii, in N)
     and the rigid-mode constraint phi^T M q = 0 (scaled by k_m / m_e to newtons).
     """

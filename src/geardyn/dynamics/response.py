@@ -12,7 +12,7 @@ import numpy as np
 from geardyn._errors import GearDesignError
 from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS, SENSOR_QUANTITIES
 from geardyn._validate import require_choice, require_in_range
-from geardyn.dynamics import _kernels as K
+from geardyn.dynamics import _integrate as KI
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
 
 __all__ = ["Response"]
@@ -44,7 +44,7 @@ class _Channels:
             if self._fir is None:
                 out = raw[0]
             else:
-                out = K.fir_decimate(raw, self._fir, self._step, np.empty((1, self._n_out)))[0]
+                out = KI.fir_decimate(raw, self._fir, self._step, np.empty((1, self._n_out)))[0]
             self._rows[key] = out
         return self._rows[key]
 
@@ -57,7 +57,7 @@ class _Channels:
         raw = np.ascontiguousarray(raw)
         if self._fir is None:
             return raw
-        return K.fir_decimate(raw, self._fir, self._step, np.empty((raw.shape[0], self._n_out)))
+        return KI.fir_decimate(raw, self._fir, self._step, np.empty((raw.shape[0], self._n_out)))
 
     def raw(self, quantity: str) -> np.ndarray:
         """The stored, unfiltered record (6, n_stored) of one quantity."""

@@ -35,7 +35,9 @@ from geardyn._validate import (
     require_memory,
     require_positive,
 )
+from geardyn.dynamics import _integrate as KI
 from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.mesh_plan import mesh_plan, mesh_table, static_state
 from geardyn.dynamics.model import DOF_NAMES, GearSystem
 from geardyn.dynamics.response import Response, _Channels
 from geardyn.faults import as_faults, fault_period_revolutions
@@ -58,124 +60,6 @@ class SimulationDivergedError(GearDesignError):
     """The integration produced a non-finite or runaway state (names the DOF and the time)."""
 
 
-# --------------------------------------------------------------------------------------------
-# mesh table
-# --------------------------------------------------------------------------------------------
-def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:
-    r"""Periodic table over the pinion angle for the kernel, from a ``MeshStiffness`` record.
-
-    Parameters
-    ----------
-    stiffness : MeshStiffness or duck-typed equivalent
-        Needs ``angle`` (n,) [rad] uniform from 0 (period excluded), ``total`` (n,) [N/m],
-        ``pair_stiffness`` and ``pair_position`` (n_slots, n) [N/m, m from T1, NaN where empty]
-        and ``revolutions``.
-    pair : GearPair
-        For the line of action length T1T2 and the pitch point position [m].
-
-    Returns
-    -------
-    table : ndarray (8, n)
-        Rows: k(phi) [N/m]; A = sum_i K_i lambda_i / k [-]; B_p = sum_i K_i lambda_i s_i / k [m];
-        B_g = sum_i K_i lambda_i (T1T2 - s_i) / k [m]; then the four rows' slopes per column
-        for the kernel's monotone cubic Hermite interpolation (``_kernels.monotone_slopes``).
-    period : float
-        The table's period, ``revolutions * 2 pi`` [rad].
-
-    Notes
-    -----
-    Pair i carries the share K_i / k of the normal force F. Its friction force on the pinion is
-    mu lambda_i F K_i / k along +x with lambda_i = sign(s_i - s_pitch): the pinion flank slides
-    towards +x relative to the gear before the pitch point and the friction opposes it. Its
-    moment arms are s_i (pinion, from T1) and T1T2 - s_i (gear, from T2). Summing over the pairs
-    before interpolating makes the table independent of how the pairs are ordered in slots.
-    """
-    angle = require_finite_array("stiffness.angle", stiffness.angle, ndim=1)
-    total = require_finite_array("stiffness.total", stiffness.total, ndim=1)
-    revolutions = require_positive("stiffness.revolutions", stiffness.revolutions)
-    n = angle.size
-    period = 2.0 * math.pi * revolutions
-    if n < 4 or total.shape != angle.shape:
-        raise GearDesignError(f"stiffness.total must have the shape of stiffness.angle (n >= 4); "
-                              f"got {total.shape} and {angle.shape}")
-    step = period / n
-    if abs(angle[0]) > 1e-9 * period or np.max(np.abs(np.diff(angle) - step)) > 1e-6 * step:
-        raise GearDesignError("stiffness.angle must be uniform over [0, revolutions * 2 pi) with "
-                              f"the endpoint excluded; got {angle[0]!r} .. {angle[-1]!r} (n = {n})")
-    if total.min() < 0.0 or total.max() <= 0.0:
-        raise GearDesignError(f"stiffness.total must be >= 0 and not all zero [N/m]; got min "
-                              f"{total.min()!r}, max {total.max()!r}")
-    k_pairs = np.atleast_2d(np.asarray(stiffness.pair_stiffness, dtype=float))
-    s_pairs = np.atleast_2d(np.asarray(stiffness.pair_position, dtype=float))
-    if k_pairs.shape != s_pairs.shape or k_pairs.shape[-1] != n:
-        raise GearDesignError(f"stiffness.pair_stiffness and pair_position must be (n_slots, {n});"
-                              f" got {k_pairs.shape} and {s_pairs.shape}")
-    in_contact = np.isfinite(s_pairs) & (k_pairs > 0.0)
-    gap = getattr(stiffness, "pair_gap", None)
-    if gap is not None:  # a record with extension zones: the geometric model uses [A, E] only
-        in_contact &= np.nan_to_num(np.asarray(gap, dtype=float), nan=1.0) == 0.0
-    k_pairs = np.where(in_contact, k_pairs, 0.0)
-    s_pairs = np.where(in_contact, s_pairs, 0.0)
-    sign = np.sign(s_pairs - float(pair.pitch_point_position))
-    length = float(pair.line_of_action_length)
-    safe_total = np.where(total > 0.0, total, 1.0)
-    share = k_pairs * sign / safe_total
-    table = np.vstack([total, share.sum(axis=0), (share * s_pairs).sum(axis=0),
-                       (share * (length - s_pairs)).sum(axis=0)])
-    table[1:, total <= 0.0] = 0.0
-    table = np.vstack([table, K.monotone_slopes(table)])
-    return np.ascontiguousarray(table), period
-
-
-# --------------------------------------------------------------------------------------------
-# parameters, static state, step
-# --------------------------------------------------------------------------------------------
-def _pack_params(system: GearSystem, mesh_damping: float, period: float) -> np.ndarray:
-    p = np.zeros(K.N_PARAMS)
-    p[K.P_M_P], p[K.P_M_G] = system.pinion_mass, system.gear_mass
-    p[K.P_I_P], p[K.P_I_G] = system.pinion_inertia, system.gear_inertia
-    (p[K.P_K_PX], p[K.P_K_PY]), (p[K.P_K_GX], p[K.P_K_GY]) = system.bearing_stiffness
-    (p[K.P_C_PX], p[K.P_C_PY]), (p[K.P_C_GX], p[K.P_C_GY]) = system.bearing_damping
-    p[K.P_R_P], p[K.P_R_G] = system.pinion_base_radius, system.gear_base_radius
-    p[K.P_C_MESH] = mesh_damping
-    p[K.P_MU] = system.friction_coefficient
-    p[K.P_T_P], p[K.P_T_G] = system.pinion_torque, system.gear_torque
-    p[K.P_BACKLASH] = system.backlash
-    p[K.P_OMEGA] = system.omega_pinion
-    p[K.P_PERIOD] = period
-    return K.derive_params(p)
-
-
-def _static_state(system: GearSystem, table_column: np.ndarray) -> np.ndarray:
-    r"""Static deflection q (6,) for the mesh state ``(k, A, B_p, B_g)`` of one table column.
-
-    Solves P M^-1 (f0 - K_b q - k h g^T q) = 0 with the rigid-mode constraint phi^T M q = 0
-    (least squares on the 7 x 6 system), where g maps q to the compression y and h collects the
-    normal-force and friction directions: the friction force mu k y A is linear in y, so the
-    static problem is linear.
-    """
-    k, fa, fbp, fbg = table_column
-    if k <= 0.0:
-        raise GearDesignError("the mesh stiffness at pinion angle 0 is zero (no tooth in contact);"
-                              " pass initial_state or a record that starts in contact")
-    mu = system.friction_coefficient
-    r_p, r_g = system.pinion_base_radius, system.gear_base_radius
-    mass, _, _ = system.linear_matrices(k, 0.0)
-    stiff = np.diag([system.bearing_stiffness[0][0], system.bearing_stiffness[0][1], 0.0,
-                     system.bearing_stiffness[1][0], system.bearing_stiffness[1][1], 0.0])
-    g = np.array([0.0, 1.0, r_p, 0.0, -1.0, -r_g])
-    h = np.array([-mu * fa, 1.0, r_p + mu * fbp, mu * fa, -1.0, -(r_g + mu * fbg)])
-    stiff = stiff + k * np.outer(h, g)
-    f0 = np.array([0.0, 0.0, system.pinion_torque, 0.0, 0.0, -system.gear_torque])
-    phi = np.array([0.0, 0.0, 1.0 / r_p, 0.0, 0.0, 1.0 / r_g])
-    m_diag = np.diag(mass)
-    modal = phi @ (m_diag * phi)
-    project = np.eye(6) - np.outer(phi, m_diag * phi) / modal  # removes the rigid acceleration
-    lhs = np.vstack([project @ (stiff / m_diag[:, None]), (m_diag * phi)[None, :] / modal])
-    rhs = np.concatenate([project @ (f0 / m_diag), [0.0]])
-    return np.linalg.lstsq(lhs, rhs, rcond=None)[0]
-
-
 def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> np.ndarray:
     """Static deflection (6,) [m, rad] at pinion angle 0, the default initial state of ``simulate``.
 
@@ -183,10 +67,9 @@ def static_deflection(system: GearSystem, stiffness: Any = None, faults=()) -> n
     the geometric model; the extended model adds the pairs whose corner gap y closes.
     """
     stiffness, faults = _record_for(system, faults, stiffness)
-    if system.contact == "extended":
-        return _plan(system, 1e-3, faults, 51200.0, 0.0, stiffness, None, False, None).q0
-    table, _ = mesh_table(stiffness, system.pair)
-    return _static_state(system, table[:4, 0])
+    mesh = mesh_plan(stiffness, system.pair, system.contact)
+    params = K.pack_params(system, system.mesh_damping(mesh.k_mean), mesh.period, mesh.layout)
+    return static_state(system, mesh, params)
 
 
 def _compute_stiffness(system: GearSystem, faults) -> Any:
@@ -299,11 +182,11 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
         settle = require_in_range("settle", settle, 0.0, 3600.0)
     _require_run_memory(system, duration, settle, fs, anti_alias)
     stiffness, faults = _record_for(system, faults, stiffness)
-    table, period = mesh_table(stiffness, system.pair)
-    k_max, k_mean = float(table[0].max()), float(table[0].mean())
+    mesh = mesh_plan(stiffness, system.pair, system.contact)  # once per record (cached on it)
+    k_max, k_mean = mesh.k_max, mesh.k_mean
     _require_load(system, k_mean)
     c_mesh = system.mesh_damping(k_mean)
-    params = _pack_params(system, c_mesh, period)
+    params = K.pack_params(system, c_mesh, mesh.period, mesh.layout)
 
     omega_max = 2.0 * math.pi * system.natural_frequencies_hz(k_max)[-1]
     oversample = OVERSAMPLE if anti_alias else 1
@@ -345,22 +228,14 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     t0 = settle - n_lead * store_interval
 
     if initial_state is None:
-        q0, v0 = _static_state(system, table[:4, 0]), np.zeros(6)
+        q0, v0 = static_state(system, mesh, params), np.zeros(6)
     else:
         state = require_finite_array("initial_state", initial_state, ndim=2)
         if state.shape != (2, 6):
             raise GearDesignError(f"initial_state must be (2, 6) [displacement; velocity]; got "
                                   f"shape {state.shape}")
         q0, v0 = state[0].copy(), state[1].copy()
-    kernel_table = np.ascontiguousarray(table.T)  # angle-major: one angle per cache line
-    if system.contact == "extended":
-        from geardyn.dynamics.pair_table import pair_table, static_state_extended
-
-        kernel_table, entries = pair_table(stiffness, system.pair, kernel_table)
-        for index, value in entries.items():
-            params[index] = value
-        if initial_state is None:
-            q0 = static_state_extended(system, params, kernel_table, q0)
+    kernel_table = mesh.kernel_table
     record_time = start_time + np.arange(n_out) / fs
     if speed_ratio is None:
         speed = np.zeros((0, 2))
@@ -514,7 +389,7 @@ INTEGRATORS = {"events": "integrate_events", "rk4": "integrate"}
 
 def _integrator(name):
     """The kernel of an integrator name (looked up at call time: tests swap kernels)."""
-    return getattr(K, INTEGRATORS[require_choice("integrator", name, tuple(INTEGRATORS))])
+    return getattr(KI, INTEGRATORS[require_choice("integrator", name, tuple(INTEGRATORS))])
 
 
 def simulate(system: GearSystem, duration: float, faults=(), fs: float = 51200.0,
@@ -651,12 +526,12 @@ def simulate_batch(systems, duration: float, faults=(), fs: float = 51200.0,
     previous = numba.get_num_threads()
     numba.set_num_threads(threads)
     try:
-        status = K.integrate_batch(
+        status = KI.integrate_batch(
             np.array([p.q0 for p in plans]), np.array([p.v0 for p in plans]),
             np.array([p.t0 for p in plans]),
             np.array([p.dt for p in plans]), np.array([p.n_sub for p in plans], dtype=np.int64),
             n_store, np.array([p.params for p in plans]), tables, n_table, np.zeros((0, 2)),
-            _integrator(integrator) is K.integrate_events, q, v, a, force, loss)
+            _integrator(integrator) is KI.integrate_events, q, v, a, force, loss)
     finally:
         numba.set_num_threads(previous)
     out = []

@@ -1,0 +1,271 @@
+"""The integrators of the dynamics kernels (``_kernels``) and the DAQ filter, all numba.
+
+``integrate`` (classical RK4) and ``integrate_events`` (RK4 with the friction reversals as step
+boundaries) share one step (``rk4_step``) and one store (``_store``); the array rules are those
+of ``_kernels``. Everything is compiled with ``cache=True``; tests run them through ``.py_func``
+too (swapping the dispatchers of both modules).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from geardyn.dynamics._kernels import (
+    CONTACT_LOST,
+    MODE_GEOMETRIC,
+    P_EXT_H,
+    P_EXT_OFFSET,
+    P_EXT_POINTS,
+    P_EXT_S0,
+    P_MODE,
+    P_N_ANGLE,
+    P_PERIOD,
+    P_PITCH,
+    RUNAWAY,
+    accel_any,
+    shaft_angle,
+)
+
+__all__ = ["fir_decimate", "integrate", "integrate_batch", "integrate_events", "rk4_step"]
+
+
+@njit(cache=True)
+def _runaway(x, w, a):
+    """True unless |x| < 1 (m or rad), |w| < 1e12, |a| < 1e18; NaN fails every comparison."""
+    return not (abs(x) < RUNAWAY and abs(w) < 1e12 and abs(a) < 1e18)
+
+
+@njit(cache=True, inline="always")
+def rk4_step(t, dt, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, a0, a1, a2, a3, a4, a5,
+             slide, params, table, n_table, speed):
+    """One classical RK4 step of length ``dt`` from t, given the stage-1 accelerations a.
+
+    Returns the state at t + dt and whether contact was lost at one of stages 2-4. ``slide``
+    [m per rad] > 0 takes every stage's sliding directions at the step's middle (``accel_extended``
+    slide_shift = slide (angle_mid - angle)); 0 at each stage's own angle.
+
+    x, w = displacements and velocities at t; k, m, n = the velocities of stages 2-4; b, c, d =
+    the accelerations of stages 2-4 (the state stays in registers: scalars, not arrays).
+    """
+    h = 0.5 * dt
+    sixth = dt / 6.0
+    angle_half = shaft_angle(t + h, params, speed)
+    angle_end = shaft_angle(t + dt, params, speed)
+    # stage 2 at t + dt/2 from the stage-1 slopes (w, a)
+    k0, k1, k2, k3, k4, k5 = (w0 + h * a0, w1 + h * a1, w2 + h * a2,
+                              w3 + h * a3, w4 + h * a4, w5 + h * a5)
+    b0, b1, b2, b3, b4, b5, force, state = accel_any(
+        angle_half, x0 + h * w0, x1 + h * w1, x2 + h * w2, x3 + h * w3, x4 + h * w4,
+        x5 + h * w5, k0, k1, k2, k3, k4, k5, params, table, n_table, 0.0)
+    lost = state == CONTACT_LOST
+    # stage 3 at t + dt/2 from the stage-2 slopes (k, b)
+    m0, m1, m2, m3, m4, m5 = (w0 + h * b0, w1 + h * b1, w2 + h * b2,
+                              w3 + h * b3, w4 + h * b4, w5 + h * b5)
+    c0, c1, c2, c3, c4, c5, force, state = accel_any(
+        angle_half, x0 + h * k0, x1 + h * k1, x2 + h * k2, x3 + h * k3, x4 + h * k4,
+        x5 + h * k5, m0, m1, m2, m3, m4, m5, params, table, n_table, 0.0)
+    lost = lost or state == CONTACT_LOST
+    # stage 4 at t + dt from the stage-3 slopes (m, c)
+    n0, n1, n2, n3, n4, n5 = (w0 + dt * c0, w1 + dt * c1, w2 + dt * c2,
+                              w3 + dt * c3, w4 + dt * c4, w5 + dt * c5)
+    d0, d1, d2, d3, d4, d5, force, state = accel_any(
+        angle_end, x0 + dt * m0, x1 + dt * m1, x2 + dt * m2, x3 + dt * m3, x4 + dt * m4,
+        x5 + dt * m5, n0, n1, n2, n3, n4, n5, params, table, n_table,
+        slide * (angle_half - angle_end))
+    lost = lost or state == CONTACT_LOST
+    return (x0 + sixth * (w0 + 2.0 * (k0 + m0) + n0), x1 + sixth * (w1 + 2.0 * (k1 + m1) + n1),
+            x2 + sixth * (w2 + 2.0 * (k2 + m2) + n2), x3 + sixth * (w3 + 2.0 * (k3 + m3) + n3),
+            x4 + sixth * (w4 + 2.0 * (k4 + m4) + n4), x5 + sixth * (w5 + 2.0 * (k5 + m5) + n5),
+            w0 + sixth * (a0 + 2.0 * (b0 + c0) + d0), w1 + sixth * (a1 + 2.0 * (b1 + c1) + d1),
+            w2 + sixth * (a2 + 2.0 * (b2 + c2) + d2), w3 + sixth * (a3 + 2.0 * (b3 + c3) + d3),
+            w4 + sixth * (a4 + 2.0 * (b4 + c4) + d4), w5 + sixth * (a5 + 2.0 * (b5 + c5) + d5),
+            lost)
+
+
+@njit(cache=True, inline="always")
+def _store(s, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, a0, a1, a2, a3, a4, a5, force,
+           lost, out_q, out_v, out_a, out_force, out_loss, status):
+    """Write stored sample ``s``; False (and the status set) when a DOF ran away."""
+    state_now = ((x0, w0, a0), (x1, w1, a1), (x2, w2, a2),
+                 (x3, w3, a3), (x4, w4, a4), (x5, w5, a5))
+    for d in range(6):
+        x, w, a = state_now[d]
+        out_q[d, s] = x
+        out_v[d, s] = w
+        out_a[d, s] = a
+        if _runaway(x, w, a):
+            status[0] = 1
+            status[1] = s
+            status[2] = d
+            return False
+    out_force[s] = force
+    out_loss[s] = lost
+    return True
+
+
+@njit(cache=True)
+def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
+              out_q, out_v, out_a, out_force, out_loss):
+    """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
+
+    Stores ``n_store`` samples, the first at ``t0`` [s]: displacement, velocity and acceleration
+    (6, n_store), the mesh force (n_store,) and a contact-loss flag (n_store,) that is set when
+    no mesh force was transmitted at any right-hand-side evaluation since the previous sample.
+    The pinion angle of every evaluation comes from ``shaft_angle`` (``speed``: empty at
+    constant speed). Returns the status vector (code, sample, dof). ``accel_any`` (both
+    contact models) is inlined into each stage.
+    """
+    x0, x1, x2, x3, x4, x5 = q0[0], q0[1], q0[2], q0[3], q0[4], q0[5]
+    w0, w1, w2, w3, w4, w5 = v0[0], v0[1], v0[2], v0[3], v0[4], v0[5]
+    status = np.zeros(3, dtype=np.int64)
+    lost = False
+    n_steps = (n_store - 1) * n_sub
+    for step in range(n_steps + 1):
+        t = t0 + step * dt  # from the step count: no round-off drift over long runs
+        a0, a1, a2, a3, a4, a5, force, state = accel_any(
+            shaft_angle(t, params, speed), x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5,
+            params, table, n_table, 0.0)
+        lost = lost or state == CONTACT_LOST
+        if step % n_sub == 0:
+            if not _store(step // n_sub, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5,
+                          a0, a1, a2, a3, a4, a5, force, lost, out_q, out_v, out_a, out_force,
+                          out_loss, status):
+                return status
+            lost = False
+            if step == n_steps:
+                break
+        x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, lost_step = rk4_step(
+            t, dt, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, a0, a1, a2, a3, a4, a5,
+            0.0, params, table, n_table, speed)
+        lost = lost or lost_step
+    return status
+
+
+@njit(cache=True)
+def integrate_events(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
+                     out_q, out_v, out_a, out_force, out_loss):
+    """``integrate`` with the friction reversals as step boundaries (same arguments).
+
+    In the extended contact model each pair's friction force flips sign where it passes the
+    pitch point, a jump of the right-hand side: a step across it is first order (RK4's error
+    at the default step halves with the step instead of falling 16-fold). The crossings are
+    kinematic, at the pinion angles where pair k's contact point is the pitch point, once per
+    mesh period; a step that contains one is split there (the time from the angles at the
+    step's ends, linear in between: exact at constant speed) and each part takes its sliding
+    directions at its middle, so both sub-steps integrate a smooth right-hand side. The
+    geometric model has no jump (its friction factors are a C1 table): plain RK4.
+    """
+    x0, x1, x2, x3, x4, x5 = q0[0], q0[1], q0[2], q0[3], q0[4], q0[5]
+    w0, w1, w2, w3, w4, w5 = v0[0], v0[1], v0[2], v0[3], v0[4], v0[5]
+    status = np.zeros(3, dtype=np.int64)
+    lost = False
+    n_steps = (n_store - 1) * n_sub
+    events = params[P_MODE] != MODE_GEOMETRIC
+    nodes_per_angle = 0.0
+    slide = 0.0   # [m per rad] contact position per pinion angle
+    points = 1.0
+    u_pitch = 0.0  # angle node of pair 0 at the pitch point (pair k: + k points)
+    if events:
+        nodes_per_angle = params[P_N_ANGLE] / params[P_PERIOD]
+        slide = params[P_EXT_H] * nodes_per_angle
+        points = params[P_EXT_POINTS]
+        u_pitch = (params[P_PITCH] - params[P_EXT_S0]) / params[P_EXT_H] - params[P_EXT_OFFSET]
+    # one sub-step per pass (one right-hand side inlined for stage 1, as in ``integrate``):
+    # a grid step, or its part before / after a crossing
+    step = 0
+    t = t0
+    on_grid = True
+    while True:
+        t_grid = t0 + (step + 1) * dt  # the end of the current grid step
+        angle = shaft_angle(t, params, speed)
+        t_end = t_grid
+        if events and on_grid:  # at most one crossing per step (they are a mesh period apart)
+            u = angle * nodes_per_angle
+            u_end = shaft_angle(t_grid, params, speed) * nodes_per_angle
+            u_cross = u_pitch + (math.floor((u - u_pitch) / points) + 1.0) * points
+            if u_cross < u_end:
+                t_end = t + (t_grid - t) * (u_cross - u) / (u_end - u)
+        sub = dt if on_grid and t_end == t_grid else t_end - t  # dt: bit for bit ``integrate``
+        a0, a1, a2, a3, a4, a5, force, state = accel_any(
+            angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, n_table,
+            slide * (shaft_angle(t + 0.5 * sub, params, speed) - angle))
+        lost = lost or state == CONTACT_LOST
+        if on_grid and step % n_sub == 0:
+            if not _store(step // n_sub, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5,
+                          a0, a1, a2, a3, a4, a5, force, lost, out_q, out_v, out_a, out_force,
+                          out_loss, status):
+                return status
+            lost = False
+            if step == n_steps:
+                break
+        x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, lost_step = rk4_step(
+            t, sub, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, a0, a1, a2, a3, a4, a5,
+            slide, params, table, n_table, speed)
+        lost = lost or lost_step
+        if t_end == t_grid:
+            step += 1
+            t = t0 + step * dt  # from the step count: no round-off drift over long runs
+            on_grid = True
+        else:
+            t = t_end
+            on_grid = False
+    return status
+
+
+@njit(cache=True, parallel=True)
+def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table, speed, events,
+                    out_q, out_v, out_a, out_force, out_loss):
+    """``integrate`` over many parameter sets in parallel threads (first axis = run).
+
+    ``t0``, ``dt``, ``n_sub``, ``n_store`` and ``n_table`` are per run (outputs are sized for
+    the largest ``n_store``); ``speed`` (constant speed only: empty) is shared; ``events``
+    chooses ``integrate_events`` over ``integrate``. Returns the (n_runs, 3) status array.
+    """
+    n_runs = q0.shape[0]
+    status = np.zeros((n_runs, 3), dtype=np.int64)
+    for run in prange(n_runs):
+        if events:
+            status[run] = integrate_events(
+                q0[run], v0[run], t0[run], dt[run], n_sub[run], n_store[run], params[run],
+                tables[run], n_table[run], speed, out_q[run], out_v[run], out_a[run],
+                out_force[run], out_loss[run])
+            continue
+        status[run] = integrate(q0[run], v0[run], t0[run], dt[run], n_sub[run], n_store[run],
+                                params[run], tables[run], n_table[run], speed, out_q[run],
+                                out_v[run], out_a[run], out_force[run], out_loss[run])
+    return status
+
+
+@njit(cache=True)
+def fir_decimate(x, taps, factor, out):
+    """Symmetric (linear-phase) FIR filter and keep every ``factor``-th sample ("valid" part).
+
+    out[r, j] = sum_k taps[k] x[r, factor j + k] for the odd-length symmetric ``taps``. The
+    input is split into its ``factor`` polyphase components first, so that every tap reads a
+    contiguous run; zero taps are skipped and symmetric pairs share one multiplication (a
+    half-band filter costs about a quarter of a plain convolution).
+    """
+    n_taps = taps.size
+    half = n_taps // 2
+    n_out = out.shape[1]
+    for r in range(x.shape[0]):
+        phases = [x[r, p::factor].copy() for p in range(factor)]
+        centre = phases[half % factor]
+        offset = half // factor
+        for j in range(n_out):
+            out[r, j] = taps[half] * centre[j + offset]
+        for k in range(half):
+            wk = taps[k]
+            if wk == 0.0:
+                continue
+            mirror = n_taps - 1 - k
+            lo = phases[k % factor]
+            hi = phases[mirror % factor]
+            lo_off = k // factor
+            hi_off = mirror // factor
+            for j in range(n_out):
+                out[r, j] += wk * (lo[j + lo_off] + hi[j + hi_off])
+    return out
