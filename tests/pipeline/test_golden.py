@@ -1,8 +1,14 @@
 """Golden tests: the one ``Scenario`` pipeline reproduces what the three copies it replaced
 computed (the four seed cases through ``study.run_case``, a noisy case, and a small dataset).
 
-The truth is ``tests/data/pipeline_golden.npz``, written by ``make_golden.py`` on main at commit
-4f4d695, before the pipeline was rewritten. Compiled float results differ by ~1e-14 relative
+The truth of the refactor is ``tests/data/pipeline_golden_rk4.npz``, written by
+``make_golden.py`` on main at commit 4f4d695, before the pipeline was rewritten, with the
+integrator of that time (plain RK4, now ``simulate(..., integrator="rk4")``): the seed cases
+are run with that integrator against it. ``tests/data/pipeline_golden.npz`` is the same
+written with today's default integrator ("events", issue 15: it moved the signals by 6e-3
+relative RMS, the RK4 error it removes), against which the default pipeline is checked.
+
+Compiled float results differ by ~1e-14 relative
 between CPUs, so values are compared to 1e-11 of each record's peak (HELPERS.md), sums to that
 times the number of samples summed.
 """
@@ -15,6 +21,7 @@ import pytest
 
 HERE = Path(__file__).resolve().parent
 GOLDEN = HERE.parent / "data" / "pipeline_golden.npz"
+GOLDEN_RK4 = HERE.parent / "data" / "pipeline_golden_rk4.npz"
 RTOL = 1e-11
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
@@ -60,3 +67,14 @@ def test_small_dataset_is_unchanged():
     maker = _maker()
     with np.load(GOLDEN) as golden:
         _compare(maker.dataset_arrays(), golden)
+
+
+def test_rk4_path_reproduces_the_pipeline_before_scenario(monkeypatch):
+    import sys
+
+    simulate_module = sys.modules["geardyn.dynamics.simulate"]
+    # every simulate call of the pipeline (study.run_case -> Scenario -> simulate) with RK4
+    monkeypatch.setitem(simulate_module.simulate.__kwdefaults__, "integrator", "rk4")
+    maker = _maker()
+    with np.load(GOLDEN_RK4) as golden:
+        _compare(maker.study_arrays(), golden)
