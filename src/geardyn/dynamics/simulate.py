@@ -373,8 +373,13 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
     half = 0 if plan.fir is None else plan.fir.size // 2
     centre = half + step * np.arange(plan.n_out)
     force_out = force[centre]
-    cum = np.concatenate([[0], np.cumsum(loss)])
-    loss_out = (cum[centre + 1] - cum[np.maximum(centre + 1 - step, 0)]) > 0
+    # lost at some evaluation of the stored samples (centre - step, centre]: OR of `step` flags
+    # (a cumulative sum over all stored samples cost ~1 ms per signal-second)
+    loss_out = loss[centre].copy()
+    for back in range(1, step):
+        earlier = centre - back
+        valid = earlier >= 0
+        loss_out[valid] |= loss[earlier[valid]]
     return Response(time=np.arange(plan.n_out) / plan.fs, mesh_force=force_out,
                     contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
                     start_time=plan.start_time, time_step=plan.dt,
