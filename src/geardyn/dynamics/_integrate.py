@@ -175,17 +175,19 @@ def integrate_events(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, spe
         u_pitch = (params[P_PITCH] - params[P_EXT_S0]) / params[P_EXT_H] - params[P_EXT_OFFSET]
     # one sub-step per pass (one right-hand side inlined for stage 1, as in ``integrate``):
     # a grid step, or its part before / after a crossing
+    inv_points = 1.0 / points
     step = 0
     t = t0
     on_grid = True
+    angle = shaft_angle(t, params, speed)
     while True:
         t_grid = t0 + (step + 1) * dt  # the end of the current grid step
-        angle = shaft_angle(t, params, speed)
+        angle_grid = shaft_angle(t_grid, params, speed)  # the next grid step's start angle
         t_end = t_grid
         if events and on_grid:  # at most one crossing per step (they are a mesh period apart)
             u = angle * nodes_per_angle
-            u_end = shaft_angle(t_grid, params, speed) * nodes_per_angle
-            u_cross = u_pitch + (math.floor((u - u_pitch) / points) + 1.0) * points
+            u_end = angle_grid * nodes_per_angle
+            u_cross = u_pitch + (math.floor((u - u_pitch) * inv_points) + 1.0) * points
             if u_cross < u_end:
                 t_end = t + (t_grid - t) * (u_cross - u) / (u_end - u)
         sub = dt if on_grid and t_end == t_grid else t_end - t  # dt: bit for bit ``integrate``
@@ -208,9 +210,11 @@ def integrate_events(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, spe
         if t_end == t_grid:
             step += 1
             t = t0 + step * dt  # from the step count: no round-off drift over long runs
+            angle = angle_grid  # shaft_angle(t): the same expression
             on_grid = True
         else:
             t = t_end
+            angle = shaft_angle(t, params, speed)
             on_grid = False
     return status
 
