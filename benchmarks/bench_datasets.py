@@ -75,13 +75,45 @@ def run(spec, workers: int, tmp: Path):
     return summary, _size(path)
 
 
+SWEEP80 = {  # issue 15: 10 speeds x 4 torques, healthy and a 1 mm crack, 1 s each
+    "dataset": {"name": "sweep80", "seed": 1, "duration": 1.0, "fs": 51200.0,
+                "samples_per_combination": 1},
+    "axes": {"pinion_speed_rpm": [1200.0 + 300.0 * i for i in range(10)],
+             "pinion_torque": [10.0, 20.0, 30.0, 40.0]},
+    "cases": [{"label": "healthy"},
+              {"label": "crack", "faults": [{"type": "crack", "depth": 1.0e-3}]}],
+}
+
+
+def sweep80() -> None:
+    """A whole ``make_dataset`` run of issue 15's sweep on 2 workers, start-up included."""
+    import os
+
+    from geardyn.datasets import make_dataset, parse_spec
+
+    with tempfile.TemporaryDirectory() as tmpdir:
+        start = time.perf_counter()
+        summary = make_dataset(parse_spec(SWEEP80), Path(tmpdir) / "sweep80.zarr", workers=2,
+                               progress=False)
+        wall = time.perf_counter() - start
+    print(f"sweep80 (load average {os.getloadavg()[0]:.2f}): {summary.samples} samples of 1 s, "
+          f"{wall:.1f} s wall = {summary.samples / wall:.1f} signal-s/s (target 100); first "
+          f"result after {summary.first_result_time:.1f} s, steady "
+          f"{summary.steady_throughput:.1f} signal-s/s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--simulations", type=int, default=48)
     parser.add_argument("--realistic", action="store_true",
                         help="run examples/datasets/realistic.toml fully (minutes)")
+    parser.add_argument("--sweep80", action="store_true",
+                        help="issue 15's whole run: 80 samples of 1 s over 40 operating points")
     args = parser.parse_args()
     warnings.simplefilter("ignore")  # fit-range notes of the reference rig, once per worker
+    if args.sweep80:
+        sweep80()
+        return
     n = args.simulations
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
