@@ -49,6 +49,19 @@ def test_events_converge_faster_than_rk4_across_friction_reversals(extended_syst
     assert events[0] < 0.5 * rk4[0]
 
 
+@pytest.mark.parametrize("integrator, tolerance", [("events", 1e-3), ("rk4", 1e-2)])
+def test_halving_the_step_of_the_default_model(extended_system, tvms, integrator, tolerance):
+    # the verification suite's step-halving check on the default (extended) model, 0.1 s, DAQ
+    # signal at 51.2 kHz: the RMS changes by 3.4e-6 (events) / 2.3e-5 (rk4); sample by sample
+    # the signal moves by 1.8e-4 (events) / 6.8e-3 (rk4) of its RMS (rk4: first order)
+    coarse = simulate(extended_system, 0.1, stiffness=tvms, integrator=integrator)
+    fine = simulate(extended_system, 0.1, stiffness=tvms, integrator=integrator,
+                    time_step=coarse.time_step / 2)
+    rms = np.sqrt(np.mean(fine.signal() ** 2))
+    assert abs(np.sqrt(np.mean(coarse.signal() ** 2)) / rms - 1.0) < 1e-4
+    assert np.sqrt(np.mean((coarse.signal() - fine.signal()) ** 2)) / rms < tolerance
+
+
 def test_geometric_model_is_the_same_arithmetic_in_both(system, tables):
     # the geometric model's friction factors are a C1 table: no events, plain RK4 bit for bit
     tvms = tables.rectangular_wave(system.pair, points_per_mesh=16)
