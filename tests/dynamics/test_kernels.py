@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from geardyn.dynamics import _integrate as KI
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.simulate import _allocate, _plan
 
@@ -25,17 +26,17 @@ def _run(integrate, plan):
     return status, q, v, a, force, loss
 
 
-def test_compiled_and_python_kernels_agree(short_plan, monkeypatch):
-    status_c, *compiled = _run(K.integrate, short_plan)
+@pytest.mark.parametrize("integrator", ["integrate", "integrate_events"])
+def test_compiled_and_python_kernels_agree(short_plan, integrator, monkeypatch):
+    status_c, *compiled = _run(getattr(KI, integrator), short_plan)
     # the pure-Python path: every kernel it calls replaced by its Python source too
-    monkeypatch.setattr(K, "accel", K.accel.py_func)
-    monkeypatch.setattr(K, "accel_extended", K.accel_extended.py_func)
-    monkeypatch.setattr(K, "accel_any", K.accel_any.py_func)
-    monkeypatch.setattr(K, "shaft_angle", K.shaft_angle.py_func)
-    monkeypatch.setattr(K, "_runaway", K._runaway.py_func)
-    monkeypatch.setattr(K, "table_value", K.table_value.py_func)
-    monkeypatch.setattr(K, "table_position", K.table_position.py_func)
-    status_p, *python = _run(K.integrate.py_func, short_plan)
+    from numba.core.registry import CPUDispatcher
+
+    for module in (K, KI):
+        for name, value in list(vars(module).items()):
+            if isinstance(value, CPUDispatcher):
+                monkeypatch.setattr(module, name, value.py_func)
+    status_p, *python = _run(getattr(KI, integrator), short_plan)
     assert list(status_c) == list(status_p) == [0, 0, 0]
     for c, p in zip(compiled, python, strict=True):
         # same operations in the same order: agreement to a few ulps
@@ -68,7 +69,7 @@ def test_table_position_is_periodic_and_linear(kernel):
     assert i == n - 1 and 0.0 <= frac <= 1.0
 
 
-@pytest.mark.parametrize("kernel", [K.fir_decimate, K.fir_decimate.py_func])
+@pytest.mark.parametrize("kernel", [KI.fir_decimate, KI.fir_decimate.py_func])
 def test_fir_decimate_equals_a_plain_convolution(kernel):
     rng = np.random.default_rng(5)
     x = rng.standard_normal((3, 401))
