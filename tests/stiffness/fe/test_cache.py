@@ -7,7 +7,7 @@ from geardyn import Gear
 from geardyn.stiffness.fe import FEMeshOptions, cache_dir, cache_info, clear_cache, influence_table
 from geardyn.stiffness.fe import cache as fe_cache
 
-COARSE = FEMeshOptions(flank_size=0.12, body_size=1.0, tooth_size=0.3)
+COARSE = FEMeshOptions(flank_size=0.12, body_size=2.0, tooth_size=0.5, interior_size=0.2)
 
 
 @pytest.fixture

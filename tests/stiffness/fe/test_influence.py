@@ -6,8 +6,8 @@ import pytest
 from geardyn import Gear, GearDesignError, tooth_compliance
 from geardyn.stiffness.fe import FEMeshOptions, influence_table
 
-# coarse test mesh: measured within 0.06 % of the default mesh's compliance (docs/fe.md)
-COARSE = FEMeshOptions(flank_size=0.08, body_size=1.0, tooth_size=0.3)
+# coarse test mesh: within 0.2 % of the default mesh's compliance (measured, docs/fe.md)
+COARSE = FEMeshOptions(flank_size=0.1, body_size=2.0, tooth_size=0.5, interior_size=0.15)
 
 
 @pytest.fixture(scope="module")
@@ -88,9 +88,11 @@ def test_fe_tooth_compliance_record(pinion):
     # the PE terms scaled to the FE total: same shares, same load geometry
     assert fe.bending / fe.total == pytest.approx(pe.bending / pe.total, rel=1e-12)
     assert fe.u_f == pytest.approx(pe.u_f, rel=1e-12)
-    # interpolated from the cached grid; direct FE at these radii agrees to 1e-4
+    # interpolated from the cached 17-radius grid; a direct FE table at these radii agrees to
+    # the mesh noise of the patch sliding over the elements (measured +-2e-4 on the default
+    # mesh, 8e-4 on this coarse one; 9e-4 within a patch width of the tip, docs/fe.md)
     direct = influence_table(pinion, r, teeth=(0,), mesh=COARSE).diagonal[0]
-    assert fe.total == pytest.approx(direct, rel=1e-4)
+    assert fe.total == pytest.approx(direct, rel=2e-3)
 
 
 @pytest.mark.parametrize("kwargs, words", [
@@ -118,3 +120,32 @@ def test_model_choice_is_validated(pinion):
         tooth_compliance(pinion, 0.023, model="fem")
     with pytest.raises(GearDesignError, match="root must be 'trochoid'"):
         tooth_compliance(pinion, 0.023, model="fe", root="simplified")
+
+
+def test_single_pair_stiffness_in_the_iso_6336_range(reference_pair):
+    # ISO 6336-1 method B: c' b = 2.734e8 N/m for the reference pair (docs/stiffness.md). The
+    # pair at its pitch point on FE teeth + Hertz (once): within 15 %, the tolerance the PE
+    # model's ISO check uses (measured +5 %, docs/fe.md).
+    from geardyn import iso6336
+    from geardyn.stiffness.hertz import hertz_stiffness
+
+    p, g = reference_pair.pinion, reference_pair.gear
+    s = reference_pair.pitch_point_position
+    r_p = np.hypot(p.base_radius, s)
+    r_g = np.hypot(g.base_radius, reference_pair.line_of_action_length - s)
+    c_p = tooth_compliance(p, r_p, model="fe", mesh=COARSE).total
+    c_g = tooth_compliance(g, r_g, model="fe", mesh=COARSE).total
+    k_h = hertz_stiffness(p.face_width, p.material.youngs_modulus, p.material.poisson_ratio)
+    k_pair = 1.0 / (c_p + c_g + 1.0 / k_h)
+    iso = iso6336.method_b(reference_pair).single_pair_stiffness
+    assert k_pair == pytest.approx(iso, rel=0.15)
+
+
+@pytest.mark.slow
+def test_default_mesh_is_converged(pinion):
+    # issue 12: the default mesh within 0.5 % of a finer one (every size halved); measured
+    # 0.15 % (z = 23) to 0.5 % (z = 84), docs/fe.md
+    r = np.linspace(pinion.form_radius, pinion.tip_radius, 5)
+    default = influence_table(pinion, r, teeth=(0,)).diagonal[0]
+    finer = influence_table(pinion, r, teeth=(0,), mesh=FEMeshOptions().scaled(0.5)).diagonal[0]
+    assert default == pytest.approx(finer, rel=5e-3)

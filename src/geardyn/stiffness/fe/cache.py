@@ -24,7 +24,7 @@ __all__ = ["CACHE_ENV", "FE_MODEL_VERSION", "cache_dir", "cache_info", "clear_ca
 
 CACHE_ENV = "GEARDYN_CACHE_DIR"
 #: Bumped whenever a change of the FE code changes its numbers: old entries become stale.
-FE_MODEL_VERSION = "fe-1"
+FE_MODEL_VERSION = "fe-2"
 
 
 def cache_dir() -> Path:

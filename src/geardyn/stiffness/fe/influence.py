@@ -28,6 +28,7 @@ from geardyn._validate import require_choice, require_finite_array, require_int
 from geardyn.stiffness.fe import cache as _cache
 from geardyn.stiffness.fe.mesh import CrackLine, build_mesh, open_seam, tooth_rotation
 from geardyn.stiffness.fe.options import FEMeshOptions
+from geardyn.stiffness.fe.slices import combine_slices, plane_slices
 from geardyn.stiffness.fe.solve import ELASTICITY, patch_load, plane_model
 
 __all__ = ["InfluenceTable", "influence_table", "load_geometry"]
@@ -240,53 +241,39 @@ def _progress_bar(enabled):
                     TimeElapsedColumn(), transient=True, disable=not enabled)
 
 
-def _plane_slices(gear, faults, options):
-    """[(width fraction, crack or None)] of the plane models in parallel across the face."""
-    from geardyn.faults import RootCrack, crack_slices
-
-    cracks = [f for f in faults if isinstance(f, RootCrack)]
-    if len(cracks) > 1:
-        raise GearDesignError(
-            f"the FE model takes at most one root crack per gear; got {len(cracks)}")
-    if not cracks:
-        return [(1.0, None)]
-    crack = cracks[0]
-    sliced = crack_slices(gear, crack)
-    if not crack.is_sliced:
-        return [(1.0, (crack, float(sliced.tip_x[0]), float(sliced.tip_y[0])))]
-    raise GearDesignError(
-        "a crack whose depth varies across the face (depth_end or face_length) is not yet in "
-        "the FE model; give a uniform crack")
-
-
 def _build(gear, radii, teeth, elasticity, faults, options, driving, center, progress):
-    from geardyn.faults import MissingTooth, SurfacePit
+    from geardyn.faults import MissingTooth, crack_slices, pit_radii
 
-    if any(isinstance(f, SurfacePit) for f in faults):
-        raise GearDesignError("surface pits are not yet in the FE model")
     start = time.perf_counter()
     z = gear.teeth
     missing = sorted({_offset(f.tooth, center, z) for f in faults
                       if isinstance(f, MissingTooth)})
     present = np.array([t not in missing for t in teeth])
     alpha, p_local, q_local, e_local = load_geometry(gear, radii)
-    u_f = q_local[:, 1] - gear.root_radius
     n_t, n_r = len(teeth), radii.size
-    total = np.zeros((n_t, n_r, n_t, n_r))
-    openings = []
-    n_dofs = 0
-    slices = _plane_slices(gear, faults, options)
+    slices = plane_slices(gear, faults, options.face_slices)
+    planes, loadable, openings, n_dofs = [], [], [], 0
     with _progress_bar(progress) as bar:
         task = bar.add_task("meshing", total=4 * len(slices))
-        for fraction, crack in slices:
-            line = None
-            if crack is not None:
-                spec, tip_x, tip_y = crack
+        for piece in slices:
+            line = pit = None
+            if piece.crack is not None:
+                spec = piece.crack
+                tip = crack_slices(gear, spec)
                 mouth = tuple(float(v) for v in gear.fillet_point(spec.start))
                 line = CrackLine(_offset(spec.tooth, center, z), spec.start, mouth,
-                                 (tip_x, tip_y))
+                                 (float(tip.tip_x[0]), float(tip.tip_y[0])))
+            ok = np.broadcast_to(present[:, None], (n_t, n_r)).copy()
+            recess = np.zeros((n_t, n_r))
+            if piece.pit is not None:
+                low, high = pit_radii(gear, piece.pit)
+                pit = (_offset(piece.pit.tooth, center, z), low, high, piece.pit.depth)
+                if pit[0] in teeth:  # loaded on the recessed flank (slices.py)
+                    recess[teeth.index(pit[0])] = np.where((radii >= low) & (radii <= high),
+                                                           piece.pit.depth, 0.0)
             fe_mesh = build_mesh(gear, window=[t for t in teeth if t not in missing],
-                                 options=options, driving=driving, missing=missing, crack=line)
+                                 options=options, driving=driving, missing=missing, crack=line,
+                                 pit=pit)
             if line is not None:
                 beta = tooth_rotation(z, line.offset, driving)
                 mouth_g = _rotate(np.array([line.mouth]), beta)[0]
@@ -297,63 +284,58 @@ def _build(gear, radii, teeth, elasticity, faults, options, driving, center, pro
                                 gear.material.youngs_modulus, gear.material.poisson_ratio,
                                 elasticity)
             n_dofs = max(n_dofs, model.n_dofs)
-            bar.update(task, advance=1, description="loading")
-            loads, columns = [], []
-            for k, t in enumerate(teeth):
-                if not present[k]:
-                    continue
-                beta = tooth_rotation(z, t, driving)
-                centres, dirs = _rotate(p_local, beta), _rotate(e_local, beta)
-                for b in range(n_r):
-                    loads.append(patch_load(model, fe_mesh.nodes, fe_mesh.flank_lines[t],
-                                            centres[b], dirs[b],
-                                            options.patch_half_width * gear.module))
-                    columns.append((k, b))
-            u = model.solve(np.array(loads).T)
+            bar.update(task, advance=1, description=f"solving {int(ok.sum())} loads")
+            points = [(k, b) for k in range(n_t) for b in range(n_r) if ok[k, b]]
+            loads = []
+            for k, b in points:
+                beta = tooth_rotation(z, teeth[k], driving)
+                centre = p_local[b:b + 1] - [[recess[k, b], 0.0]]
+                loads.append(patch_load(model, fe_mesh.nodes, fe_mesh.flank_lines[teeth[k]],
+                                        _rotate(centre, beta)[0],
+                                        _rotate(e_local[b:b + 1], beta)[0],
+                                        options.patch_half_width * gear.module))
+            loads = np.array(loads).T  # (n_dofs, n_loads)
+            u = model.solve(loads)
             bar.update(task, advance=1, description="reading out")
-            rows = []
-            readers = []
-            for j, t in enumerate(teeth):
-                if not present[j]:
-                    continue
-                beta = tooth_rotation(z, t, driving)
-                readers.append(model.probe(_rotate(q_local, beta), _rotate(e_local, beta)))
-                rows.extend((j, a) for a in range(n_r))
-            at_q = np.vstack([r @ u for r in readers])  # (n_rows, n_loads), unit thickness
-            at_p = np.array(loads) @ u  # patch-weighted flank displacement (work conjugate)
-            rj, ra = np.array(rows).T
-            ck, cb = np.array(columns).T
+            at_q = np.empty((len(points), len(points)))
+            for k in range(n_t):
+                rows = [i for i, (kk, _) in enumerate(points) if kk == k]
+                if rows:
+                    beta = tooth_rotation(z, teeth[k], driving)
+                    radii_k = [points[i][1] for i in rows]
+                    read = model.probe(_rotate(q_local[radii_k], beta),
+                                       _rotate(e_local[radii_k], beta))
+                    at_q[rows] = read @ u
+            at_p = loads.T @ u  # patch-weighted flank displacement (work conjugate of the load)
+            tooth_of = np.array([k for k, _ in points])
+            own = tooth_of[:, None] == tooth_of[None, :]
             # own tooth: read at Q (no indentation); other teeth: at their contact patch
-            read = np.where(rj[:, None] == ck[None, :], at_q, at_p)
-            plane = np.full((n_t, n_r, n_t, n_r), np.nan)
-            plane[rj[:, None], ra[:, None], ck[None, :], cb[None, :]] = read
-            total += _combine_weight(plane, fraction)
-            if line is not None:
-                k0 = teeth.index(line.offset) if line.offset in teeth else None
-                if k0 is not None:
-                    sel = [i for i, (k, _) in enumerate(columns) if k == k0]
-                    openings.append(_crack_opening(model, fe_mesh, u[:, sel], mouth_g, tip_g))
+            plane = np.full((n_t * n_r, n_t * n_r), np.nan)
+            flat = np.array([k * n_r + b for k, b in points], dtype=int)
+            plane[np.ix_(flat, flat)] = np.where(own, at_q, at_p)
+            planes.append(plane)
+            loadable.append(ok.ravel())
+            if line is not None and line.offset in teeth:
+                cols = [i for i, (k, _) in enumerate(points) if teeth[k] == line.offset]
+                opening = np.full(n_r, np.nan)
+                opening[[points[i][1] for i in cols]] = _crack_opening(
+                    model, fe_mesh, u[:, cols], mouth_g, tip_g)
+                openings.append(opening)
             bar.update(task, advance=1, description="done")
-    compliance = _finish(total, slices, gear.face_width)
+    tooth_index = np.repeat(np.arange(n_t), n_r)
+    same = tooth_index[:, None] == tooth_index[None, :]
+    compliance = combine_slices(planes, loadable, [p.fraction for p in slices],
+                                float(gear.face_width), same).reshape(n_t, n_r, n_t, n_r)
     compliance[~present] = np.nan
     compliance[:, :, ~present] = np.nan
-    opening = np.min(openings, axis=0) / gear.face_width if openings else np.zeros(0)
+    opening = (np.nanmin(openings, axis=0) / gear.face_width if openings else np.zeros(0))
     if opening.size and np.any(opening <= 0):
         warnings.warn(
             "the crack closes under part of the loads (negative opening): a traction-free seam "
             "then understates the stiffness", GearDesignWarning, stacklevel=3)
     return {"compliance": compliance, "present": present, "load_angle": alpha,
-            "readout_height": u_f, "crack_opening": opening, "n_dofs": np.array(n_dofs),
-            "build_seconds": np.array(time.perf_counter() - start)}
-
-
-def _combine_weight(plane, fraction):
-    """Accumulate one slice: a single slice is the plane compliance itself."""
-    return plane if fraction == 1.0 else plane * 0.0
-
-
-def _finish(total, slices, width):
-    return total / width
+            "readout_height": q_local[:, 1] - gear.root_radius, "crack_opening": opening,
+            "n_dofs": np.array(n_dofs), "build_seconds": np.array(time.perf_counter() - start)}
 
 
 def _crack_opening(model, mesh, u, mouth, tip):

@@ -29,6 +29,7 @@ __all__ = ["CrackLine", "GearMesh", "build_mesh", "open_seam", "tooth_rotation"]
 
 _FLANK_POINTS = 48  # spline points per fillet and per involute (geometry error < 0.1 um)
 _FAR_POINTS = 12    # on teeth far from the loaded ones
+ALGORITHM = 5
 
 
 @dataclass(frozen=True)
@@ -109,11 +110,13 @@ class _Builder:
         return self.geo.addCircleArc(start, self.centre, end)
 
 
-def _flank_points(gear, n_points, split=None):
+def _flank_points(gear, n_points, split=None, pit=None):
     """Tooth coordinates of the loaded flank: list of (x, y) arrays, root circle to tip.
 
     Pieces: fillet [0, split] and [split, 1] of the arc length (one piece without a split),
-    then the involute form point -> tip (uniform in the roll angle, denser near the base).
+    then the involute form point -> tip (uniform in the roll angle). A pit (``(r_low, r_high,
+    depth)``) recesses the involute between its radii by ``depth`` along x: involute, step in,
+    recessed involute, step out, involute.
     """
     pieces = []
     bounds = [0.0, 1.0] if split is None else [0.0, split, 1.0]
@@ -122,16 +125,31 @@ def _flank_points(gear, n_points, split=None):
         x, y = gear.fillet_point(np.linspace(lo, hi, count))
         pieces.append((np.asarray(x), np.asarray(y)))
     r_b, r_form, r_a = gear.base_radius, gear.form_radius, gear.tip_radius
-    roll = np.linspace(math.sqrt(max(r_form**2 - r_b**2, 0.0)), math.sqrt(r_a**2 - r_b**2),
-                       n_points)
-    radius = np.clip(np.sqrt(r_b**2 + roll**2), r_form, r_a)
-    x, y = gear.involute_point(radius)
-    pieces.append((np.asarray(x), np.asarray(y)))
+
+    def involute(r0, r1, count):
+        roll = np.linspace(math.sqrt(max(r0**2 - r_b**2, 0.0)), math.sqrt(r1**2 - r_b**2),
+                           max(count, 4))
+        x, y = gear.involute_point(np.clip(np.sqrt(r_b**2 + roll**2), r_form, r_a))
+        return np.asarray(x), np.asarray(y)
+
+    if pit is None:
+        pieces.append(involute(r_form, r_a, n_points))
+        return pieces
+    r_low, r_high, depth = pit
+    share = lambda r0, r1: int(n_points * (r1 - r0) / (r_a - r_form)) + 4  # noqa: E731
+    below, inside = involute(r_form, r_low, share(r_form, r_low)), involute(
+        r_low, r_high, share(r_low, r_high))
+    above = involute(r_high, r_a, share(r_high, r_a))
+    pieces.append(below)
+    pieces.append((np.array([below[0][-1], below[0][-1] - depth]), np.full(2, below[1][-1])))
+    pieces.append((inside[0] - depth, inside[1]))
+    pieces.append((np.array([above[0][0] - depth, above[0][0]]), np.full(2, above[1][0])))
+    pieces.append(above)
     return pieces
 
 
 def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
-               flank_override=None) -> GearMesh:
+               pit=None) -> GearMesh:
     """Mesh the whole gear with quadratic triangles.
 
     Parameters
@@ -145,8 +163,8 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
     missing : sequence of int
         Tooth offsets removed from the model.
     crack : CrackLine or None
-    flank_override : dict[int, list of (x, y)] or None
-        Tooth offset -> loaded-flank pieces replacing the gear's own (a pitted flank).
+    pit : (int, float, float, float) or None
+        (tooth offset, r_low, r_high, depth) of a pit recessing that tooth's loaded flank [m].
 
     Returns
     -------
@@ -173,6 +191,7 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         near_curves: list = []
         far_curves: list = []
         flank_curves: dict = {}
+        axis_points: list = []
         crack_curve = tip_point = None
         first_root = prev_left = None
         for g in range(z):
@@ -196,10 +215,8 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
                 continue
             n_pts = _FLANK_POINTS if near else _FAR_POINTS
             split = crack.start_fraction if crack is not None and crack.offset == t else None
-            if flank_override and t in flank_override:
-                pieces = flank_override[t]
-            else:
-                pieces = _flank_points(gear, n_pts, split)
+            pieces = _flank_points(gear, n_pts, split,
+                                   pit[1:] if pit is not None and pit[0] == t else None)
             curves, start = [], right_root
             for k, (x, y) in enumerate(pieces):
                 xs, ys = rot(x, y)
@@ -218,6 +235,10 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
             left_tip = b.point((xs[0], ys[0]))
             tip_arc = b.arc(right_tip, left_tip)
             left_curve, _, _ = b.spline(xs, ys, first=left_tip, last=left_root)
+            if t in window:  # the loaded tooth's centre line, where the read-out points lie
+                ys = np.arange(r_f - m, gear.tip_radius, 0.25 * m)
+                axis_points.extend(b.point(p) for p in zip(*rot(np.zeros_like(ys), ys),
+                                                          strict=True))
             tooth_curves = [*curves, tip_arc, left_curve]
             loop.extend(tooth_curves)
             (near_curves if t in window else far_curves).extend(tooth_curves)
@@ -238,8 +259,9 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         b.geo.synchronize()
         if crack_curve is not None:
             gmsh.model.mesh.embed(1, [crack_curve], 2, surface)
-        _size_fields(gmsh, options, m, near_curves, far_curves, crack_curve, tip_point, r_i)
-        gmsh.option.setNumber("Mesh.Algorithm", 6)
+        _size_fields(gmsh, options, m, near_curves, far_curves, crack_curve, tip_point, r_i, r_f,
+                     axis_points)
+        gmsh.option.setNumber("Mesh.Algorithm", ALGORITHM)
         gmsh.option.setNumber("Mesh.ElementOrder", 1)
         gmsh.model.mesh.generate(2)
         gmsh.model.mesh.setOrder(2)
@@ -248,33 +270,39 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         gmsh.finalize()
 
 
-def _size_fields(gmsh, options, m, near, far, crack_curve, tip_point, bore_radius):
+def _size_fields(gmsh, options, m, near, far, crack_curve, tip_point, bore_radius, rim_outer,
+                 axis_points):
     f = gmsh.model.mesh.field
-    body = min(options.body_size * m, 2 * math.pi * bore_radius / 24)
+    # the far body's size, but at least 24 elements round the bore and 3 across a thin rim
+    body = min(options.body_size * m, 2 * math.pi * bore_radius / 24,
+               (rim_outer - bore_radius) / 3)
     fields = []
 
-    def threshold(curves, size_min, size_max, distance, points=()):
+    def threshold(curves, size_min, size_max, distance, points=(), sampling=100, stop=False):
         d = f.add("Distance")
         if curves:
             f.setNumbers(d, "CurvesList", curves)
         if points:
             f.setNumbers(d, "PointsList", list(points))
-        f.setNumber(d, "Sampling", 400)
+        f.setNumber(d, "Sampling", sampling)
         th = f.add("Threshold")
         f.setNumber(th, "InField", d)
         f.setNumber(th, "SizeMin", size_min)
         f.setNumber(th, "SizeMax", size_max)
         f.setNumber(th, "DistMin", 0.0)
         f.setNumber(th, "DistMax", distance)
+        f.setNumber(th, "StopAtDistMax", int(stop))  # no constraint beyond DistMax
         fields.append(th)
 
-    threshold(near, options.flank_size * m, options.body_size * m, options.growth_distance * m)
-    threshold(far, options.tooth_size * m, options.body_size * m, options.growth_distance * m)
+    threshold(near, options.flank_size * m, body, options.growth_distance * m)
+    threshold(far, options.tooth_size * m, body, options.growth_distance * m, sampling=16)
+    if axis_points:
+        threshold([], options.interior_size * m, body, options.growth_distance * m,
+                  points=axis_points)
     if crack_curve is not None:
-        threshold([crack_curve], options.flank_size * m, options.body_size * m,
-                  options.growth_distance * m)
+        threshold([crack_curve], options.flank_size * m, body, options.growth_distance * m)
         tip = options.crack_tip_size * m
-        threshold([], tip, options.flank_size * m, 40 * tip, points=[tip_point])
+        threshold([], tip, options.flank_size * m, 40 * tip, points=[tip_point], stop=True)
     lowest = f.add("Min")
     f.setNumbers(lowest, "FieldsList", fields)
     f.setAsBackgroundMesh(lowest)

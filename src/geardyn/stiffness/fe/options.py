@@ -27,6 +27,9 @@ class FEMeshOptions:
         Element size in the far body and at the bore [m / m], in [0.05, 5].
     tooth_size : float
         Element size on the boundary of the teeth that are not loaded [m / m], in [0.01, 2].
+    interior_size : float
+        Element size on the centre lines of the loaded teeth, where the deflections are read
+        [m / m], in [0.005, 1].
     growth_distance : float
         Distance from the loaded teeth's boundary over which the size grows from ``flank_size``
         to ``body_size`` [m / m], in [0.1, 20].
@@ -41,9 +44,10 @@ class FEMeshOptions:
         the face (each slice a plane model with the depth at its centre), in [1, 20].
     """
 
-    flank_size: float = 0.04
-    body_size: float = 0.5
-    tooth_size: float = 0.15
+    flank_size: float = 0.06
+    body_size: float = 2.0
+    tooth_size: float = 0.5
+    interior_size: float = 0.1
     growth_distance: float = 2.0
     crack_tip_size: float = 0.004
     patch_half_width: float = 0.05
@@ -51,7 +55,8 @@ class FEMeshOptions:
 
     def __post_init__(self):
         for name, low, high in (("flank_size", 0.002, 0.5), ("body_size", 0.05, 5.0),
-                                ("tooth_size", 0.01, 2.0), ("growth_distance", 0.1, 20.0),
+                                ("tooth_size", 0.01, 2.0), ("interior_size", 0.005, 1.0),
+                                ("growth_distance", 0.1, 20.0),
                                 ("crack_tip_size", 0.0005, 0.2),
                                 ("patch_half_width", 0.005, 0.5)):
             object.__setattr__(self, name, require_in_range(name, getattr(self, name), low, high))
@@ -61,6 +66,7 @@ class FEMeshOptions:
     def scaled(self, factor: float) -> FEMeshOptions:
         """The same mesh with every element size multiplied by ``factor`` (convergence)."""
         values = asdict(self)
-        for name in ("flank_size", "body_size", "tooth_size", "crack_tip_size"):
+        for name in ("flank_size", "body_size", "tooth_size", "interior_size",
+                     "crack_tip_size"):
             values[name] = values[name] * factor
         return FEMeshOptions(**values)
