@@ -76,6 +76,7 @@ def main() -> None:
           f" (independent FE 0.77-0.79), PE {pe_ratio.min():.3f}..{pe_ratio.max():.3f}; "
           f"both tables {crack_time:.1f} s; crack open under every load: "
           f"{bool(np.all(cracked_table.crack_opening > 0))}")
+    depth_sweep(pinion)
     if args.plot is not None:
         import matplotlib.pyplot as plt
 
@@ -97,6 +98,35 @@ def main() -> None:
         args.plot.mkdir(parents=True, exist_ok=True)
         fig.savefig(args.plot / "fe_cases.png", dpi=120)
         print(f"figure: {args.plot / 'fe_cases.png'}")
+
+
+def depth_sweep(pinion) -> None:
+    """A sweep over crack depth: one cached model per depth; interpolation over depth measured.
+
+    Tables (tooth alone, 9 radii) at depths 0, 0.5, ..., 2 mm; the compliance at 0.75 and
+    1.25 mm by cubic interpolation over depth against a direct FE model at those depths.
+    """
+    from scipy.interpolate import CubicSpline
+
+    radii = chebyshev_radii(pinion, 9)
+    grid = np.arange(0.0, 2.01e-3, 0.5e-3)
+    times, tables = [], []
+    for depth in grid:
+        faults = () if depth == 0 else (RootCrack("pinion", 0, depth=float(depth)),)
+        t0 = time.perf_counter()
+        tables.append(influence_table(pinion, radii, teeth=(0,), faults=faults).diagonal[0])
+        times.append(time.perf_counter() - t0)
+    spline = CubicSpline(grid, np.array(tables), axis=0)
+    worst = 0.0
+    for depth in (0.75e-3, 1.25e-3):
+        direct = influence_table(pinion, radii, teeth=(0,),
+                                 faults=(RootCrack("pinion", 0, depth=depth),)).diagonal[0]
+        worst = max(worst, float(np.max(np.abs(spline(depth) / direct - 1))))
+    pitch = tables[0][4] / np.array(tables)[:, 4]
+    print("crack depth sweep (z=23, bore 10 mm, mid flank): k/k_healthy "
+          + ", ".join(f"{d * 1e3:.1f} mm {k:.3f}" for d, k in zip(grid, pitch, strict=True))
+          + f"; {np.mean(times[1:]):.1f} s per depth (one model per depth, cached); cubic "
+          f"interpolation over the 0.5 mm depth grid vs direct FE: {worst:.2%} max")
 
 
 if __name__ == "__main__":

@@ -81,3 +81,16 @@ def test_clear_cache(own_cache, gear):
     assert clear_cache() == 1
     assert cache_info()["entries"] == 0
     assert not _build(gear).from_cache
+
+
+def test_a_fault_shifted_round_the_gear_is_the_same_entry(own_cache, gear):
+    # the table is relative to the faulted tooth: tooth 7 (or the other gear's label) reuses
+    # tooth 0's model
+    from geardyn import RootCrack
+
+    first = influence_table(gear, [0.022, 0.024], teeth=(0, 1), mesh=COARSE,
+                            faults=(RootCrack("pinion", 0),))
+    again = influence_table(gear, [0.022, 0.024], teeth=(0, 1), mesh=COARSE,
+                            faults=(RootCrack("gear", 7),))
+    assert again.from_cache and again.center_tooth == 7 and first.center_tooth == 0
+    np.testing.assert_array_equal(again.compliance, first.compliance)

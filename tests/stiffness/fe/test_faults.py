@@ -91,3 +91,20 @@ def test_two_cracks_on_one_gear_are_refused(pinion, radii):
     with pytest.raises(GearDesignError, match="at most one root crack"):
         influence_table(pinion, radii, mesh=COARSE,
                         faults=(RootCrack("pinion", 0), RootCrack("pinion", 3)))
+
+
+def test_crack_through_the_tooth_is_refused(pinion, radii):
+    from geardyn import GearDesignError
+
+    with pytest.raises(GearDesignError, match="leaves the gear"):
+        influence_table(pinion, radii, mesh=COARSE,
+                        faults=(RootCrack("pinion", 0, depth=12e-3, angle_deg=10),))  # bore
+
+
+def test_crack_running_out_across_the_face_lies_between(pinion, radii, healthy, cracked):
+    # depth 1 mm at one face, 0 at the other (4 plane slices): stiffer than the uniform 1 mm
+    # crack, softer than the healthy tooth
+    taper = influence_table(pinion, radii, teeth=TEETH, mesh=COARSE,
+                            faults=(RootCrack("pinion", 0, depth=1e-3, depth_end=0.0),))
+    k, k_h, k_c = (1 / t.diagonal[1] for t in (taper, healthy, cracked))
+    assert np.all((k_c < k) & (k < k_h))

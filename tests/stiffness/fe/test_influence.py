@@ -54,6 +54,18 @@ def test_every_loaded_tooth_is_the_same_tooth(table):
     assert np.diagonal(c[1, :, 2, :]) == pytest.approx(np.diagonal(c[3, :, 2, :]), rel=2e-3)
 
 
+def test_driven_orientation_mirrors_the_offsets(pinion, radii, table):
+    # driving=False numbers the teeth the other way round the same body (offset +1 = the
+    # neighbour on the loaded flank's side): the same model with offsets t -> -t
+    driven = influence_table(pinion, radii, teeth=(-2, -1, 0, 1, 2), mesh=COARSE, driving=False)
+    flip = [4, 3, 2, 1, 0]
+    mirrored = table.compliance[flip][:, :, flip]
+    np.testing.assert_allclose(driven.compliance, mirrored, rtol=1e-9)
+    # and the two sides differ: the loaded flank's neighbour is not the other one
+    c = table.compliance
+    assert np.abs(c[3, 0, 2, -1] / c[1, 0, 2, -1] - 1) > 1e-3
+
+
 def test_neighbours_move_with_the_loaded_tooth_through_the_body(table):
     # coupling: positive and smaller than the loaded tooth's own deflection, decaying with the
     # distance (the shared body and the torsion of the rim about the clamped bore)
@@ -125,7 +137,7 @@ def test_model_choice_is_validated(pinion):
 def test_single_pair_stiffness_in_the_iso_6336_range(reference_pair):
     # ISO 6336-1 method B: c' b = 2.734e8 N/m for the reference pair (docs/stiffness.md). The
     # pair at its pitch point on FE teeth + Hertz (once): within 15 %, the tolerance the PE
-    # model's ISO check uses (measured +5 %, docs/fe.md).
+    # model's ISO check uses (measured +2.0 % on the default mesh; PE -4.5 %, docs/fe.md).
     from geardyn import iso6336
     from geardyn.stiffness.hertz import hertz_stiffness
 

@@ -16,6 +16,7 @@ unit thickness divided by W.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 import warnings
@@ -194,13 +195,17 @@ def influence_table(gear, radii, *, teeth=DEFAULT_TEETH, elasticity: str = "plan
     radii, teeth, faults, driving = _check_inputs(gear, radii, teeth, elasticity, faults, mesh,
                                                   driving)
     center = faults[0].tooth if faults else 0
-    key = _cache.table_key(gear, radii, teeth, elasticity, faults, mesh, driving, center)
+    # the table is relative to its center tooth: the same faults shifted round the gear (or on
+    # the other gear of a pair with this geometry) are the same model, one cache entry
+    relative = tuple(dataclasses.replace(f, gear="pinion", tooth=(f.tooth - center) % gear.teeth)
+                     for f in faults)
+    key = _cache.table_key(gear, radii, teeth, elasticity, relative, mesh, driving, 0)
     n_t, n_r = len(teeth), radii.size
     if cache:
         stored = _cache.load_entry(key, lambda a: _valid(a, n_t, n_r))
         if stored is not None:
             return _table(stored, radii, teeth, elasticity, center, driving, from_cache=True)
-    arrays = _build(gear, radii, teeth, elasticity, faults, mesh, driving, center, progress)
+    arrays = _build(gear, radii, teeth, elasticity, relative, mesh, driving, 0, progress)
     if cache:
         _cache.store_entry(key, arrays)
     return _table(arrays, radii, teeth, elasticity, center, driving, from_cache=False)
@@ -261,6 +266,7 @@ def _build(gear, radii, teeth, elasticity, faults, options, driving, center, pro
                 spec = piece.crack
                 tip = crack_slices(gear, spec)
                 mouth = tuple(float(v) for v in gear.fillet_point(spec.start))
+                _check_crack_tip(gear, spec, float(tip.tip_x[0]), float(tip.tip_y[0]))
                 line = CrackLine(_offset(spec.tooth, center, z), spec.start, mouth,
                                  (float(tip.tip_x[0]), float(tip.tip_y[0])))
             ok = np.broadcast_to(present[:, None], (n_t, n_r)).copy()
@@ -336,6 +342,19 @@ def _build(gear, radii, teeth, elasticity, faults, options, driving, center, pro
     return {"compliance": compliance, "present": present, "load_angle": alpha,
             "readout_height": q_local[:, 1] - gear.root_radius, "crack_opening": opening,
             "n_dofs": np.array(n_dofs), "build_seconds": np.array(time.perf_counter() - start)}
+
+
+def _check_crack_tip(gear, crack, x, y):
+    """The crack tip must lie in the material: in the tooth, or in the body above the bore."""
+    radius = math.hypot(x, y)
+    in_body = gear.rim_radius + 0.25 * gear.module < radius < gear.root_radius
+    in_tooth = (gear.root_section_y <= y <= gear.tip_point[1]
+                and abs(x) < float(gear.half_thickness(y)))
+    if not (in_body or in_tooth):
+        raise GearDesignError(
+            f"crack depth={crack.depth!r} m at angle_deg={crack.angle_deg!r} leaves the gear "
+            f"(tip at x={x:.4g} m, y={y:.4g} m in tooth coordinates: through the tooth or into "
+            "the bore); shorten the crack or change its angle")
 
 
 def _crack_opening(model, mesh, u, mouth, tip):

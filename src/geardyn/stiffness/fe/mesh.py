@@ -194,16 +194,23 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         axis_points: list = []
         crack_curve = tip_point = None
         first_root = prev_left = None
+        touching = (2 * math.pi / z - 2 * theta_f) * r_f < 1e-9  # full-round rack tip
         for g in range(z):
             t = offset_of[g]
             angle = math.pi / 2 + 2 * math.pi * g / z - math.pi / 2  # rotation from +Y frame
             near = t in window or any(abs(t - w) <= 1 for w in window)
             rot = lambda x, y, a=angle: _rotate(np.asarray(x), np.asarray(y), a)  # noqa: E731
-            right_root = b.point(rot(r_f * math.sin(theta_f), r_f * math.cos(theta_f)))
-            left_root = b.point(rot(-r_f * math.sin(theta_f), r_f * math.cos(theta_f)))
+            if touching and prev_left is not None:  # the fillets meet on the root circle
+                right_root = prev_left
+            else:
+                right_root = b.point(rot(r_f * math.sin(theta_f), r_f * math.cos(theta_f)))
+            if touching and g == z - 1:
+                left_root = first_root
+            else:
+                left_root = b.point(rot(-r_f * math.sin(theta_f), r_f * math.cos(theta_f)))
             if first_root is None:
                 first_root = right_root
-            else:
+            elif not touching:
                 c = b.arc(prev_left, right_root)
                 loop.append(c)
                 (near_curves if near else far_curves).append(c)
@@ -246,9 +253,10 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
                 tip_point = b.point(rot(*crack.tip))
                 crack_curve = b.geo.addLine(mouth, tip_point)
             prev_left = left_root
-        c = b.arc(prev_left, first_root)
-        loop.append(c)
-        far_curves.append(c)
+        if not touching:
+            c = b.arc(prev_left, first_root)
+            loop.append(c)
+            far_curves.append(c)
         r_i = gear.rim_radius
         bore_pts = [b.point((r_i * math.cos(a), r_i * math.sin(a)))
                     for a in np.linspace(0.0, 2 * math.pi, 5)[:-1]]
