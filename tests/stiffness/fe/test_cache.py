@@ -7,7 +7,7 @@ from geardyn import Gear
 from geardyn.stiffness.fe import FEMeshOptions, cache_dir, cache_info, clear_cache, influence_table
 from geardyn.stiffness.fe import cache as fe_cache
 
-COARSE = FEMeshOptions(flank_size=0.12, body_size=1.0, tooth_size=0.3)
+COARSE = FEMeshOptions(flank_size=0.12, body_size=2.0, tooth_size=0.5, interior_size=0.2)
 
 
 @pytest.fixture
@@ -81,3 +81,16 @@ def test_clear_cache(own_cache, gear):
     assert clear_cache() == 1
     assert cache_info()["entries"] == 0
     assert not _build(gear).from_cache
+
+
+def test_a_fault_shifted_round_the_gear_is_the_same_entry(own_cache, gear):
+    # the table is relative to the faulted tooth: tooth 7 (or the other gear's label) reuses
+    # tooth 0's model
+    from geardyn import RootCrack
+
+    first = influence_table(gear, [0.022, 0.024], teeth=(0, 1), mesh=COARSE,
+                            faults=(RootCrack("pinion", 0),))
+    again = influence_table(gear, [0.022, 0.024], teeth=(0, 1), mesh=COARSE,
+                            faults=(RootCrack("gear", 7),))
+    assert again.from_cache and again.center_tooth == 7 and first.center_tooth == 0
+    np.testing.assert_array_equal(again.compliance, first.compliance)
