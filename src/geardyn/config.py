@@ -102,6 +102,7 @@ _STIFFNESS_KEYS: dict[str, tuple] = {
     "points_per_mesh": ("int", 8, 100_000, "["),
     "root": ("str", ("trochoid", "simplified")),
     "elasticity": ("str", ("plane_strain", "plane_stress")),
+    "model": ("str", ("pe", "fe")),  # geardyn.stiffness.tvms.STIFFNESS_MODELS
 }
 _SIMULATION_KEYS: dict[str, tuple] = {
     "duration": ("real", 0.0, 3600.0, "("),

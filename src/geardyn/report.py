@@ -489,8 +489,34 @@ def _fault_text(fault) -> str:
         return repr(fault)
 
 
-def write_study_outputs(study, out: Path) -> dict[str, Path]:
-    """Everything the demo writes: figures, tables, signals and ``report.html``; returns paths."""
+def _model_name(study) -> str:
+    """The stiffness model of a study's records (``"pe"`` or ``"fe"``)."""
+    return str(getattr(next(iter(study.cases.values())).stiffness, "model", "pe"))
+
+
+def figure_stiffness_models(studies: Mapping):
+    """Per seed case, the TVMS of each stiffness model overlaid over four mesh periods around
+    the faulted tooth's meshes (``studies``: {model name: Study} of the same cases)."""
+    from geardyn.plots.stiffness import plot_stiffness_models
+
+    plt = _plt()
+    names = list(next(iter(studies.values())).cases)
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, 2.6 * len(names) + 0.4),
+                             squeeze=False, layout="constrained")
+    for ax, name in zip(axes[:, 0], names, strict=True):
+        records = {model.upper(): study.cases[name].stiffness for model, study in studies.items()}
+        plot_stiffness_models(records, ax=ax, mesh_periods=4.0, per_pair=False,
+                              title=f"{name}: mesh stiffness by model")
+    return fig
+
+
+def write_study_outputs(study, out: Path, compare: Mapping | None = None) -> dict[str, Path]:
+    """Everything the demo writes: figures, tables, signals and ``report.html``; returns paths.
+
+    ``compare``: {model name: Study} of the same cases under other stiffness models; the report
+    then adds the TVMS of every model overlaid (``tvms_models.png``) and each model's claims
+    (``claims_<model>.md``).
+    """
     out = Path(out)
     (out / "signals").mkdir(parents=True, exist_ok=True)
     cases = study.cases
@@ -559,6 +585,31 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
         "<p class='note'>Reproduce: "
         f"<code>geardyn demo --duration {study.duration:g} --out DIR</code>; "
         "the signals are in <code>signals/*.nc</code> with their full config as metadata.</p>")
+    extra_tables = []
+    if compare:
+        studies = {_model_name(study): study, **dict(compare)}
+        png = _png(figure_stiffness_models(studies))
+        (out / "tvms_models.png").write_bytes(png)
+        written["tvms_models.png"] = out / "tvms_models.png"
+        embedded.insert(0, ("Mesh stiffness by model", png,
+                            "PE: potential-energy teeth, independent pairs (the seed's model); "
+                            "FE: plane FE of each whole gear, coupled load sharing."))
+        for model, other in studies.items():
+            name = f"claims_{model}.md"
+            (out / name).write_text(markdown_table(["case", "claim", "measured", "verdict"],
+                                                   claims_rows(other.claims)), encoding="utf-8")
+            written[name] = out / name
+            held = sum(c.holds for c in other.claims)
+            extra_tables.append((f"Claims with the {model.upper()} stiffness model "
+                                 f"({held} of {len(other.claims)} hold)",
+                                 _html_table(["case", "claim", "measured", "verdict"],
+                                             claims_rows(other.claims),
+                                             ["holds" if c.holds else "fails"
+                                              for c in other.claims])))
+        intro += ("<p>Stiffness models compared: " + ", ".join(
+            f"{m.upper()} {sum(c.holds for c in st.claims)} of {len(st.claims)} claims hold"
+            for m, st in studies.items()) + " (the claims above are the "
+            f"{_model_name(study).upper()} study's; each model's table below).</p>")
     if study.warnings:
         intro += ("<p><b>Warnings raised by the model:</b></p><ul>"
                   + "".join(f"<li>{html.escape(w)}</li>" for w in study.warnings) + "</ul>")
@@ -566,7 +617,8 @@ def write_study_outputs(study, out: Path) -> dict[str, Path]:
     report = write_report(
         out / "report.html", title="geardyn: the seed study", intro=intro, claims=study.claims,
         figures=embedded,
-        tables=[("Sidebands around 2 f_m (flat-top, dB re the harmonic)", side_table),
+        tables=[*extra_tables,
+                ("Sidebands around 2 f_m (flat-top, dB re the harmonic)", side_table),
                 ("Indicators", table), ("Claim thresholds", thresholds), ("Parameters", params),
                 ("Faults", faults), ("Timing", timing)],
         files=[*files, "report.html"])

@@ -71,9 +71,10 @@ CLAIM_THRESHOLDS = {
 
 def seed_config(name: str, *, duration: float = 1.0, fs: float = 51200.0,
                 snr_db: float | None = None, seed: int = 0,
-                contact: str | None = None) -> SimulationConfig:
+                contact: str | None = None, model: str | None = None) -> SimulationConfig:
     """The config of one seed case (``"healthy"``, ``"crack"``, ``"pit"``, ``"missing"``);
-    ``contact`` = the tooth-contact model of ``GearSystem`` (None: the reference's)."""
+    ``contact`` = the tooth-contact model of ``GearSystem`` (None: the reference's);
+    ``model`` = the stiffness model, ``"pe"`` or ``"fe"`` (None: ``"pe"``, the seed's)."""
     if name not in SEED_CASES:
         from geardyn._validate import require_choice
 
@@ -84,6 +85,8 @@ def seed_config(name: str, *, duration: float = 1.0, fs: float = 51200.0,
     mapping = {**SEED_CASES[name], "simulation": sim}
     if contact is not None:
         mapping["system"] = {"contact": contact}
+    if model is not None:
+        mapping["stiffness"] = {**mapping.get("stiffness", {}), "model": model}
     return parse_simulation_config(mapping, source=f"<{name}>")
 
 
@@ -410,11 +413,13 @@ class Study:
 
 
 def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | None = None,
-              seed: int = 0, contact: str | None = None,
+              seed: int = 0, contact: str | None = None, model: str | None = None,
               progress: Callable[[str, bool], None] | None = None) -> Study:
     """Run the seed study: TVMS, dynamics and analysis of the four cases, then the claims.
 
-    ``progress`` is passed to :func:`run_case` (3 steps per case, 12 in all).
+    ``model``: the stiffness model of every case (``"pe"``, the seed's, by default; ``"fe"``:
+    plane FE with coupled load sharing). ``progress`` is passed to :func:`run_case` (3 steps
+    per case, 12 in all).
     """
     import warnings
 
@@ -425,7 +430,7 @@ def run_study(duration: float = 1.0, *, fs: float = 51200.0, snr_db: float | Non
         warnings.simplefilter("always")
         for name in SEED_CASES:
             config = seed_config(name, duration=duration, fs=fs, snr_db=snr_db, seed=seed,
-                                 contact=contact)
+                                 contact=contact, model=model)
             cases[name] = run_case(name, config, progress=progress)
     notes = tuple(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught))
     claims = check_claims(cases)

@@ -189,3 +189,26 @@ def test_gear_fault_is_analysed_on_the_gear_shaft_over_the_hunting_period():
     mesh_deg = 360.0 / 84
     angle = np.degrees(case.analysis.residual_peak_angle)
     assert 10 * mesh_deg <= angle <= (10 + 2 * pair.contact_ratio) * mesh_deg
+
+
+def test_report_compares_stiffness_models(study, tmp_path):
+    # The report takes the studies of other stiffness models and adds their TVMS overlaid and
+    # each model's claims. Given here the same (PE) study under a second name -- an FE study
+    # needs FE builds of four designs -- so every number in the FE column must equal the PE one.
+    from geardyn.report import figure_stiffness_models, write_study_outputs
+    from geardyn.study import seed_config
+
+    written = write_study_outputs(study, tmp_path, compare={"fe": study})
+    assert {"tvms_models.png", "claims_pe.md", "claims_fe.md"} <= set(written)
+    assert (tmp_path / "claims_pe.md").read_text() == (tmp_path / "claims_fe.md").read_text()
+    html = (tmp_path / "report.html").read_text()
+    held = sum(c.holds for c in study.claims)
+    assert f"Claims with the FE stiffness model ({held} of {len(study.claims)} hold)" in html
+    fig = figure_stiffness_models({"pe": study, "fe": study})
+    assert len(fig.axes) == len(SEED_CASES)
+    lines = [ln for ln in fig.axes[1].lines if ln.get_label().startswith("FE")]
+    crack = study.cases["crack"].stiffness
+    n = lines[0].get_xdata().size
+    np.testing.assert_allclose(lines[0].get_ydata(), crack.total[:n] / 1e8, rtol=1e-15)
+    # the model reaches the record through the config's [stiffness] table
+    assert seed_config("healthy", model="fe").build()[3]["model"] == "fe"

@@ -84,3 +84,14 @@ def test_cli_revolutions_from_config_and_option(tmp_path):
     assert main(["tvms", "-c", str(config), "-r", "3", "--out", str(tmp_path), "--no-plot",
                  "--quiet"]) == 0
     assert len(pd.read_csv(tmp_path / "tvms.csv")) == 3 * 23 * 10
+
+
+def test_cli_model_option_is_validated_and_recorded(tmp_path, capsys, reference_pair):
+    # --model pe gives the default (PE) record; a wrong model exits 2 naming the choices
+    assert main(["tvms", "--out", str(tmp_path), "-n", "20", "--quiet", "--no-plot",
+                 "--model", "pe"]) == 0
+    table = pd.read_csv(tmp_path / "tvms.csv", index_col="angle")
+    expected = mesh_stiffness(reference_pair, points_per_mesh=20)
+    np.testing.assert_allclose(table["total"].to_numpy(), expected.total, rtol=1e-12)
+    assert main(["tvms", "--out", str(tmp_path), "--model", "fem", "--quiet"]) == 2
+    assert "model must be one of 'pe', 'fe'; got 'fem'" in capsys.readouterr().err

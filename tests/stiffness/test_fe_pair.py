@@ -229,3 +229,66 @@ def test_model_parameter_is_validated(reference_pair):
     with pytest.raises(GearDesignError, match="root must be 'trochoid'"):
         mesh_stiffness(reference_pair, model="fe", root="simplified")
     assert mesh_stiffness(reference_pair, points_per_mesh=20, model="pe").model == "pe"
+
+
+def test_crack_depth_sweep_interpolates_between_node_tables(reference_pair):
+    # Served from tables every 0.25 mm up to 2 mm and interpolated in depth, the PE stand-in's
+    # TVMS with a 0.1 / 0.75 / 1.9 mm crack is within 1.5e-3 of the PE model computed at that
+    # depth directly (measured 6.7e-4 / 3.1e-6 / 6.6e-5 with the 24-radius grid: the PE
+    # compliance has kinks in depth where the crack path meets a section break); a node depth
+    # is exact (the node's own table: 2e-5 = the radius interpolation).
+    from geardyn.stiffness.fe.source import crack_depth_source, fe_table_radii
+
+    base = pe_table_source(radii=fe_table_radii)
+    source = crack_depth_source([0.25e-3 * i for i in range(1, 9)], base=base)
+    worst = {}
+    for depth in (0.1e-3, 0.75e-3, 1.9e-3, 1e-3):
+        faults = (RootCrack("pinion", 0, depth=depth),)
+        pe = mesh_stiffness(reference_pair, points_per_mesh=40, faults=faults)
+        swept = coupled_mesh_stiffness(reference_pair, source, points_per_mesh=40, faults=faults)
+        worst[depth] = np.max(np.abs(swept.total / pe.total - 1.0))
+    assert max(worst[0.1e-3], worst[0.75e-3], worst[1.9e-3]) < 1.5e-3
+    assert worst[1e-3] < 2e-5
+    with pytest.raises(GearDesignError, match="largest node depth"):
+        coupled_mesh_stiffness(reference_pair, source, points_per_mesh=40,
+                               faults=(RootCrack("pinion", 0, depth=2.5e-3),))
+
+
+def test_dynamics_take_a_coupled_record_unchanged():
+    # The geometric model's static mesh compression at pinion angle 0 is T_p / (r_bp k_m(0)):
+    # with a coupled record it must equal the coupled contact solution under W = T_p / r_bp
+    # (static_transmission_error, computed without the dynamics) to rounding. A short
+    # extended-contact run carries on average the transmitted load W (equilibrium of the mean;
+    # measured -0.23 % with friction 0.05 over 0.1 s).
+    from geardyn import reference_system, simulate
+    from geardyn.dynamics.simulate import static_deflection
+
+    system = reference_system(friction_coefficient=0.0, contact="geometric")
+    source = pe_table_source(coupling=0.3)
+    ms = coupled_mesh_stiffness(system.pair, source, points_per_mesh=100)
+    q = static_deflection(system, stiffness=ms)
+    y = q[1] - q[4] + system.pinion_base_radius * q[2] - system.gear_base_radius * q[5]
+    load = system.pinion_torque / system.pinion_base_radius
+    ste = static_transmission_error(system.pair, source, load, points_per_mesh=100,
+                                    extension_gap=0.0)
+    assert y == pytest.approx(ste.transmission_error[0], rel=1e-11)
+    extended = reference_system()
+    response = simulate(extended, 0.1, stiffness=ms)
+    assert response.mesh_force.mean() == pytest.approx(load, rel=0.01)
+
+
+def test_model_overlay_figure_draws_each_record(reference_pair):
+    # the figure shows each model's total over the first 2 mesh periods, scaled to 1e8 N/m
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from geardyn.plots import plot_stiffness_models
+
+    pe = mesh_stiffness(reference_pair, points_per_mesh=40)
+    coupled = coupled_mesh_stiffness(reference_pair, pe_table_source(coupling=0.3),
+                                     points_per_mesh=40)
+    fig = plot_stiffness_models({"PE": pe, "coupled": coupled}, mesh_periods=2)
+    totals = [line for line in fig.axes[0].lines if line.get_label().startswith(("PE", "coup"))]
+    assert len(totals) == 2
+    np.testing.assert_allclose(totals[1].get_ydata(), coupled.total[:80] / 1e8, rtol=1e-15)
+    assert f"mean {coupled.mean:.3g}" in totals[1].get_label()

@@ -97,6 +97,12 @@ def demo(
         help="Tooth contact: 'geometric' (the seed's F = k_m(t) y) or 'extended' (corner "
         "contact before and after the path of contact); default: the reference system's.",
     ),
+    model: str = typer.Option(
+        "pe", "--model",
+        help="Stiffness model: 'pe' (potential energy, the seed's), 'fe' (plane FE, coupled "
+        "load sharing; the first FE build of each design takes a while, then it is cached) or "
+        "'both' (the study under each, compared in the report).",
+    ),
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Reproduce the seed study: healthy pair, root crack, pit and missing tooth on the pinion.
@@ -114,29 +120,42 @@ def demo(
         geardyn demo --duration 0.3 --quiet --out /tmp/quick
 
         geardyn demo --contact extended --snr-db 20 --out demo-extended
+
+        geardyn demo --model both --out demo-models
     """
+    from geardyn._validate import require_choice
     from geardyn.cli._paths import output_folder
     from geardyn.report import write_study_outputs
     from geardyn.study import SEED_CASES, run_study
 
     console = make_console(quiet)
+    models = {"both": ("pe", "fe")}.get(model, (model,))
+    require_choice("model", model, ("pe", "fe", "both"))
     output_folder(out, create=False)  # refused before the study runs
     t0 = time.perf_counter()
-    bar, task, progress = progress_bar(console, 3 * len(SEED_CASES) + 1, "starting")
+    bar, task, progress = progress_bar(console, 3 * len(SEED_CASES) * len(models) + 1,
+                                       "starting")
     with bar:
-        study = run_study(duration, snr_db=snr_db, contact=contact, progress=progress)
+        studies = {m: run_study(duration, snr_db=snr_db, contact=contact, model=m,
+                                progress=progress) for m in models}
+        study = studies[models[0]]
         bar.update(task, description="writing report")
-        written = write_study_outputs(study, out)
+        compare = {m: s for m, s in studies.items() if m != models[0]} or None
+        written = write_study_outputs(study, out, compare=compare)
         bar.advance(task)
     from rich.markup import escape
 
     for note in study.warnings:
         console.print(f"[yellow]note[/]: {escape(note)}")
-    print_cases(console, study)
-    print_claims(console, study.claims)
-    held = sum(c.holds for c in study.claims)
+    for m, st in studies.items():
+        if len(studies) > 1:
+            console.print(f"[bold]stiffness model {m.upper()}[/]")
+        print_cases(console, st)
+        print_claims(console, st.claims)
+    held = "; ".join(f"{m.upper()}: {sum(c.holds for c in st.claims)} of {len(st.claims)}"
+                     for m, st in studies.items())
     console.print(
-        f"{held} of {len(study.claims)} claims hold. Wrote {len(written)} files to "
+        f"Claims that hold ({held}). Wrote {len(written)} files to "
         f"{out}/ (open {out / 'report.html'}) in {time.perf_counter() - t0:.1f} s.",
         markup=False,
     )

@@ -66,6 +66,9 @@ def simulate(
     ),
     fs: float | None = typer.Option(None, "--fs", help="Override simulation.fs [Hz]."),
     snr_db: float | None = typer.Option(None, "--snr-db", help="Override simulation.snr_db [dB]."),
+    model: str | None = typer.Option(
+        None, "--model", help="Override stiffness.model: 'pe' (potential energy, the seed's) or "
+        "'fe' (plane FE, coupled load sharing; first build of a design ~30 s, then cached)."),
     csv: bool = typer.Option(
         False, "--csv", help="Also write the signal as CSV (time, acceleration)."
     ),
@@ -96,6 +99,8 @@ def simulate(
     options = {"duration": duration, "fs": fs, "snr_db": snr_db}
     overrides = {k: v for k, v in options.items() if v is not None}
     given = " ".join(f"--{k.replace('_', '-')} {v!r}" for k, v in overrides.items())
+    if model is not None:
+        given = f"{given} --model {model!r}".strip()
     output_folder(out, create=False)
     stems = [c.stem for c in configs]
     if len(set(stems)) != len(stems):
@@ -104,9 +109,11 @@ def simulate(
     loaded = []
     for config in configs:  # every config and spec checked before any simulation starts
         cfg = load_simulation_config(config)
-        if overrides:  # re-validated through the schema, so the limits are the config's
+        if overrides or model is not None:  # re-validated through the schema (its limits)
             data = cfg.to_dict()
             data["simulation"] = {**data.get("simulation", {}), **overrides}
+            if model is not None:
+                data["stiffness"] = {**data.get("stiffness", {}), "model": model}
             cfg = dataclasses.replace(
                 parse_simulation_config(data, source=f"{cfg.source} with {given}"),
                 source=cfg.source,

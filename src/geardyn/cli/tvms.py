@@ -12,8 +12,8 @@ from geardyn.cli._app import QUIET_OPTION, app, make_console
 def _summary(console, ms, healthy, iso) -> None:
     from rich.table import Table
 
-    table = Table(title=f"TVMS {ms.pair.pinion.teeth}/{ms.pair.gear.teeth}, root={ms.root}, "
-                  f"{ms.elasticity}")
+    table = Table(title=f"TVMS {ms.pair.pinion.teeth}/{ms.pair.gear.teeth}, model={ms.model}, "
+                  f"root={ms.root}, {ms.elasticity}")
     table.add_column("quantity")
     table.add_column("value", justify="right")
     table.add_column("ISO 6336-1 B", justify="right")
@@ -51,6 +51,11 @@ def tvms(
         help="'trochoid' (the real fillet, default) or 'simplified' (tooth from the base circle)."),
     elasticity: str = typer.Option(
         "plane_strain", "--elasticity", help="'plane_strain' (default) or 'plane_stress'."),
+    model: str | None = typer.Option(
+        None, "--model",
+        help="Stiffness model: 'pe' (potential energy, independent pairs: the seed's, default) "
+        "or 'fe' (plane FE of each whole gear, coupled load sharing; first build ~30 s, then "
+        "cached)."),
     plot: bool = typer.Option(True, "--plot/--no-plot", help="Write the PNG figure."),
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -69,6 +74,8 @@ def tvms(
         geardyn tvms --fault crack:pinion:0:depth=1e-3 --fault pit:pinion:5 --out runs
 
         geardyn tvms --root simplified --name simplified --out runs
+
+        geardyn tvms --model fe --name fe --out runs
     """
     from geardyn.cli._paths import output_file, output_folder
     from geardyn.config import SimulationConfig, load_simulation_config
@@ -90,6 +97,8 @@ def tvms(
     if revolutions is not None:  # the option wins over the config's [stiffness] revolutions
         options["revolutions"] = revolutions
     options["elasticity"] = elasticity
+    if model is not None:  # the option wins over the config's [stiffness] model
+        options["model"] = model
     ms = mesh_stiffness(pair, faults=faults, **options)
     healthy = (mesh_stiffness(pair, **{**options, "revolutions": ms.revolutions})
                if faults else None)  # over the same record length

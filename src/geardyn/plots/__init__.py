@@ -13,6 +13,7 @@ _EXPORTS = {
     "plot_tooth": "geardyn.plots.geometry",
     "plot_mesh_stiffness": "geardyn.plots.stiffness",
     "plot_tooth_compliance": "geardyn.plots.stiffness",
+    "plot_stiffness_models": "geardyn.plots.stiffness",
     "plot_response": "geardyn.plots.dynamics",
     "plot_waveform": "geardyn.plots.signals",
     "plot_spectrum": "geardyn.plots.signals",

@@ -8,7 +8,7 @@ from geardyn._validate import require_instance
 from geardyn.geometry.spec import Gear
 from geardyn.stiffness.tvms import MeshStiffness
 
-__all__ = ["plot_mesh_stiffness", "plot_tooth_compliance"]
+__all__ = ["plot_mesh_stiffness", "plot_stiffness_models", "plot_tooth_compliance"]
 
 _ZONE_COLOURS = {0: "#f4b6b6", 1: "#ffffff", 2: "#dde8f4", 3: "#c3d6ec"}
 
@@ -178,3 +178,85 @@ def plot_tooth_compliance(gear, *, roots=("trochoid", "simplified"), points: int
                  f"{elasticity.replace('_', ' ')}", fontsize=10)
     ax.legend(fontsize=7, ncol=2)
     return fig
+
+
+_MODEL_COLOURS = ("k", "#c44e52", "#4c72b0", "#55a868")
+
+
+def plot_stiffness_models(records, *, ax=None, mesh_periods: float | None = 3.0,
+                          per_pair: bool = True, title: str | None = None):
+    """Overlay the TVMS of several stiffness models (e.g. ``{"PE": ms_pe, "FE": ms_fe}``).
+
+    Parameters
+    ----------
+    records : Mapping[str, MeshStiffness]
+        Records of the same pair; the first sets the contact zones of the background.
+    ax : matplotlib.axes.Axes, optional
+    mesh_periods : float or None
+        Pinion rotation shown, in mesh periods 2 pi / z_p from angle 0 (None: the whole record).
+    per_pair : bool
+        Each pair's stiffness, thin, in its model's colour.
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Each model's total with its max / min / mean in the legend.
+
+    Examples
+    --------
+    >>> from geardyn import Gear, GearPair, mesh_stiffness
+    >>> from geardyn.plots import plot_stiffness_models
+    >>> pair = GearPair(Gear(23, 2e-3, 20e-3, bore_radius=10e-3),
+    ...                 Gear(84, 2e-3, 20e-3, bore_radius=20e-3))
+    >>> pe = mesh_stiffness(pair, points_per_mesh=40)
+    >>> fig = plot_stiffness_models({"PE": pe}, mesh_periods=2)
+    >>> [float(x) for x in fig.axes[0].get_xlim()]  # pinion angle in mesh periods
+    [0.0, 2.0]
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
+
+    items = list(records.items())
+    if not items:
+        from geardyn._errors import GearDesignError
+
+        raise GearDesignError("records must hold at least one MeshStiffness; got none")
+    first = items[0][1]
+    period = first.mesh_period_angle
+    end = first.angle[-1] + period if mesh_periods is None else mesh_periods * period
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(10, 4.2), layout="constrained")
+    else:
+        fig = ax.figure
+    show = first.angle < end
+
+    def to_x(a):
+        return np.asarray(a) / period
+
+    _zones(ax, first.angle[show], first.pairs_in_contact[show], to_x)
+    top = 0.0
+    for (name, ms), colour in zip(items, _MODEL_COLOURS * 4, strict=False):
+        sel = ms.angle < end
+        x = to_x(ms.angle[sel])
+        if per_pair:
+            k = np.where(ms.pair_gap == 0, ms.pair_stiffness, np.nan)[:, sel]
+            k = np.where(k > 0, k, np.nan)
+            ax.plot(x, k.T / 1e8, color=colour, lw=0.7, alpha=0.45, zorder=2)
+        ax.plot(x, ms.total[sel] / 1e8, color=colour, lw=1.6, zorder=4,
+                label=f"{name}: max {ms.total.max():.3g}, min {ms.total.min():.3g}, "
+                      f"mean {ms.mean:.3g} N/m")
+        top = max(top, float(ms.total.max()))
+    ax.set_xlim(0.0, float(to_x(end)))
+    ax.set_ylim(0.0, 1.15 * top / 1e8)
+    ax.set_xlabel("pinion angle [mesh periods]")
+    ax.set_ylabel("mesh stiffness [1e8 N/m]")
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [Patch(color=_ZONE_COLOURS[2], label="two pairs"),
+                Patch(facecolor="white", edgecolor="0.7", label="one pair")]
+    ax.legend(handles=handles, loc="lower right", fontsize=8, framealpha=0.9)
+    pair = first.pair
+    ax.set_title(title or f"TVMS {pair.pinion.teeth}/{pair.gear.teeth} by stiffness model "
+                 f"(thin: each pair's stiffness)", fontsize=10)
+    return fig
+

@@ -220,7 +220,7 @@ def extended_grid(pair, revolutions, points_per_mesh, extension_gap):
 def mesh_stiffness(pair, revolutions: int | None = None,
                    points_per_mesh: int = DEFAULT_POINTS_PER_MESH, faults=(),
                    root: str = "trochoid", elasticity: str = "plane_strain",
-                   extension_gap: float = 0.0, model: str = "pe") -> MeshStiffness:
+                   extension_gap: float = 0.0, model: str = "pe", mesh=None) -> MeshStiffness:
     r"""Time-varying mesh stiffness of a spur pair over whole pinion revolutions.
 
     Parameters
@@ -251,6 +251,8 @@ def mesh_stiffness(pair, revolutions: int | None = None,
         whole gear (built once per design and cached on disk) and the coupled load sharing
         of :mod:`geardyn.stiffness.fe.pair` (neighbouring loaded teeth deflect each other
         through the body); ``root`` must be ``"trochoid"`` (the FE meshes the real tooth).
+    mesh : geardyn.stiffness.fe.FEMeshOptions or None
+        Mesh of the FE model (``model="fe"`` only); None: its default mesh.
 
     Returns
     -------
@@ -301,10 +303,12 @@ def mesh_stiffness(pair, revolutions: int | None = None,
         if root != "trochoid":
             raise GearDesignError(f"model='fe' meshes the real tooth: root must be 'trochoid'; "
                                   f"got {root!r}")
-        from geardyn.stiffness.fe.pair import fe_mesh_stiffness
+        from geardyn.stiffness.fe.source import fe_mesh_stiffness
 
         return fe_mesh_stiffness(pair, revolutions, points_per_mesh, faults=faults,
-                                 elasticity=elasticity, extension_gap=extension_gap)
+                                 elasticity=elasticity, extension_gap=extension_gap, mesh=mesh)
+    if mesh is not None:
+        raise GearDesignError("mesh is an option of model='fe'; got model='pe' with a mesh")
     # stiffness on the path of contact; an extension position takes its nearest end's
     first = extension[0]
     s_all = grid.positions

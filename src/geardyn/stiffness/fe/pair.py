@@ -7,8 +7,8 @@ described by an *influence table* (``geardyn.stiffness.fe`` builds it from a pla
 
 - ``radii`` (n_r,) contact radii on the loaded flank [m];
 - ``teeth`` (n_t,) tooth offsets relative to the table's tooth 0 (the faulted tooth when there
-  is one), **offset +1 being the neighbour on the loaded flank's side** (see
-  :data:`MESH_ORDER_SIGN`);
+  is one) **in mesh order**: +1 is the next tooth to enter the mesh (the FE model orients the
+  gear by ``driving``: the pinion's loaded flank faces tooth -1, the gear's tooth +1);
 - ``compliance`` (n_t, n_r, n_t, n_r) [m/N]: ``[j, a, k, b]`` = displacement of tooth j along
   the line-of-action direction of contact radius ``radii[a]``, read on tooth j's centre line
   (no local indentation), under a unit normal load at ``radii[b]`` on tooth k.
@@ -44,7 +44,6 @@ gaps is :func:`static_transmission_error`.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from itertools import combinations
 
@@ -58,21 +57,12 @@ from geardyn.stiffness.potential_energy import ELASTICITY
 from geardyn.stiffness.tvms import MeshStiffness, _hertz, checked_revolutions, extended_grid
 
 __all__ = [
-    "MESH_ORDER_SIGN",
     "StaticTransmissionError",
     "coupled_mesh_stiffness",
-    "fe_mesh_stiffness",
-    "fe_table_radii",
     "interpolation_weights",
     "share_load",
     "static_transmission_error",
 ]
-
-#: Table tooth offset = sign x (tooth index difference in geardyn's mesh order). The pinion
-#: turns clockwise with its drive flank leading, so the loaded flank of tooth k faces tooth
-#: k - 1 (the one that entered before it); the gear turns anticlockwise with its loaded flank
-#: trailing, facing tooth k + 1 (geometry/contact.py, ``_corner_geometry``).
-MESH_ORDER_SIGN = {"pinion": -1, "gear": +1}
 
 # relative tolerances of the contact conditions (no tension, no penetration)
 _TOL = 1e-11
@@ -124,7 +114,24 @@ def share_load(compliance, gap, present, load):
     force = np.zeros((n, m))
     compression = np.full(n, np.inf)
     done = ~present.any(axis=1)
+    if not np.any(es):
+        # no gaps (the path of contact): every present pair in contact unless one would pull,
+        # F = W x / sum(x) with C x = 1 on the present pairs -- one batched solve for all
+        eye = np.eye(m, dtype=bool)
+        both = present[:, :, None] & present[:, None, :]
+        a = np.where(both, np.nan_to_num(cs), np.where(eye, 1.0, 0.0))
+        x = np.linalg.solve(a, present.astype(float)[..., None])[..., 0]
+        total = x.sum(axis=1)
+        ok = ~done & (np.where(present, x, 0.0) >= -_TOL * np.abs(total)[:, None]).all(axis=1)
+        ok &= total > 0
+        hit = np.flatnonzero(ok)
+        force[hit] = np.where(present[hit], np.maximum(x[hit], 0.0), 0.0) * (w[hit] /
+                                                                           total[hit])[:, None]
+        compression[hit] = w[hit] / total[hit] * scale[hit]
+        done[hit] = True
     for size in range(m, 0, -1):
+        if done.all():
+            break
         for subset in combinations(range(m), size):
             todo = ~done & present[:, list(subset)].all(axis=1)
             if not todo.any():
@@ -193,13 +200,13 @@ def _table_offset_index(table):
     return {int(t): i for i, t in enumerate(teeth)}
 
 
-def _pair_vectors(table, weights, points, keys, sign):
+def _pair_vectors(table, weights, points, keys):
     """For each key (row offset d_a, slot difference a - b) of the table: the compliance
     between position j (row) and position j + (a - b) points (column) for all j, (n_pos,).
 
     Slot a holds pair k_a = oldest + a at position j_a = i - k_a points; slot b at j_b =
     j_a + (a - b) points, its tooth (a - b) before in mesh order, i.e. table offset
-    d_b = d_a - sign (a - b). ``weights`` (n_pos, n_r) interpolates in radius; when every
+    d_b = d_a - (a - b). ``weights`` (n_pos, n_r) interpolates in radius; when every
     position is on a table radius the entries are gathered instead (exact, no arithmetic).
     """
     index = _table_offset_index(table)
@@ -210,7 +217,7 @@ def _pair_vectors(table, weights, points, keys, sign):
         nodes = np.argmax(weights != 0, axis=1)
     out = {}
     for d_a, diff in keys:
-        ia, ib = index.get(d_a), index.get(d_a - sign * diff)
+        ia, ib = index.get(d_a), index.get(d_a - diff)
         if ia is None or ib is None:
             continue
         shift = diff * points
@@ -236,7 +243,6 @@ def _side_compliance(table_for, side, gear, radii, groups, grid, points, occupie
     Entries beyond every table's offsets (teeth further apart than the table) are 0.
     """
     z = gear.teeth
-    sign = MESH_ORDER_SIGN[side]
     j = np.where(occupied, grid.position_index, 0).T  # (n, m)
     k = grid.pair_index.T  # (n, m)
     n, m = j.shape
@@ -245,12 +251,11 @@ def _side_compliance(table_for, side, gear, radii, groups, grid, points, occupie
     result = np.zeros((n, m, m))
     healthy = table_for(side, gear, radii, ())
     weights = interpolation_weights(healthy.radii, radii)
-    vec = _pair_vectors(healthy, weights, points,
-                        [(sign * dd, dd) for dd in range(-(m - 1), m)], sign)
+    vec = _pair_vectors(healthy, weights, points, [(dd, dd) for dd in range(-(m - 1), m)])
     ja = np.broadcast_to(j[:, :, None], (n, m, m))
     for dd in range(-(m - 1), m):
-        # healthy: column tooth at offset 0, row at sign (a - b)... i.e. d_a = sign * (a - b)
-        key = (sign * dd, dd)
+        # healthy: the column's tooth at offset 0, the row's at a - b
+        key = (dd, dd)
         if key not in vec:
             continue
         sel = diff == dd
@@ -263,10 +268,10 @@ def _side_compliance(table_for, side, gear, radii, groups, grid, points, occupie
                 interpolation_weights(table.radii, radii)
             offsets = np.asarray(table.teeth, dtype=int)
             vec_f = _pair_vectors(table, w_f, points, [(int(d_a), dd) for d_a in offsets
-                                                       for dd in range(-(m - 1), m)], sign)
+                                                       for dd in range(-(m - 1), m)])
             # offset of each slot's tooth from the faulted one, wrapped to (-z/2, z/2]
             rel = (tooth - f_tooth + z // 2) % z - z // 2
-            d = sign * rel  # table offset of the slot's tooth
+            d = rel  # table offset of the slot's tooth
             inside = (d >= offsets.min()) & (d <= offsets.max())
             da = np.broadcast_to(d[:, :, None], (n, m, m))
             both = inside[:, :, None] & inside[:, None, :]
@@ -292,11 +297,12 @@ def _load_radii(pair, s, on_path):
     path of contact; in the extension zones the corner contact's (the flank radius rho about
     the flank's centre, the corner at the tip radius)."""
     r_p, r_g = pinion_contact_radius(pair, s), gear_contact_radius(pair, s)
-    _, rho_q, _, rho_p = _corner_geometry(pair, s)
-    before = ~on_path & (s < pair.contact_start_position)
-    after = ~on_path & ~before
-    r_p = np.where(before, rho_q, np.where(after, pair.pinion.tip_radius, r_p))
-    r_g = np.where(before, pair.gear.tip_radius, np.where(after, rho_p, r_g))
+    off = ~on_path
+    if off.any():
+        _, rho_q, _, rho_p = _corner_geometry(pair, s[off])
+        before = s[off] < pair.contact_start_position
+        r_p[off] = np.where(before, rho_q, pair.pinion.tip_radius)
+        r_g[off] = np.where(before, pair.gear.tip_radius, rho_p)
     return r_p, r_g
 
 
@@ -333,10 +339,10 @@ def _assemble(pair, table_for, revolutions, points_per_mesh, faults, extension_g
     width = np.full(occupied.shape, float(min(pair.pinion.face_width, pair.gear.face_width)))
     for (side, tooth), group in fault_models.faults_by_tooth(faults).items():
         hit = occupied & (teeth[side] == tooth)
+        groups[side][tooth] = group  # a missing tooth too: the FE body lacks it
         if any(isinstance(f, fault_models.MissingTooth) for f in group):
             missing |= hit
             continue
-        groups[side][tooth] = group
         tooth_w = np.asarray(fault_models.contact_width(gears[side], group, radii[side]), float)
         # the narrower flank's contact width, as in the PE model
         width[hit] = np.minimum(width[hit], tooth_w[j[hit]])
@@ -398,7 +404,8 @@ def coupled_mesh_stiffness(pair, table_for, revolutions: int | None = None,
     s_all = asm.positions
     from geardyn.geometry.contact import no_load_gap
 
-    gap_at = np.where(asm.on_path, 0.0, no_load_gap(pair, s_all))
+    gap_at = np.zeros(s_all.size)
+    gap_at[~asm.on_path] = no_load_gap(pair, s_all[~asm.on_path])
     loaded = np.where(on_path, stiffness, 0.0)
     return MeshStiffness(
         pair=pair, faults=faults, revolutions=int(revolutions), root="trochoid",
@@ -471,47 +478,3 @@ def static_transmission_error(pair, table_for, load: float, revolutions: int | N
         angle=asm.grid.angle, load=load, transmission_error=delta,
         stiffness=np.where(np.isfinite(delta), load / delta, 0.0), pair_load=force.T,
         pair_position=np.where(occupied, asm.positions[j], np.nan), pair_gap=gap, model=model)
-
-
-# --------------------------------------------------------------------------------------------
-# the FE tables (geardyn.stiffness.fe.influence_table)
-# --------------------------------------------------------------------------------------------
-FE_TABLE_RADII = 24  #: Chebyshev radii per flank, form radius to tip (interpolation < 2e-5)
-
-
-def fe_table_radii(gear, n: int = FE_TABLE_RADII) -> np.ndarray:
-    """Contact radii of a gear's FE influence table [m]: Chebyshev-Lobatto points from the
-    form radius to the tip, denser at both ends where the compliance turns fastest. They depend
-    on the gear alone, so one cached table serves the gear in any pair."""
-    x = 0.5 * (1.0 - np.cos(np.pi * np.arange(n) / (n - 1)))
-    return float(gear.form_radius) + (float(gear.tip_radius) - float(gear.form_radius)) * x
-
-
-def fe_table_source(*, elasticity="plane_strain", mesh=None):
-    """``table_for`` of the FE model: ``influence_table`` of each gear on
-    :func:`fe_table_radii`, faults on its tooth 0 (re-indexed: the table's own tooth numbering
-    starts at the faulted tooth)."""
-    from geardyn.stiffness import fe
-
-    if not hasattr(fe, "influence_table"):
-        raise GearDesignError("model='fe' needs the FE core geardyn.stiffness.fe."
-                              "influence_table, which this build does not have; use model='pe'")
-    options = {} if mesh is None else {"mesh": mesh}
-
-    def table_for(side, gear, needed, faults):
-        moved = tuple(dataclasses.replace(f, tooth=0) for f in faults)
-        return fe.influence_table(gear, fe_table_radii(gear), elasticity=elasticity,
-                                  faults=moved, **options)
-
-    return table_for
-
-
-def fe_mesh_stiffness(pair, revolutions: int | None = None, points_per_mesh: int = 200,
-                      faults=(),
-                      elasticity: str = "plane_strain", extension_gap: float = 0.0,
-                      mesh=None) -> MeshStiffness:
-    """``mesh_stiffness(pair, ..., model="fe")``: coupled load sharing on the FE tables."""
-    return coupled_mesh_stiffness(pair, fe_table_source(elasticity=elasticity, mesh=mesh),
-                                  revolutions, points_per_mesh, faults=faults,
-                                  elasticity=elasticity, extension_gap=extension_gap,
-                                  model="fe")

@@ -42,15 +42,21 @@ class PEInfluenceTable:
 
 
 def pe_influence_table(gear, radii, *, teeth=DEFAULT_TEETH, elasticity="plane_strain",
-                       faults=(), coupling: float = 0.0) -> PEInfluenceTable:
+                       faults=(), coupling: float = 0.0, driving: bool = True) -> PEInfluenceTable:
     """PE influence table of ``gear`` at contact ``radii`` [m] (increasing), tooth 0 carrying
-    ``faults``; ``coupling`` kappa in [0, 0.5] between teeth (0 = the PE model itself)."""
+    ``faults``; ``coupling`` kappa in [0, 0.5] between teeth (0 = the PE model itself);
+    ``driving`` is accepted for the FE table's signature (the stand-in is symmetric)."""
     radii = np.asarray(radii, dtype=float)
     teeth = np.asarray(teeth, dtype=int)
     kappa = require_in_range("coupling", coupling, 0.0, 0.5)
+    from geardyn.faults import MissingTooth
+
     healthy = tooth_compliance(gear, radii, elasticity=elasticity).total
-    faulted = tooth_compliance(gear, radii, elasticity=elasticity, faults=faults).total \
-        if faults else healthy
+    # a missing tooth carries no load (the load sharing drops its pairs) and the PE body
+    # does not see it: its row is the healthy one
+    sections = tuple(f for f in faults if not isinstance(f, MissingTooth))
+    faulted = tooth_compliance(gear, radii, elasticity=elasticity, faults=sections).total \
+        if sections else healthy
     root = np.sqrt(np.where(teeth[:, None] == 0, faulted[None, :], healthy[None, :]))  # (n_t, n_r)
     comp = np.einsum("ja,kb->jakb", root, root)
     distance = np.abs(teeth[:, None] - teeth[None, :])
