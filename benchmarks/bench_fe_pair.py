@@ -46,6 +46,7 @@ def main() -> None:
 
     from geardyn.stiffness import fe
     from geardyn.stiffness.fe import pair as fe_pair
+    from geardyn.stiffness.fe import source as fe_source
     from geardyn.stiffness.fe.pe_table import pe_table_source
 
     if args.build:
@@ -56,7 +57,7 @@ def main() -> None:
     t0 = time.perf_counter()
     ms_fe = mesh_stiffness(pair, points_per_mesh=ppm, model="fe")
     first = time.perf_counter() - t0
-    tables = {side: fe.influence_table(gear, fe_pair.fe_table_radii(gear),
+    tables = {side: fe.influence_table(gear, fe_source.fe_table_radii(gear),
                                        driving=side == "pinion")
               for side, gear in (("pinion", pair.pinion), ("gear", pair.gear))}
     for side, t in tables.items():
@@ -69,13 +70,13 @@ def main() -> None:
         return mesh_stiffness(pair, points_per_mesh=ppm, model="fe")
 
     def fe_disk():
-        fe_pair._FE_TABLES.clear()
+        fe_source._FE_TABLES.clear()
         return mesh_stiffness(pair, points_per_mesh=ppm, model="fe")
 
     def pe():
         return mesh_stiffness(pair, points_per_mesh=ppm)
 
-    standin = pe_table_source(radii=fe_pair.fe_table_radii)
+    standin = pe_table_source(radii=fe_source.fe_table_radii)
 
     def coupled_pe():
         return fe_pair.coupled_mesh_stiffness(pair, standin, points_per_mesh=ppm)
