@@ -33,6 +33,7 @@ from typing import cast
 import numpy as np
 
 from geardyn._errors import GearDesignError
+from geardyn._schema import check_fields, spec_field
 from geardyn._validate import require_finite_array, require_in_range
 
 __all__ = ["Housing", "bearing_force", "gear_interface_stiffness", "housing_acceleration"]
@@ -64,25 +65,21 @@ class Housing:
     the mount value you mean to keep and ``None`` for the other.
     """
 
-    mass: float
-    mount_stiffness: float | None = None
-    mount_frequency_hz: float | None = None
-    damping_ratio: float = 0.05
+    mass: float = spec_field(unit="kg", low=0.0, high=1e4, low_open=True)
+    mount_stiffness: float | None = spec_field(None, unit="N/m", low=0.0, high=1e12,
+                                               low_open=True, optional=True)
+    mount_frequency_hz: float | None = spec_field(None, unit="Hz", low=0.0, high=1e5,
+                                                  low_open=True, optional=True)
+    damping_ratio: float = spec_field(0.05, low=0.0, high=1.0)
 
     def __post_init__(self):
         set_ = object.__setattr__
-        mass = require_in_range("housing mass", self.mass, 0.0, 1e4, low_open=True)
-        set_(self, "mass", mass)
+        check_fields(self, prefix="housing ")
+        mass = self.mass
         stiffness, frequency = self.mount_stiffness, self.mount_frequency_hz
         if stiffness is None and frequency is None:
             raise GearDesignError("Housing needs mount_stiffness [N/m] or mount_frequency_hz [Hz]; "
                                   "got neither")
-        if frequency is not None:
-            frequency = require_in_range("housing mount_frequency_hz", frequency, 0.0, 1e5,
-                                         low_open=True)
-        if stiffness is not None:
-            stiffness = require_in_range("housing mount_stiffness", stiffness, 0.0, 1e12,
-                                         low_open=True)
         if frequency is not None:
             from_frequency = mass * (2.0 * math.pi * frequency) ** 2
             # both given (e.g. by dataclasses.replace): they must describe the same mount
@@ -94,8 +91,6 @@ class Housing:
             stiffness = from_frequency
         set_(self, "mount_stiffness", stiffness)
         set_(self, "mount_frequency_hz", math.sqrt(stiffness / mass) / (2.0 * math.pi))
-        set_(self, "damping_ratio",
-             require_in_range("housing damping_ratio", self.damping_ratio, 0.0, 1.0))
 
     @property
     def _k(self) -> float:

@@ -17,7 +17,8 @@ import numpy as np
 import scipy.linalg
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_choice, require_in_range, require_positive, suggest
+from geardyn._schema import check_fields, spec_field
+from geardyn._validate import require_in_range, require_positive, suggest
 from geardyn.dynamics.housing import Housing
 
 __all__ = ["DOF_NAMES", "GearSystem", "reference_system"]
@@ -127,20 +128,29 @@ class GearSystem:
        tooth root transition curve", equations of motion; REFERENCES.md section 6.
     """
 
-    pair: Any
-    pinion_mass: float
-    gear_mass: float
-    pinion_inertia: float
-    gear_inertia: float
-    bearing_stiffness: Any
-    bearing_damping: Any
-    mesh_damping_ratio: float = 0.07
-    friction_coefficient: float = 0.05
-    pinion_torque: float = 20.0
-    pinion_speed_rpm: float = 1800.0
-    backlash: float = 0.0
-    housing: Any = None
-    contact: str = "extended"
+    pair: Any = spec_field(kind="spec")
+    pinion_mass: float = spec_field(unit="kg", low=RANGES["pinion_mass"][0],
+                                    high=RANGES["pinion_mass"][1])
+    gear_mass: float = spec_field(unit="kg", low=RANGES["gear_mass"][0],
+                                  high=RANGES["gear_mass"][1])
+    pinion_inertia: float = spec_field(unit="kg m^2", low=RANGES["pinion_inertia"][0],
+                                       high=RANGES["pinion_inertia"][1])
+    gear_inertia: float = spec_field(unit="kg m^2", low=RANGES["gear_inertia"][0],
+                                     high=RANGES["gear_inertia"][1])
+    # a number (all four supports) or per gear and direction, each in the range
+    bearing_stiffness: Any = spec_field(kind="real_or_list", unit="N/m",
+                                        low=RANGES["bearing_stiffness"][0],
+                                        high=RANGES["bearing_stiffness"][1])
+    bearing_damping: Any = spec_field(kind="real_or_list", unit="N s/m",
+                                      low=RANGES["bearing_damping"][0],
+                                      high=RANGES["bearing_damping"][1])
+    mesh_damping_ratio: float = spec_field(0.07, low=0.0, high=1.0)
+    friction_coefficient: float = spec_field(0.05, low=0.0, high=0.5)
+    pinion_torque: float = spec_field(20.0, unit="N m", low=0.0)
+    pinion_speed_rpm: float = spec_field(1800.0, unit="rpm", low=0.0, high=1e5, low_open=True)
+    backlash: float = spec_field(0.0, unit="m", low=0.0, high=1e-3)
+    housing: Any = spec_field(None, kind="spec", optional=True)
+    contact: str = spec_field("extended", kind="str", choices=CONTACT_MODELS)
 
     def __post_init__(self):
         for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
@@ -148,22 +158,11 @@ class GearSystem:
                 raise GearDesignError(f"pair must be a geardyn.GearPair (with .{attr}); "
                                       f"got {type(self.pair).__name__}")
         set_ = object.__setattr__
-        for name in ("pinion_mass", "gear_mass", "pinion_inertia", "gear_inertia"):
-            set_(self, name, require_in_range(name, getattr(self, name), *RANGES[name]))
+        check_fields(self)  # the scalar fields, from their declared ranges
         set_(self, "bearing_stiffness",
              _bearing_values("bearing_stiffness", self.bearing_stiffness))
         set_(self, "bearing_damping",
              _bearing_values("bearing_damping", self.bearing_damping))
-        set_(self, "mesh_damping_ratio",
-             require_in_range("mesh_damping_ratio", self.mesh_damping_ratio, 0.0, 1.0))
-        set_(self, "friction_coefficient",
-             require_in_range("friction_coefficient", self.friction_coefficient, 0.0, 0.5))
-        set_(self, "pinion_torque", require_positive("pinion_torque", self.pinion_torque,
-                                                     allow_zero=True))
-        set_(self, "pinion_speed_rpm",
-             require_in_range("pinion_speed_rpm", self.pinion_speed_rpm, 0.0, 1e5, low_open=True))
-        set_(self, "backlash", require_in_range("backlash", self.backlash, 0.0, 1e-3))
-        set_(self, "contact", require_choice("contact", self.contact, CONTACT_MODELS))
         if self.housing is not None and not isinstance(self.housing, Housing):
             raise GearDesignError(f"housing must be a geardyn.dynamics.housing.Housing or None; "
                                   f"got {type(self.housing).__name__}")

@@ -21,11 +21,9 @@ import dataclasses
 from dataclasses import dataclass
 
 from geardyn._errors import GearDesignError
+from geardyn._schema import check_fields, spec_field
 from geardyn._validate import (
     require_choice,
-    require_in_range,
-    require_int,
-    require_positive,
     suggest,
 )
 
@@ -40,10 +38,6 @@ __all__ = [
 ]
 
 GEAR_NAMES = ("pinion", "gear")
-
-
-def _check_tooth(gear: object, tooth: object) -> tuple[str, int]:
-    return require_choice("gear", gear, GEAR_NAMES), require_int("tooth", tooth, 0, None)
 
 
 @dataclass(frozen=True)
@@ -76,29 +70,18 @@ class RootCrack:
         unused otherwise, where one slice of uniform depth is exact.
     """
 
-    gear: str = "pinion"
-    tooth: int = 0
-    depth: float = 1e-3
-    angle_deg: float = 45.0
-    start: float = 0.5
-    depth_end: float | None = None
-    face_length: float | None = None
-    slices: int = 20
+    gear: str = spec_field("pinion", kind="str", choices=GEAR_NAMES)
+    tooth: int = spec_field(0, kind="int", low=0)
+    depth: float = spec_field(1e-3, unit="m", low=0.0, low_open=True)
+    angle_deg: float = spec_field(45.0, unit="deg", low=0.0, high=90.0)
+    start: float = spec_field(0.5, low=0.0, high=1.0)
+    depth_end: float | None = spec_field(None, unit="m", low=0.0, optional=True)
+    face_length: float | None = spec_field(None, unit="m", low=0.0, low_open=True,
+                                           optional=True)
+    slices: int = spec_field(20, kind="int", low=1, high=1000)
 
     def __post_init__(self) -> None:
-        gear, tooth = _check_tooth(self.gear, self.tooth)
-        object.__setattr__(self, "gear", gear)
-        object.__setattr__(self, "tooth", tooth)
-        object.__setattr__(self, "depth", require_positive("depth", self.depth))
-        object.__setattr__(self, "angle_deg", require_in_range("angle_deg", self.angle_deg, 0, 90))
-        object.__setattr__(self, "start", require_in_range("start", self.start, 0, 1))
-        if self.depth_end is not None:
-            value = require_positive("depth_end", self.depth_end, allow_zero=True)
-            object.__setattr__(self, "depth_end", value)
-        if self.face_length is not None:
-            value = require_positive("face_length", self.face_length)
-            object.__setattr__(self, "face_length", value)
-        object.__setattr__(self, "slices", require_int("slices", self.slices, 1, 1000))
+        check_fields(self)
 
     @property
     def is_sliced(self) -> bool:
@@ -135,26 +118,17 @@ class SurfacePit:
         varying depth.
     """
 
-    gear: str = "pinion"
-    tooth: int = 0
-    length: float = 1e-3
-    width: float = 10e-3
-    depth: float = 0.5e-3
-    center_radius: float | None = None
-    face_center: float | None = None
+    gear: str = spec_field("pinion", kind="str", choices=GEAR_NAMES)
+    tooth: int = spec_field(0, kind="int", low=0)
+    length: float = spec_field(1e-3, unit="m", low=0.0, low_open=True)
+    width: float = spec_field(10e-3, unit="m", low=0.0, low_open=True)
+    depth: float = spec_field(0.5e-3, unit="m", low=0.0, low_open=True)
+    center_radius: float | None = spec_field(None, unit="m", low=0.0, low_open=True,
+                                             optional=True)
+    face_center: float | None = spec_field(None, unit="m", low=0.0, optional=True)
 
     def __post_init__(self) -> None:
-        gear, tooth = _check_tooth(self.gear, self.tooth)
-        object.__setattr__(self, "gear", gear)
-        object.__setattr__(self, "tooth", tooth)
-        for name in ("length", "width", "depth"):
-            object.__setattr__(self, name, require_positive(name, getattr(self, name)))
-        if self.center_radius is not None:
-            value = require_positive("center_radius", self.center_radius)
-            object.__setattr__(self, "center_radius", value)
-        if self.face_center is not None:
-            value = require_positive("face_center", self.face_center, allow_zero=True)
-            object.__setattr__(self, "face_center", value)
+        check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -169,13 +143,11 @@ class MissingTooth:
         Index of the missing tooth, in mesh order.
     """
 
-    gear: str = "pinion"
-    tooth: int = 0
+    gear: str = spec_field("pinion", kind="str", choices=GEAR_NAMES)
+    tooth: int = spec_field(0, kind="int", low=0)
 
     def __post_init__(self) -> None:
-        gear, tooth = _check_tooth(self.gear, self.tooth)
-        object.__setattr__(self, "gear", gear)
-        object.__setattr__(self, "tooth", tooth)
+        check_fields(self)
 
 
 #: The fault registry: the ``type`` name of a fault in configs, sweep specs and the CLI text form

@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from geardyn._errors import GearDesignError, GearDesignWarning
+from geardyn._schema import check_fields, spec_field
 from geardyn._validate import require_finite_array, require_in_range, require_int
 from geardyn.geometry import fillet as _fil
 from geardyn.geometry import involute as _inv
@@ -51,17 +52,12 @@ class Material:
         rho [kg/m^3].
     """
 
-    youngs_modulus: float
-    poisson_ratio: float
-    density: float
+    youngs_modulus: float = spec_field(unit="Pa", low=1e6, high=1e13)
+    poisson_ratio: float = spec_field(low=0.0, high=0.5, high_open=True)
+    density: float = spec_field(unit="kg/m^3", low=0.0, high=1e5, low_open=True)
 
     def __post_init__(self):
-        object.__setattr__(self, "youngs_modulus", _in_range(
-            "youngs_modulus", self.youngs_modulus, 1e6, 1e13, "Pa"))
-        object.__setattr__(self, "poisson_ratio", require_in_range(
-            "poisson_ratio", self.poisson_ratio, 0.0, 0.5, high_open=True))
-        object.__setattr__(self, "density", _in_range(
-            "density", self.density, 0.0, 1e5, "kg/m^3", low_open=True))
+        check_fields(self, units=True)
 
     @property
     def shear_modulus(self) -> float:
@@ -128,30 +124,28 @@ class Gear:
        rack tooth profile (h_a* = 1, c* = 0.25, rho* = 0.38).
     """
 
-    teeth: int
-    module: float
-    face_width: float
-    pressure_angle_deg: float = 20.0
-    profile_shift: float = 0.0
-    addendum_coef: float = 1.0
-    dedendum_coef: float = 1.25
-    tip_radius_coef: float = 0.38
-    bore_radius: float | None = None
-    material: Material = STEEL
+    # 10 um: the finest modules made (ISO 54 stops at 0.05 mm); below, float round-off in
+    # radii of order z m and the stiffness integrals stops meaning anything
+    teeth: int = spec_field(kind="int", low=5, high=10000)
+    module: float = spec_field(unit="m", low=1e-5, high=0.1)
+    face_width: float = spec_field(unit="m", low=1e-5, high=2.0)
+    pressure_angle_deg: float = spec_field(20.0, unit="deg", low=10.0, high=35.0)
+    profile_shift: float = spec_field(0.0, low=-2.0, high=2.0)
+    addendum_coef: float = spec_field(1.0, low=0.0, high=2.0, low_open=True)
+    # >= addendum_coef (the cutter's addendum covers the mate's tip), checked below
+    dedendum_coef: float = spec_field(1.25, low=0.0, high=3.0, low_open=True)
+    # <= the full round tip of the rack, checked below
+    tip_radius_coef: float = spec_field(0.38, low=0.0)
+    # < the root radius, checked below
+    bore_radius: float | None = spec_field(None, unit="m", low=0.0, low_open=True,
+                                           optional=True)
+    material: Material = spec_field(STEEL, kind="spec")
     _flank: Flank = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         set_ = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731
-        set_("teeth", require_int("teeth", self.teeth, 5, 10000))
-        # 10 um: the finest modules made (ISO 54 stops at 0.05 mm); below, float round-off
-        # in radii of order z m and the stiffness integrals stops meaning anything
-        set_("module", _in_range("module", self.module, 1e-5, 0.1, "m"))
-        set_("face_width", _in_range("face_width", self.face_width, 1e-5, 2.0, "m"))
-        set_("pressure_angle_deg", _in_range(
-            "pressure_angle_deg", self.pressure_angle_deg, 10.0, 35.0, "deg"))
-        set_("profile_shift", require_in_range("profile_shift", self.profile_shift, -2.0, 2.0))
-        set_("addendum_coef", require_in_range(
-            "addendum_coef", self.addendum_coef, 0.0, 2.0, low_open=True))
+        check_fields(self, ("teeth", "module", "face_width", "pressure_angle_deg",
+                            "profile_shift", "addendum_coef"), units=True)
         set_("dedendum_coef", require_in_range(
             "dedendum_coef", self.dedendum_coef, self.addendum_coef, 3.0, low_open=True))
         alpha = math.radians(self.pressure_angle_deg)
