@@ -93,16 +93,15 @@ class Param:
         if self.kind == "str":
             return require_choice(name, value, self.choices)
         if self.kind == "int":
-            low = None if self.low is None else int(self.low)
-            high = None if self.high is None else int(self.high)
-            return require_int(name, value, low, high)
+            return require_int(name, value, None if self.low is None else int(self.low),
+                               None if self.high is None else int(self.high))
         if self.kind in ("real", "real_or_list"):
             from geardyn._errors import GearDesignError
 
-            low = -math.inf if self.low is None else self.low
-            high = math.inf if self.high is None else self.high
             try:
-                return require_in_range(name, value, low, high,
+                return require_in_range(name, value,
+                                        -math.inf if self.low is None else self.low,
+                                        math.inf if self.high is None else self.high,
                                         low_open=self.low_open or self.low is None,
                                         high_open=self.high_open or self.high is None)
             except GearDesignError as exc:

@@ -32,15 +32,15 @@ import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, NamedTuple
 
 from geardyn._errors import GearDesignError
-from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS, SENSOR_UNITS
+from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_UNITS, params
 from geardyn._validate import suggest
 
 __all__ = [
-    "FAULT_TYPES",
     "SimulationConfig",
     "SimulationSettings",
     "BuiltSimulation",
@@ -51,81 +51,59 @@ __all__ = [
 ]
 
 # --- schema ------------------------------------------------------------------------------------
-# A check is (kind, low, high): kind in "int", "real", "str", "real_or_list", "bool";
-# low/high are bounds (None = open-ended), checked inclusively unless the bound is strict ("<").
+# A check is (kind, low, high, brackets) or ("str", choices): kind in "int", "real", "str",
+# "real_or_list"; low/high are bounds (None = open-ended), checked inclusively unless the bound
+# is strict ("(" on the left, "<" for the right). Every table's checks are derived from the specs'
+# field metadata (geardyn._schema): the unit, range and default of a field are declared once,
+# beside it, so that a config and the spec it builds cannot disagree.
 
 _POS = ("real", 0.0, None, "(")      # > 0
-_NONNEG = ("real", 0.0, None, "[")   # >= 0
-
-_GEAR_KEYS: dict[str, tuple] = {
-    "teeth": ("int", 5, 10_000, "["),
-    "module": _POS,
-    "face_width": _POS,
-    "pressure_angle_deg": ("real", 0.0, 45.0, "("),
-    "profile_shift": ("real", -2.0, 2.0, "["),
-    "addendum_coef": _POS,
-    "dedendum_coef": _POS,
-    "tip_radius_coef": _NONNEG,
-    "bore_radius": _POS,
-}
-_MATERIAL_KEYS: dict[str, tuple] = {
-    "youngs_modulus": _POS,
-    "poisson_ratio": ("real", 0.0, 0.5, "[<"),
-    "density": _POS,
-}
-# Keys of GearSystem known from the contract; when GearSystem exists its own fields are accepted too
-# (and range-checked by it at build time), so that the config follows the dynamics stage.
-_SYSTEM_KEYS: dict[str, tuple] = {
-    "pinion_mass": _POS,
-    "gear_mass": _POS,
-    "pinion_inertia": _POS,
-    "gear_inertia": _POS,
-    "bearing_stiffness": ("real_or_list", 0.0, None, "("),
-    "bearing_damping": ("real_or_list", 0.0, None, "["),
-    "mesh_damping_ratio": ("real", 0.0, 1.0, "["),
-    "friction_coefficient": ("real", 0.0, 0.5, "["),
-    "backlash": _NONNEG,
-    "contact": ("str", ("geometric", "extended")),  # the seed's F = k_m y, or corner contact
-}
-_HOUSING_KEYS: dict[str, tuple] = {  # geardyn.dynamics.housing.Housing
-    "mass": _POS,
-    "mount_stiffness": _POS,
-    "mount_frequency_hz": _POS,
-    "damping_ratio": ("real", 0.0, 1.0, "["),
-}
-_OPERATION_KEYS: dict[str, tuple] = {
-    "pinion_speed_rpm": ("real", 0.0, 1e5, "("),
-    "pinion_torque": _NONNEG,
-}
-_STIFFNESS_KEYS: dict[str, tuple] = {
-    "revolutions": ("int", 1, 100_000, "["),  # default: 1, or the hunting period for gear faults
-    "points_per_mesh": ("int", 8, 100_000, "["),
-    "root": ("str", ("trochoid", "simplified")),
-    "elasticity": ("str", ("plane_strain", "plane_stress")),
-}
-_SIMULATION_KEYS: dict[str, tuple] = {
-    "duration": ("real", 0.0, 3600.0, "("),
-    "fs": ("real", 0.0, 1e8, "("),
-    "settle": _NONNEG,
-    "snr_db": ("real", -60.0, 200.0, "["),
-    "seed": ("int", 0, None, "["),
-    "sensor_location": ("str", SENSOR_LOCATIONS),
-    "sensor_direction_deg": ("real", -360.0, 360.0, "["),
-    "sensor_quantity": ("str", ("acceleration", "velocity", "displacement")),
-}
 _GEAR_NAMES = ("pinion", "gear")
-_FAULT_COMMON: dict[str, tuple] = {
-    "gear": ("str", _GEAR_NAMES),
-    "tooth": ("int", 0, None, "["),
-}
-FAULT_TYPES: dict[str, tuple[str, dict[str, tuple]]] = {
-    "crack": ("RootCrack", {**_FAULT_COMMON, "depth": _POS, "angle_deg": ("real", 0.0, 90.0, "["),
-                            "start": ("real", 0.0, 1.0, "[")}),
-    "pit": ("SurfacePit", {**_FAULT_COMMON, "length": _POS, "width": _POS, "depth": _POS,
-                           "center_radius": _POS}),
-    "missing": ("MissingTooth", dict(_FAULT_COMMON)),
-}
+_OPERATION = ("pinion_speed_rpm", "pinion_torque")
 _TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation")
+# [simulation] key -> (spec class, field): the run's Scenario, Sensor and Noise
+_SIMULATION_FIELDS = {
+    "duration": ("Scenario", "duration"), "fs": ("Scenario", "fs"),
+    "settle": ("Scenario", "settle"), "snr_db": ("Noise", "snr_db"), "seed": ("Noise", "seed"),
+    "sensor_location": ("Sensor", "location"), "sensor_direction_deg": ("Sensor", "direction_deg"),
+    "sensor_quantity": ("Sensor", "quantity"),
+}
+
+
+def _checks(cls, exclude: tuple[str, ...] = (), only: tuple[str, ...] | None = None) -> dict:
+    return {name: p.config_check() for name, p in params(cls).items()
+            if p.kind != "spec" and name not in exclude and (only is None or name in only)}
+
+
+@lru_cache(maxsize=1)
+def _tables() -> dict[str, dict[str, tuple]]:
+    """The check of every key of every table, from the specs' field metadata (built once, on
+    first use: the spec classes import the stages)."""
+    from geardyn import scenario
+    from geardyn.dynamics.housing import Housing
+    from geardyn.dynamics.model import GearSystem
+    from geardyn.geometry.spec import Gear, Material
+
+    system = _checks(GearSystem, exclude=_OPERATION)
+    simulation = {key: params(getattr(scenario, cls))[name].config_check()
+                  for key, (cls, name) in _SIMULATION_FIELDS.items()}
+    return {"gear": _checks(Gear), "material": _checks(Material), "system": system,
+            "housing": _checks(Housing), "operation": _checks(GearSystem, only=_OPERATION),
+            "stiffness": _checks(scenario.StiffnessOptions), "simulation": simulation}
+
+
+@lru_cache(maxsize=1)
+def fault_types() -> dict[str, tuple[str, dict[str, tuple]]]:
+    """``{type: (class name, {field: check})}`` of the fault registry ``faults.FAULT_KINDS``."""
+    from geardyn.faults.spec import FAULT_KINDS
+
+    return {kind: (cls.__name__, _checks(cls)) for kind, cls in FAULT_KINDS.items()}
+
+
+def __getattr__(name: str):
+    if name == "FAULT_TYPES":  # derived on first use (PEP 562)
+        return fault_types()
+    raise AttributeError(f"module 'geardyn.config' has no attribute {name!r}")
 
 
 def _fmt_bounds(low, high, brackets: str) -> str:
@@ -202,17 +180,6 @@ def _check_table(path: str, table: Any, schema: Mapping[str, tuple], source: str
         check = allowed[key]
         out[key] = value if check is None else _check_value(key_path, value, check, source)
     return out
-
-
-def _class_fields(module: str, name: str, exclude: tuple[str, ...] = ()) -> dict[str, None]:
-    """Init fields of a stage's spec class when it is importable (accepted unchecked here)."""
-    try:
-        from importlib import import_module
-
-        cls = getattr(import_module(module), name)
-        return {f.name: None for f in dataclasses.fields(cls) if f.init and f.name not in exclude}
-    except (ImportError, AttributeError, TypeError):
-        return {}
 
 
 # --- the result ------------------------------------------------------------------------------
@@ -421,28 +388,29 @@ def parse_simulation_config(mapping: Mapping[str, Any],
                 f"{source}: unknown table [{key}]; allowed: {', '.join(_TOP_KEYS)}"
                 f"{suggest(key, _TOP_KEYS)}"
             )
+    tables = _tables()
     gears = mapping.get("gears", {})
     top = _check_table("gears", gears, {"center_distance": _POS}, source,
                        subtables=_GEAR_NAMES)
     parts: dict[str, dict] = {}
     for name in _GEAR_NAMES:
         table = gears.get(name, {})
-        parts[name] = _check_table(f"gears.{name}", table, _GEAR_KEYS, source,
+        parts[name] = _check_table(f"gears.{name}", table, tables["gear"], source,
                                    subtables=("material",))
         parts[name + "_material"] = _check_table(
-            f"gears.{name}.material", table.get("material", {}), _MATERIAL_KEYS, source)
+            f"gears.{name}.material", table.get("material", {}), tables["material"], source)
 
-    system_extra = _class_fields("geardyn.dynamics.model", "GearSystem",
-                                 exclude=("pair", "housing", *_OPERATION_KEYS))
     system_table = mapping.get("system", {})
-    system = _check_table("system", system_table, _SYSTEM_KEYS, source, extra=system_extra,
+    system = _check_table("system", system_table, tables["system"], source,
                           subtables=("housing",))
     if isinstance(system_table, Mapping) and "housing" in system_table:
         system["housing"] = _check_table("system.housing", system_table["housing"],
-                                         _HOUSING_KEYS, source)
-    operation = _check_table("operation", mapping.get("operation", {}), _OPERATION_KEYS, source)
-    stiffness = _check_table("stiffness", mapping.get("stiffness", {}), _STIFFNESS_KEYS, source)
-    sim = _check_table("simulation", mapping.get("simulation", {}), _SIMULATION_KEYS, source)
+                                         tables["housing"], source)
+    operation = _check_table("operation", mapping.get("operation", {}), tables["operation"],
+                             source)
+    stiffness = _check_table("stiffness", mapping.get("stiffness", {}), tables["stiffness"],
+                             source)
+    sim = _check_table("simulation", mapping.get("simulation", {}), tables["simulation"], source)
     faults = _parse_faults(mapping.get("faults", []), source)
     return SimulationConfig(
         source=source,
@@ -467,13 +435,13 @@ def _parse_faults(items: Any, source: str) -> tuple[dict, ...]:
         kind = item.get("type")
         if kind is None:
             raise GearDesignError(
-                f"{source}: {path}.type is required: one of {', '.join(map(repr, FAULT_TYPES))}"
+                f"{source}: {path}.type is required: one of "
+                f"{', '.join(map(repr, fault_types()))}"
             )
-        _check_value(f"{path}.type", kind, ("str", tuple(FAULT_TYPES)), source)
-        class_name, schema = FAULT_TYPES[kind]
-        extra = _class_fields("geardyn.faults", class_name)
+        _check_value(f"{path}.type", kind, ("str", tuple(fault_types())), source)
+        _, schema = fault_types()[kind]
         fields = _check_table(path, {k: v for k, v in item.items() if k != "type"}, schema,
-                              source, extra=extra)
+                              source)
         out.append({"type": kind, **fields})
     return tuple(out)
 

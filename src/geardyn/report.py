@@ -204,7 +204,7 @@ def figure_tsa(cases: Mapping):
         sync = case.analysis.tsa
         ax.plot(np.degrees(sync.angle), sync.residual, color=_color(name), lw=0.8)
         ax.axvline(np.degrees(case.analysis.residual_peak_angle), color="k", ls=":", lw=0.8)
-        shaft = getattr(case, "shaft", None)
+        shaft = getattr(case, "shaft", None)  # an analysed file (geardyn analyze) has neither
         for fault in getattr(case, "faults", ()):
             if fault.gear == shaft:  # shade where the faulted tooth meshes, in shaft angle
                 pair = case.system.pair
@@ -481,12 +481,9 @@ def write_case_signals(out: Path, cases: Mapping) -> list[Path]:
 
 
 def _fault_text(fault) -> str:
-    try:
-        from geardyn.faults import format_fault
+    from geardyn.faults import format_fault
 
-        return format_fault(fault)
-    except (ImportError, AttributeError):
-        return repr(fault)
+    return format_fault(fault)
 
 
 def write_study_outputs(study, out: Path) -> dict[str, Path]:

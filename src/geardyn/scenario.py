@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
@@ -40,11 +40,14 @@ from geardyn._schema import (
     SENSOR_LOCATIONS,
     SENSOR_QUANTITIES,
     SENSOR_UNITS,
+    check_fields,
+    spec_field,
 )
-from geardyn._validate import require_choice, require_in_range, require_int
+from geardyn._validate import require_int
 from geardyn.dynamics.model import GearSystem
 from geardyn.faults import check_faults, fault_period_revolutions
 from geardyn.faults.spec import FAULT_KINDS
+from geardyn.geometry.contact import MAX_POINTS_PER_MESH, MAX_REVOLUTIONS
 from geardyn.stiffness.potential_energy import ELASTICITY, ROOT_MODELS
 from geardyn.stiffness.tvms import DEFAULT_POINTS_PER_MESH, STIFFNESS_MODELS, mesh_stiffness
 
@@ -92,24 +95,17 @@ class StiffnessOptions:
     100
     """
 
-    points_per_mesh: int = DEFAULT_POINTS_PER_MESH
-    root: str = "trochoid"
-    elasticity: str = "plane_strain"
-    extension_gap: float = 0.0
-    model: str = "pe"
-    revolutions: int | None = None
+    points_per_mesh: int = spec_field(DEFAULT_POINTS_PER_MESH, kind="int", low=4,
+                                      high=MAX_POINTS_PER_MESH)
+    root: str = spec_field("trochoid", kind="str", choices=ROOT_MODELS)
+    elasticity: str = spec_field("plane_strain", kind="str", choices=ELASTICITY)
+    extension_gap: float = spec_field(0.0, unit="m", low=0.0, high=1e-3)
+    model: str = spec_field("pe", kind="str", choices=STIFFNESS_MODELS)
+    revolutions: int | None = spec_field(None, kind="int", low=1, high=MAX_REVOLUTIONS,
+                                         optional=True)
 
     def __post_init__(self):
-        put = object.__setattr__
-        put(self, "points_per_mesh", require_int("points_per_mesh", self.points_per_mesh, 8,
-                                                 100_000))
-        require_choice("root", self.root, ROOT_MODELS)
-        require_choice("elasticity", self.elasticity, ELASTICITY)
-        require_choice("model", self.model, STIFFNESS_MODELS)
-        put(self, "extension_gap", require_in_range("extension_gap", self.extension_gap, 0.0,
-                                                    1e-3))
-        if self.revolutions is not None:
-            put(self, "revolutions", require_int("revolutions", self.revolutions, 1, 100_000))
+        check_fields(self)
 
     def as_kwargs(self) -> dict[str, Any]:
         """The ``mesh_stiffness`` keyword arguments.
@@ -147,16 +143,13 @@ class Sensor:
     ('housing', 'm/s')
     """
 
-    location: str = DEFAULT_SENSOR_LOCATION
-    direction_deg: float | None = None
-    quantity: str = "acceleration"
+    location: str = spec_field(DEFAULT_SENSOR_LOCATION, kind="str", choices=SENSOR_LOCATIONS)
+    direction_deg: float | None = spec_field(None, unit="deg", low=-360.0, high=360.0,
+                                             optional=True)
+    quantity: str = spec_field("acceleration", kind="str", choices=SENSOR_QUANTITIES)
 
     def __post_init__(self):
-        require_choice("sensor location", self.location, SENSOR_LOCATIONS)
-        require_choice("sensor quantity", self.quantity, SENSOR_QUANTITIES)
-        if self.direction_deg is not None:
-            object.__setattr__(self, "direction_deg", require_in_range(
-                "sensor direction_deg", self.direction_deg, -360.0, 360.0))
+        check_fields(self, prefix="sensor ")
         if self.location == "housing" and self.quantity != "acceleration":
             raise GearDesignError(f"sensor quantity must be 'acceleration' for location "
                                   f"'housing' (an accelerometer on the housing); got "
@@ -187,13 +180,12 @@ class Noise:
     (True, False)
     """
 
-    snr_db: float | None = None
-    seed: int | tuple[int, ...] = 0
+    snr_db: float | None = spec_field(None, unit="dB", low=-60.0, high=200.0, optional=True)
+    seed: int | tuple[int, ...] = spec_field(0, kind="int", low=0)
 
     def __post_init__(self):
-        if self.snr_db is not None and self.snr_db != math.inf:
-            object.__setattr__(self, "snr_db", require_in_range("snr_db", self.snr_db, -60.0,
-                                                                200.0))
+        if self.snr_db != math.inf:
+            check_fields(self, ("snr_db",))
         seed = self.seed
         if isinstance(seed, (list, tuple)):
             seed = tuple(require_int("noise seed", s, 0, None) for s in seed)
@@ -255,14 +247,14 @@ class Scenario:
     (84, 512)
     """
 
-    system: GearSystem = field(default_factory=_reference_system)
-    faults: tuple = ()
-    stiffness: StiffnessOptions = field(default_factory=StiffnessOptions)
-    sensor: Sensor = field(default_factory=Sensor)
-    duration: float = 1.0
-    fs: float = 51200.0
-    settle: float | None = None
-    noise: Noise = field(default_factory=Noise)
+    system: GearSystem = spec_field(default_factory=_reference_system, kind="spec")
+    faults: tuple = spec_field((), kind="spec")
+    stiffness: StiffnessOptions = spec_field(default_factory=StiffnessOptions, kind="spec")
+    sensor: Sensor = spec_field(default_factory=Sensor, kind="spec")
+    duration: float = spec_field(1.0, unit="s", low=0.0, high=3600.0, low_open=True)
+    fs: float = spec_field(51200.0, unit="Hz", low=0.0, high=1e8, low_open=True)
+    settle: float | None = spec_field(None, unit="s", low=0.0, high=3600.0, optional=True)
+    noise: Noise = spec_field(default_factory=Noise, kind="spec")
 
     def __post_init__(self):
         put = object.__setattr__
@@ -281,11 +273,7 @@ class Scenario:
             if not isinstance(getattr(self, name), cls):
                 raise GearDesignError(f"{name} must be a {cls.__name__}; got "
                                       f"{type(getattr(self, name)).__name__}")
-        put(self, "duration", require_in_range("duration", self.duration, 0.0, 3600.0,
-                                               low_open=True))
-        put(self, "fs", require_in_range("fs", self.fs, 0.0, 1e8, low_open=True))
-        if self.settle is not None:
-            put(self, "settle", require_in_range("settle", self.settle, 0.0, 3600.0))
+        check_fields(self)
         if self.sensor.location == "housing" and self.system.housing is None:
             raise GearDesignError("sensor location 'housing' needs system.housing; got None "
                                   "(give GearSystem a Housing, or Sensor(location='pinion'))")

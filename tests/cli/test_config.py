@@ -140,7 +140,8 @@ def test_to_toml_round_trips():
         # wrong types
         (
             "[system]\npinion_mass = 'heavy'",
-            r"system\.pinion_mass must be a finite number in \(0, inf\); got 'heavy'",
+            # the range is GearSystem's own (declared once, in its field metadata)
+            r"system\.pinion_mass must be a finite number in \[1e-06, 1e\+06\]; got 'heavy'",
         ),
         (
             "[gears.pinion]\nteeth = 23.5",
@@ -150,7 +151,8 @@ def test_to_toml_round_trips():
         ("system = 3", r"\[system\] must be a table; got int 3"),
         ("faults = {type = 'crack'}", r"faults must be an array of tables"),
         # out of range
-        ("[system]\npinion_mass = -0.2", r"system\.pinion_mass must be in \(0, inf\); got -0\.2"),
+        ("[system]\npinion_mass = -0.2",
+         r"system\.pinion_mass must be in \[1e-06, 1e\+06\]; got -0\.2"),
         (
             "[operation]\npinion_speed_rpm = 0",
             r"operation\.pinion_speed_rpm must be in \(0, 100000\]; got 0\.0",
@@ -162,7 +164,7 @@ def test_to_toml_round_trips():
         ),
         (
             "[system]\nbearing_stiffness = [1e8, -1]",
-            r"system\.bearing_stiffness\[1\] must be in \(0, inf\); got -1\.0",
+            r"system\.bearing_stiffness\[1\] must be in \[1000, 1e\+16\]; got -1\.0",
         ),
         (
             "[[faults]]\ntype = 'crack'\nangle_deg = 120",
@@ -218,6 +220,7 @@ def test_parse_needs_a_mapping():
 # --- property: any valid config survives to_toml -> parse -----------------------------------
 
 _pos = st.floats(min_value=1e-6, max_value=1e6, allow_nan=False, allow_infinity=False)
+_k = st.floats(min_value=1e3, max_value=1e12)  # GearSystem's bearing_stiffness range [N/m]
 _fault = st.one_of(
     st.fixed_dictionaries({"type": st.just("crack"), "tooth": st.integers(0, 22),
                            "depth": st.floats(1e-5, 3e-3), "angle_deg": st.floats(0, 90),
@@ -231,8 +234,8 @@ _config = st.fixed_dictionaries(
     optional={
         "system": st.fixed_dictionaries({}, optional={
             "pinion_mass": _pos, "mesh_damping_ratio": st.floats(0, 1),
-            "bearing_stiffness": st.one_of(_pos, st.lists(_pos, min_size=2, max_size=2),
-                                           st.lists(st.lists(_pos, min_size=2, max_size=2),
+            "bearing_stiffness": st.one_of(_k, st.lists(_k, min_size=2, max_size=2),
+                                           st.lists(st.lists(_k, min_size=2, max_size=2),
                                                     min_size=2, max_size=2))}),
         "operation": st.fixed_dictionaries({}, optional={"pinion_speed_rpm": st.floats(1, 1e4)}),
         "faults": st.lists(_fault, max_size=3),

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from geardyn.config import FAULT_TYPES
+from geardyn.config import fault_types
 from geardyn.datasets.spec import AXES, Random, SweepSpec
 
 __all__ = ["Plan", "Task", "plan_sweep"]
@@ -84,14 +84,10 @@ def _draw(spec: SweepSpec, path: str, value: Any) -> tuple:
 
 def _fault_defaults(kind: str) -> dict[str, Any]:
     """Defaults of the fault class, for the label columns of fields a spec leaves out."""
-    try:
-        import geardyn.faults as faults_module
+    from geardyn.faults import FAULT_KINDS
 
-        cls = getattr(faults_module, FAULT_TYPES[kind][0])
-        return {f.name: f.default for f in dataclasses.fields(cls)
-                if f.default is not dataclasses.MISSING}
-    except (ImportError, AttributeError, TypeError):
-        return {}
+    return {f.name: f.default for f in dataclasses.fields(FAULT_KINDS[kind])
+            if f.default is not dataclasses.MISSING}
 
 
 def _plain(value: Any) -> Any:
@@ -107,14 +103,24 @@ def _plain(value: Any) -> Any:
 def _base(spec: SweepSpec) -> tuple[dict[str, float], dict[str, Any]]:
     """The base system's speed, torque and friction, and all its parameters as plain data
     (NaN and {} when the dynamics stage is absent)."""
-    given = {**spec.base.get("system", {}), **spec.base.get("operation", {})}
-    try:
-        from geardyn.config import parse_simulation_config
+    from geardyn.config import parse_simulation_config
 
-        system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
-    except ImportError:
-        return {k: float(given.get(k, math.nan)) for k in _OPERATING}, {}
-    return {k: float(getattr(system, k)) for k in _OPERATING}, _plain(system)
+    system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
+    return {k: _label_value(getattr(system, k)) for k in operating_axes()}, _plain(system)
+
+
+def _label_value(value: Any) -> float:
+    """A system field as one label number: a bearing value the same at all four supports is
+    that number; one that differs between supports has none (NaN)."""
+    if isinstance(value, tuple):
+        flat = [v for row in value for v in row]
+        return float(flat[0]) if len(set(flat)) == 1 else math.nan
+    return float(value)
+
+
+def operating_axes() -> tuple[str, ...]:
+    """The swept system fields: every axis of ``AXES`` but the noise level, in ``AXES`` order."""
+    return tuple(k for k in AXES if k != "snr_db")
 
 
 def plan_sweep(spec: SweepSpec) -> Plan:
@@ -123,8 +129,12 @@ def plan_sweep(spec: SweepSpec) -> Plan:
     if "snr_db" not in spec.axes:
         axes["snr_db"] = (math.inf,)
     base, base_system = _base(spec)
+    operating = operating_axes()
+    # label columns: speed, torque and friction always (what every sample is run at), and any
+    # other system field the spec sweeps
+    columns = tuple(k for k in operating if k in _OPERATING or k in spec.axes)
     kinds = sorted({f["type"] for case in spec.cases for f in case.faults})
-    fault_columns = {kind: tuple(FAULT_TYPES[kind][1]) for kind in kinds}
+    fault_columns = {kind: tuple(fault_types()[kind][1]) for kind in kinds}
     defaults = {kind: _fault_defaults(kind) for kind in kinds}
 
     rows: list[dict[str, Any]] = []
@@ -141,8 +151,8 @@ def plan_sweep(spec: SweepSpec) -> Plan:
             faults = [{"type": f["type"]} for f in case.faults]
             for (j, name), v in zip(keys, fault_values, strict=True):
                 faults[j][name] = v
-            for op in itertools.product(*(axes[k] for k in _OPERATING)):
-                operating = {k: v for k, v in zip(_OPERATING, op, strict=True) if v is not None}
+            for op in itertools.product(*(axes[k] for k in operating)):
+                chosen = {k: v for k, v in zip(operating, op, strict=True) if v is not None}
                 samples = []
                 for snr in axes["snr_db"]:
                     for replicate in range(spec.samples_per_combination):
@@ -152,7 +162,7 @@ def plan_sweep(spec: SweepSpec) -> Plan:
                                "combination": len(tasks), "replicate": replicate,
                                "snr_db": float(snr),
                                "fault_types": "+".join(f["type"] for f in faults) or "none"}
-                        row.update({k: float(operating.get(k, base[k])) for k in _OPERATING})
+                        row.update({k: float(chosen.get(k, base[k])) for k in columns})
                         present = {f["type"]: f for f in faults}
                         for kind, names in fault_columns.items():
                             for name in names:
@@ -162,13 +172,13 @@ def plan_sweep(spec: SweepSpec) -> Plan:
                                     v = None
                                 row[f"{kind}_{name}"] = v
                         rows.append(row)
-                tasks.append(Task(len(tasks), case.label, tuple(faults), operating, tuple(samples)))
+                tasks.append(Task(len(tasks), case.label, tuple(faults), chosen, tuple(samples)))
 
     coords: dict[str, np.ndarray] = {}
     for name in rows[0]:
         column = [row[name] for row in rows]
         kind = name.split("_", 1)[0]
-        field_check = (FAULT_TYPES[kind][1].get(name.split("_", 1)[1])
+        field_check = (fault_types()[kind][1].get(name.split("_", 1)[1])
                        if kind in fault_columns else None)
         if isinstance(column[0], str) or (field_check is not None and field_check[0] == "str"):
             # Fixed-width unicode: xarray's where/groupby work on it (numpy's StringDType, which

@@ -5,7 +5,8 @@ A sweep spec is a simulation config (``geardyn simulate``: ``[gears]``, ``[syste
 
     [dataset]      name, seed, duration, fs, settle, samples_per_combination,
                    signals, indicators, dtype
-    [axes]         pinion_speed_rpm, pinion_torque, friction_coefficient, snr_db
+    [axes]         pinion_speed_rpm, pinion_torque, friction_coefficient, snr_db, and any other
+                   GearSystem field with a range (bearing_stiffness, mesh_damping_ratio...)
     [[cases]]      label, and its faults:
     [[cases.faults]]  type = "crack" | "pit" | "missing", plus that fault's fields
 
@@ -28,12 +29,12 @@ from pathlib import Path
 from typing import Any
 
 from geardyn._errors import GearDesignError
-from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS
+from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS, params
 from geardyn._validate import suggest
 from geardyn.config import (
-    FAULT_TYPES,
     _check_value,
     dump_toml,
+    fault_types,
     parse_simulation_config,
     read_toml,
 )
@@ -59,15 +60,33 @@ SIGNALS = {"acceleration": "m/s^2", "mesh_force": "N", "transmission_error": "m"
 INDICATORS = ("rms", "peak", "crest_factor", "kurtosis", "fm0", "fm4", "na4", "m6a", "m8a",
               "energy_ratio", "ser_h1", "ser_h2", "ser_h3")
 
-#: Swept operating axes: (check as in geardyn.config, unit). Not given = the base system's value;
-#: snr_db not given = no noise (``inf``).
-_SNR_CHECK = ("real", -60.0, 200.0, "[")  # and inf: no noise
-AXES = {
-    "pinion_speed_rpm": (("real", 0.0, 1e5, "("), "rpm"),
-    "pinion_torque": (("real", 0.0, None, "("), "N m"),
-    "friction_coefficient": (("real", 0.0, 1.0, "["), "-"),
-    "snr_db": (_SNR_CHECK, "dB"),
-}
+#: Sweepable axes: (check as in geardyn.config, unit), derived from the field metadata of
+#: ``GearSystem`` (every field with a numeric range: speed, torque and friction first, as the
+#: samples are ordered, then the others in field order; a bearing value sweeps all four supports
+#: at once) and of ``Noise`` (snr_db). Not given = the base system's value; snr_db not given = no
+#: noise (``inf``).
+_FIRST_AXES = ("pinion_speed_rpm", "pinion_torque", "friction_coefficient")
+
+
+def _axes() -> dict[str, tuple[tuple, str]]:
+    from geardyn.dynamics.model import GearSystem
+    from geardyn.scenario import Noise
+
+    fields = {name: p for name, p in params(GearSystem).items() if p.numeric and p.sweep}
+    order = [*_FIRST_AXES, *(name for name in fields if name not in _FIRST_AXES)]
+    out = {}
+    for name in order:
+        check = fields[name].config_check()
+        if check[0] == "real_or_list":  # swept as one number
+            check = ("real", *check[1:])
+        out[name] = (check, fields[name].unit)
+    snr = params(Noise)["snr_db"]
+    out["snr_db"] = (snr.config_check(), snr.unit)
+    return out
+
+
+AXES = _axes()
+_SNR_CHECK = AXES["snr_db"][0]  # and inf: no noise
 _DISTRIBUTIONS = ("uniform", "loguniform", "integers")
 _DTYPES = ("float32", "float64")
 _BASE_TABLES = ("gears", "system", "operation", "stiffness")
@@ -331,14 +350,14 @@ class SweepSpec:
                     raise _path_error(src, fpath, f"must be a table; got {fault!r}")
                 if "type" not in fault:
                     raise _path_error(src, f"{fpath}.type", "is required: one of "
-                                      f"{', '.join(map(repr, FAULT_TYPES))}")
+                                      f"{', '.join(map(repr, fault_types()))}")
                 kind = _check_value(f"{fpath}.type", fault["type"],
-                                    ("str", tuple(FAULT_TYPES)), src)
+                                    ("str", tuple(fault_types())), src)
                 if kind in types:
                     raise _path_error(src, f"{fpath}.type", f"{kind!r} appears twice in this case; "
                                       "a case holds at most one fault of each type")
                 types.append(kind)
-                schema = FAULT_TYPES[kind][1]
+                schema = fault_types()[kind][1]
                 fields = {k: v for k, v in fault.items() if k != "type"}
                 _check_keys(src, fpath, fields, tuple(schema))
                 faults.append({"type": kind, **{

@@ -24,7 +24,7 @@ import numpy as np
 from geardyn._errors import GearDesignError
 from geardyn.faults.crack import crack_slices
 from geardyn.faults.pitting import pit_face_range, pit_radii, pit_y_range
-from geardyn.faults.spec import MissingTooth, RootCrack, SurfacePit
+from geardyn.faults.spec import FAULT_KINDS, MissingTooth, RootCrack, SurfacePit
 
 __all__ = [
     "as_faults",
@@ -34,7 +34,8 @@ __all__ = [
     "hunting_period_revolutions",
 ]
 
-_FAULT_TYPES = (RootCrack, SurfacePit, MissingTooth)
+_FAULT_TYPES: tuple[type[RootCrack | SurfacePit | MissingTooth], ...] = tuple(
+    FAULT_KINDS.values())  # the fault registry
 _OVERLAP_TOL = 1e-12  # relative to the face width / tip radius: edges that touch do not overlap
 
 
