@@ -41,6 +41,7 @@ from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_UNITS, params
 from geardyn._validate import suggest
 
 __all__ = [
+    "FAULT_TYPES",
     "SimulationConfig",
     "SimulationSettings",
     "BuiltSimulation",
@@ -98,12 +99,6 @@ def fault_types() -> dict[str, tuple[str, dict[str, tuple]]]:
     from geardyn.faults.spec import FAULT_KINDS
 
     return {kind: (cls.__name__, _checks(cls)) for kind, cls in FAULT_KINDS.items()}
-
-
-def __getattr__(name: str):
-    if name == "FAULT_TYPES":  # derived on first use (PEP 562)
-        return fault_types()
-    raise AttributeError(f"module 'geardyn.config' has no attribute {name!r}")
 
 
 def _fmt_bounds(low, high, brackets: str) -> str:
@@ -550,3 +545,7 @@ def dump_toml(data: Mapping[str, Any], _prefix: str = "") -> str:
             for item in value:
                 lines.append(f"\n[[{name}]]\n{dump_toml(item, name + '.')}".rstrip())
     return "\n".join(lines).strip() + "\n"
+
+
+#: ``{type: (class name, {field: check})}``: the fault registry with each field's check.
+FAULT_TYPES = fault_types()
