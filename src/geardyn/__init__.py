@@ -38,6 +38,7 @@ _EXPORTS = {
     "MissingTooth": "geardyn.faults",
     # dynamics
     "GearSystem": "geardyn.dynamics.model",
+    "GearErrors": "geardyn.dynamics.errors",
     "reference_system": "geardyn.dynamics.model",
     "simulate": "geardyn.dynamics.simulate",
     "simulate_batch": "geardyn.dynamics.simulate",

@@ -5,6 +5,7 @@ preparation, batch runs and the result type, ``housing`` the housing transfer pa
 forces through a rigid housing on its mounts), ``_kernels`` every numba kernel.
 """
 
+from geardyn.dynamics.errors import GearErrors
 from geardyn.dynamics.housing import (
     Housing,
     bearing_force,
@@ -21,6 +22,6 @@ from geardyn.dynamics.simulate import (
                                        static_deflection,
 )
 
-__all__ = ["DOF_NAMES", "GearSystem", "Housing", "Response", "SimulationDivergedError",
+__all__ = ["DOF_NAMES", "GearErrors", "GearSystem", "Housing", "Response", "SimulationDivergedError",
            "bearing_force", "gear_interface_stiffness", "housing_acceleration", "mesh_table",
            "reference_system", "simulate", "simulate_batch", "static_deflection"]

@@ -18,6 +18,7 @@ import scipy.linalg
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_choice, require_in_range, require_positive, suggest
+from geardyn.dynamics.errors import GearErrors
 from geardyn.dynamics.housing import Housing
 
 __all__ = ["DOF_NAMES", "GearSystem", "reference_system"]
@@ -113,6 +114,10 @@ class GearSystem:
     housing : Housing, optional
         The gearbox housing on its mounts (``geardyn.dynamics.housing.Housing``), driven one-way
         by the bearing forces; needed for ``Response.signal(location="housing")``. Default None.
+    errors : GearErrors, optional
+        Runout and pitch errors of the gears (``geardyn.dynamics.errors.GearErrors``), a
+        displacement excitation through each pair's no-load gap; needs ``contact="extended"``.
+        Default None: perfect gears.
 
     Notes
     -----
@@ -141,6 +146,7 @@ class GearSystem:
     backlash: float = 0.0
     housing: Any = None
     contact: str = "extended"
+    errors: Any = None
 
     def __post_init__(self):
         for attr in ("line_of_action_length", "pitch_point_position", "pinion", "gear"):
@@ -167,6 +173,16 @@ class GearSystem:
         if self.housing is not None and not isinstance(self.housing, Housing):
             raise GearDesignError(f"housing must be a geardyn.dynamics.housing.Housing or None; "
                                   f"got {type(self.housing).__name__}")
+        if self.errors is not None:
+            if not isinstance(self.errors, GearErrors):
+                raise GearDesignError(f"errors must be a geardyn.GearErrors or None; got "
+                                      f"{type(self.errors).__name__}")
+            self.errors.check(self.pair)
+            if self.contact == "geometric" and not self.errors.is_zero:
+                raise GearDesignError(
+                    "errors need contact='extended' (they act through each pair's no-load gap; "
+                    "the geometric model has one compression for all pairs); got "
+                    "contact='geometric'")
 
     # -- derived quantities (SI) ---------------------------------------------------------------
     @property

@@ -46,7 +46,8 @@ _TABLES_MAX = 16
 
 
 def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
-               gap_limit: float = DEFAULT_GAP_LIMIT) -> tuple[np.ndarray, dict]:
+               gap_limit: float = DEFAULT_GAP_LIMIT, errors: Any = None,
+               repeat: int = 1) -> tuple[np.ndarray, dict]:
     """The packed kernel table of the extended contact model and its parameter entries.
 
     Parameters
@@ -62,6 +63,14 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
         packed table for the back flank.
     gap_limit : float
         Largest gap of the extension zones [m].
+    errors : GearErrors, optional
+        Gear errors (``geardyn.dynamics.errors``): each pair's gap curve is raised by its
+        no-load transmission error delta_k(theta) at the pinion angle of every node, so every
+        pair gets its own curve.
+    repeat : int
+        The record is repeated this many times (its pairs' curves tiled): the period of the
+        errors may be longer than the record's (a gear runout on a pinion-only record);
+        ``geometric_table`` must already span the repeated record.
 
     Returns
     -------
@@ -75,21 +84,24 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     -----
     The table is cached per record (the same object) and shared: the kernels only read it.
     """
+    if errors is not None and errors.is_zero:
+        errors = None
+    key = (pair, gap_limit, errors, repeat)
     hit = _TABLES.get(id(stiffness))
-    if hit is not None and hit[0]() is stiffness and hit[1] == (pair, gap_limit):
+    if hit is not None and hit[0]() is stiffness and hit[1] == key:
         return hit[2], dict(hit[3])
-    table, entries = _pair_table(stiffness, pair, geometric_table, gap_limit)
+    table, entries = _pair_table(stiffness, pair, geometric_table, gap_limit, errors, repeat)
     try:
         ref = weakref.ref(stiffness)
     except TypeError:  # a record type without weak references: not cached
         return table, entries
     while len(_TABLES) >= _TABLES_MAX:
         _TABLES.pop(next(iter(_TABLES)))
-    _TABLES[id(stiffness)] = (ref, (pair, gap_limit), table, dict(entries))
+    _TABLES[id(stiffness)] = (ref, key, table, dict(entries))
     return table, entries
 
 
-def _pair_table(stiffness, pair, geometric_table, gap_limit):
+def _pair_table(stiffness, pair, geometric_table, gap_limit, errors=None, repeat=1):
     """``pair_table`` without the cache."""
     angle = np.asarray(stiffness.angle, dtype=float)
     n = angle.size
@@ -146,13 +158,27 @@ def _pair_table(stiffness, pair, geometric_table, gap_limit):
     if not np.all(np.isfinite(e)):
         raise GearDesignError("internal: extension positions outside the corner geometry")
     curves = on_line[:, np.clip(local, 0, last)]
+    if repeat > 1:  # pair k of the longer period is pair k mod n_pairs of the record
+        curves = np.tile(curves, (repeat, 1))
+        n, n_pairs = n * repeat, n_pairs * repeat
     # padding nodes: no pair there
     curves = np.pad(curves, ((0, 0), (1, 1)))
     e = np.pad(e, 1, constant_values=EMPTY_GAP)
-    unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
-    curve_of_pair = np.asarray(curve_of_pair).ravel()
     n_loc = e.size
-    e_rows = np.broadcast_to(e, unique.shape)
+    if errors is None:
+        unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
+        e_rows = np.broadcast_to(e, unique.shape)
+    else:
+        # node c of pair k lies at angle index c - offset + k points (kernel: v = u + offset)
+        offset = n_before + 1
+        u = np.arange(n_loc)[None, :] - offset + points * np.arange(n_pairs)[:, None]
+        theta = u * (2.0 * math.pi * int(stiffness.revolutions) * repeat / n)
+        delta = errors.transmission_error(pair, theta, np.arange(n_pairs)[:, None])
+        e_pairs = np.where(e[None, :] >= EMPTY_GAP, EMPTY_GAP, e[None, :] + delta)
+        both = np.concatenate([curves, e_pairs], axis=1)
+        unique_both, curve_of_pair = np.unique(both, axis=0, return_inverse=True)
+        unique, e_rows = unique_both[:, :n_loc], unique_both[:, n_loc:]
+    curve_of_pair = np.asarray(curve_of_pair).ravel()
     slopes_k = K.monotone_slopes(unique)
     slopes_e = K.monotone_slopes(e_rows)
     # row j of a curve: node j and node j + 1 side by side (one cache line per pair)

@@ -299,6 +299,9 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     _require_run_memory(system, duration, settle, fs, anti_alias)
     stiffness, faults = _record_for(system, faults, stiffness)
     table, period = mesh_table(stiffness, system.pair)
+    errors, repeat = _errors_and_repeat(system, stiffness)
+    if repeat > 1:  # the errors repeat over more revolutions than the record: tile it
+        table, period = np.tile(table, (1, repeat)), period * repeat
     k_max, k_mean = float(table[0].max()), float(table[0].mean())
     _require_load(system, k_mean)
     c_mesh = system.mesh_damping(k_mean)
@@ -355,7 +358,8 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     if system.contact == "extended":
         from geardyn.dynamics.pair_table import pair_table, static_state_extended
 
-        kernel_table, entries = pair_table(stiffness, system.pair, kernel_table)
+        kernel_table, entries = pair_table(stiffness, system.pair, kernel_table,
+                                           errors=errors, repeat=repeat)
         for index, value in entries.items():
             params[index] = value
         if initial_state is None:
@@ -439,6 +443,17 @@ def _require_load(system: GearSystem, k_mean: float) -> None:
             f"<= {MAX_DEFLECTION_MODULES:g} x module = "
             f"{MAX_DEFLECTION_MODULES * system.pair.pinion.module:.3g} m at the mean mesh "
             f"stiffness {k_mean:.4g} N/m); got {system.pinion_torque!r}")
+
+
+def _errors_and_repeat(system: GearSystem, stiffness: Any) -> tuple[Any, int]:
+    """The system's gear errors (None when absent or zero) and how many times the mesh record
+    must be repeated to span their period (``GearErrors.period_revolutions``)."""
+    errors = system.errors
+    if errors is None or errors.is_zero:
+        return None, 1
+    revolutions = int(stiffness.revolutions)
+    need = math.lcm(revolutions, errors.period_revolutions(system.pair))
+    return errors, need // revolutions
 
 
 def _default_settle(system: GearSystem, k_mean: float, c_mesh: float) -> float:
