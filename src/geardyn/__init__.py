@@ -16,7 +16,7 @@ except PackageNotFoundError:  # running from a source tree that was not installe
     __version__ = "0+unknown"
 
 # public name -> module that defines it; names in _MODULES are the modules themselves
-_MODULES = {"iso6336", "signals", "datasets", "plots"}
+_MODULES = {"iso6336", "signals", "datasets", "plots", "measurement"}
 _EXPORTS = {
     "GearDesignError": "geardyn._errors",
     "GearDesignWarning": "geardyn._errors",
@@ -54,6 +54,8 @@ _EXPORTS = {
     "Noise": "geardyn.scenario",
     # analysis and figures
     "signals": "geardyn.signals",
+    "measurement": "geardyn.measurement",
+    "MeasurementChain": "geardyn.measurement",
     "datasets": "geardyn.datasets",
     "plots": "geardyn.plots",
     "plot_tooth": "geardyn.plots",

@@ -22,6 +22,7 @@ from geardyn.dynamics.simulate import (
                                        static_deflection,
 )
 
-__all__ = ["DOF_NAMES", "GearErrors", "GearSystem", "Housing", "Response", "SimulationDivergedError",
-           "bearing_force", "gear_interface_stiffness", "housing_acceleration", "mesh_table",
+__all__ = ["DOF_NAMES", "GearErrors", "GearSystem", "Housing", "Response",
+           "SimulationDivergedError", "bearing_force", "gear_interface_stiffness",
+           "housing_acceleration", "mesh_table",
            "reference_system", "simulate", "simulate_batch", "static_deflection"]

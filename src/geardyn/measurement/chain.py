@@ -1,0 +1,252 @@
+r"""The measurement chain: what happens between the gear mesh and the recorded file.
+
+Every part is optional and off by default (the seed's model is the chain that does nothing).
+In the order a rig applies them:
+
+1. input speed fluctuation (``SpeedFluctuation``): the dynamics run at the speed ratio r(t)
+   and the shaft angle follows it (``speed_profile``; the stored tacho and angle come from it);
+2. mechanical sources added to the vibration: shaft-order lines (``ShaftLine``, locked to the
+   shaft angle), non-synchronous lines (``ToneLine``), impacts (``ImpulsiveNoise``);
+3. the sensor path (``Sensor``): mounted resonance and anti-alias low-pass, then sensitivity;
+4. the noise floor (``ColouredNoise``), relative to the signal at the sensor's output.
+
+Random parts draw from their own streams of one seed (``numpy.random.SeedSequence(seed)``
+spawned into speed, impulses and noise), so switching one part on or off leaves the others'
+draws unchanged, and a dataset's sample is the same whatever the worker that ran it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from numbers import Integral
+from typing import Any
+
+import numpy as np
+
+from geardyn._errors import GearDesignError
+from geardyn.measurement.sensor import Sensor, sensor_response
+from geardyn.measurement.sources import (
+    ColouredNoise,
+    ImpulsiveNoise,
+    ShaftLine,
+    ToneLine,
+    coloured_noise,
+    impulses,
+    line_amplitude,
+)
+from geardyn.measurement.speed import (
+    SpeedFluctuation,
+    angle_from_speed,
+    pulse_signal,
+    speed_ratio,
+)
+
+__all__ = ["MeasurementChain", "MeasuredSignal", "apply_chain", "chain_streams", "speed_profile"]
+
+STREAMS = ("speed", "impulses", "noise")
+
+
+def _tuple_of(name: str, values: Any, cls: type) -> tuple:
+    if values is None:
+        return ()
+    if isinstance(values, cls):
+        return (values,)
+    values = tuple(values)
+    for i, v in enumerate(values):
+        if not isinstance(v, cls):
+            raise GearDesignError(f"chain.{name}[{i}] must be a {cls.__name__}; got "
+                                  f"{type(v).__name__}")
+    return values
+
+
+def _optional(name: str, value: Any, cls: type):
+    if value is not None and not isinstance(value, cls):
+        raise GearDesignError(f"chain.{name} must be a {cls.__name__} or None; got "
+                              f"{type(value).__name__}")
+    return value
+
+
+@dataclass(frozen=True)
+class MeasurementChain:
+    """The parts of the measurement chain, each optional (module docstring for their order).
+
+    Parameters
+    ----------
+    speed : SpeedFluctuation, optional
+    shaft_lines : sequence of ShaftLine
+    tones : sequence of ToneLine
+    impulses : ImpulsiveNoise, optional
+    sensor : Sensor, optional
+    noise : ColouredNoise, optional
+    """
+
+    speed: SpeedFluctuation | None = None
+    shaft_lines: tuple = ()
+    tones: tuple = ()
+    impulses: ImpulsiveNoise | None = None
+    sensor: Sensor | None = None
+    noise: ColouredNoise | None = None
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "speed", _optional("speed", self.speed, SpeedFluctuation))
+        set_(self, "shaft_lines", _tuple_of("shaft_lines", self.shaft_lines, ShaftLine))
+        set_(self, "tones", _tuple_of("tones", self.tones, ToneLine))
+        set_(self, "impulses", _optional("impulses", self.impulses, ImpulsiveNoise))
+        set_(self, "sensor", _optional("sensor", self.sensor, Sensor))
+        set_(self, "noise", _optional("noise", self.noise, ColouredNoise))
+
+    @property
+    def is_identity(self) -> bool:
+        """True when the chain changes nothing (every part off)."""
+        return ((self.speed is None or self.speed.is_constant) and not self.shaft_lines
+                and not self.tones and self.impulses is None and self.sensor is None
+                and self.noise is None)
+
+    def labels(self) -> dict[str, float | str]:
+        """Flat ``{"chain.part.field": value}`` of the parts that are on (dataset labels)."""
+        out: dict[str, float | str] = {}
+        for name in ("speed", "impulses", "sensor", "noise"):
+            part = getattr(self, name)
+            if part is not None:
+                for key, value in asdict(part).items():
+                    if value is not None:
+                        out[f"chain.{name}.{key}"] = (list(value) if isinstance(value, tuple)
+                                                      else value)
+        for name in ("shaft_lines", "tones"):
+            for i, part in enumerate(getattr(self, name)):
+                for key, value in asdict(part).items():
+                    out[f"chain.{name}[{i}].{key}"] = value
+        return out
+
+
+def chain_streams(seed: Any) -> dict[str, np.random.Generator]:
+    """Independent generators for the random parts, from one seed (int >= 0 or SeedSequence)."""
+    if isinstance(seed, np.random.SeedSequence):
+        sequence = seed
+    elif isinstance(seed, Integral) and not isinstance(seed, bool) and seed >= 0:
+        sequence = np.random.SeedSequence(int(seed))
+    else:
+        raise GearDesignError(f"seed must be an integer >= 0 (results must be reproducible); "
+                              f"got {seed!r}")
+    return {name: np.random.default_rng(child)
+            for name, child in zip(STREAMS, sequence.spawn(len(STREAMS)), strict=True)}
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """The speed ratio r(t) and the pinion angle theta(t) on the output grid."""
+
+    ratio: np.ndarray
+    angle: np.ndarray
+
+    @property
+    def tacho(self) -> np.ndarray:
+        """Once-per-pinion-revolution key-phasor pulse [V] (``speed.pulse_signal``)."""
+        return pulse_signal(self.angle)
+
+
+def speed_profile(chain: MeasurementChain, n: int, fs: float, pinion_speed_rpm: float,
+                  seed: Any = 0, start_angle: float = 0.0) -> SpeedProfile:
+    """The pinion's speed ratio and angle over the n output samples (constant when no
+    fluctuation is set)."""
+    f_p = pinion_speed_rpm / 60.0
+    if chain.speed is None or chain.speed.is_constant:
+        ratio = np.ones(n)
+    else:
+        ratio = speed_ratio(chain.speed, n, fs, f_p, chain_streams(seed)["speed"])
+    return SpeedProfile(ratio, angle_from_speed(ratio, fs, 2.0 * math.pi * f_p, start_angle))
+
+
+@dataclass(frozen=True)
+class MeasuredSignal:
+    """What the chain returns: the recorded signal and the references a rig would record.
+
+    Attributes
+    ----------
+    signal : ndarray (n,)
+        The recorded signal (the signal unit times ``sensor.sensitivity``).
+    fs : float
+    pinion_angle : ndarray (n,)
+        Pinion angle [rad] at each sample (follows the speed fluctuation).
+    speed_ratio : ndarray (n,)
+        omega / omega_nominal at each sample.
+    tacho : ndarray (n,)
+        Once-per-pinion-revolution pulse [V] (``geardyn.signals.tsa(..., tacho=...)``).
+    impulse_times : ndarray
+        Times of the impacts added [s] (empty without impulses).
+    labels : dict
+        ``MeasurementChain.labels()``, plus the seed.
+    """
+
+    signal: np.ndarray
+    fs: float
+    pinion_angle: np.ndarray
+    speed_ratio: np.ndarray
+    tacho: np.ndarray
+    impulse_times: np.ndarray
+    labels: dict
+
+
+def apply_chain(chain: MeasurementChain, signal, fs: float, pinion_angle, *,
+                gear_ratio: float, seed: Any = 0, speed_ratio_used=None) -> MeasuredSignal:
+    """Parts 2-4 of the chain on a vibration signal whose pinion angle is known.
+
+    Parameters
+    ----------
+    chain : MeasurementChain
+    signal : array_like (n,)
+        The vibration at the sensor location (e.g. ``Response.signal(...)``), signal unit.
+    fs : float
+        Sampling rate [Hz].
+    pinion_angle : array_like (n,)
+        Pinion angle [rad] at each sample (``speed_profile(...).angle``, or the nominal
+        ``Response.pinion_angle``): the shaft lines and the tacho follow it.
+    gear_ratio : float
+        z_g / z_p: the gear's angle is the pinion's over it.
+    seed : int or SeedSequence
+        Seed of the random parts (``chain_streams``).
+    speed_ratio_used : array_like (n,), optional
+        The speed ratio the signal was simulated with (stored; default: from the angle).
+    """
+    from geardyn.signals._checks import as_signal
+
+    x = as_signal("signal", signal).copy()
+    theta = as_signal("pinion_angle", pinion_angle)
+    if theta.shape != x.shape:
+        raise GearDesignError(f"pinion_angle must have the signal's shape {x.shape}; got "
+                              f"{theta.shape}")
+    streams = chain_streams(seed)
+    reference = float(np.sqrt(np.mean(x * x)))
+    if reference == 0.0 and (chain.shaft_lines or chain.tones or chain.impulses or chain.noise):
+        raise GearDesignError("signal must have nonzero RMS: the chain's levels are relative "
+                              "to it; got all zeros")
+    n = x.size
+    for line in chain.shaft_lines:
+        shaft_angle = theta if line.shaft == "pinion" else theta / gear_ratio
+        x += line_amplitude(line.level_db, reference) * np.sin(
+            line.order * shaft_angle + math.radians(line.phase_deg))
+    t = np.arange(n) / fs
+    for tone in chain.tones:
+        if not tone.frequency_hz < fs / 2.0:
+            raise GearDesignError(f"tone.frequency_hz must be < fs / 2 = {fs / 2:g} Hz; got "
+                                  f"{tone.frequency_hz!r}")
+        x += line_amplitude(tone.level_db, reference) * np.sin(
+            2.0 * math.pi * tone.frequency_hz * t + math.radians(tone.phase_deg))
+    times = np.zeros(0)
+    if chain.impulses is not None:
+        ring, times = impulses(chain.impulses, n, fs, reference, streams["impulses"])
+        x += ring
+    if chain.sensor is not None:
+        x = sensor_response(chain.sensor, x, fs)
+    if chain.noise is not None:
+        floor_reference = float(np.sqrt(np.mean(x * x)))
+        x += coloured_noise(chain.noise, n, fs, floor_reference, streams["noise"])
+    if speed_ratio_used is None:
+        omega = np.gradient(theta, 1.0 / fs)
+        ratio = omega / omega.mean() if omega.mean() != 0 else np.ones(n)
+    else:
+        ratio = np.asarray(speed_ratio_used, dtype=float)
+    labels = {**chain.labels(), "chain.seed": int(seed) if isinstance(seed, Integral) else -1}
+    return MeasuredSignal(x, float(fs), theta, ratio, pulse_signal(theta), times, labels)
