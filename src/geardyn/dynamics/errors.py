@@ -186,6 +186,6 @@ class GearErrors:
         if pair_index is None:
             return delta
         k = np.asarray(pair_index, dtype=np.int64)
-        delta = (delta + self.tooth_deviation("pinion", z_p)[k % z_p]
+        teeth = (self.tooth_deviation("pinion", z_p)[k % z_p]
                  + self.tooth_deviation("gear", z_g)[k % z_g])
-        return np.broadcast_to(delta, np.broadcast_shapes(theta.shape, k.shape)).copy()
+        return delta + teeth

@@ -174,10 +174,9 @@ def _pair_table(stiffness, pair, geometric_table, gap_limit, errors=None, repeat
         u = np.arange(n_loc)[None, :] - offset + points * np.arange(n_pairs)[:, None]
         theta = u * (2.0 * math.pi * int(stiffness.revolutions) * repeat / n)
         delta = errors.transmission_error(pair, theta, np.arange(n_pairs)[:, None])
-        e_pairs = np.where(e[None, :] >= EMPTY_GAP, EMPTY_GAP, e[None, :] + delta)
-        both = np.concatenate([curves, e_pairs], axis=1)
-        unique_both, curve_of_pair = np.unique(both, axis=0, return_inverse=True)
-        unique, e_rows = unique_both[:, :n_loc], unique_both[:, n_loc:]
+        e_rows = np.where(e[None, :] >= EMPTY_GAP, EMPTY_GAP, e[None, :] + delta)
+        # every pair has its own gap curve now: one curve per pair, no search for duplicates
+        unique, curve_of_pair = curves, np.arange(n_pairs)
     curve_of_pair = np.asarray(curve_of_pair).ravel()
     slopes_k = K.monotone_slopes(unique)
     slopes_e = K.monotone_slopes(e_rows)
