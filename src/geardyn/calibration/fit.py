@@ -297,7 +297,10 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
 
 
 def _identifiability(jac, sigma_db, parameters, u):
-    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    # all n right singular vectors (fewer features than parameters leaves a null space that
+    # the economy SVD would not return); the missing singular values are 0
+    _, s, vt = np.linalg.svd(jac, full_matrices=True)
+    s = np.concatenate([s, np.zeros(vt.shape[0] - s.size)])
     keep = s > NULL_RATIO * max(s[0], 1e-300)
     inv = np.where(keep, 1.0 / np.where(keep, s, 1.0) ** 2, 0.0)
     cov = (vt.T * inv) @ vt * sigma_db**2
