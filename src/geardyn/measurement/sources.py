@@ -130,11 +130,11 @@ def coloured_noise(spec: ColouredNoise, n: int, fs: float, reference_rms: float,
                    rng: np.random.Generator) -> np.ndarray:
     r"""One record (n,) of the noise, by shaping white Gaussian noise in the DFT domain.
 
-    With X_k = H_k W_k (W complex Gaussian, unit expected power per bin) and
-    H_k = f_k^(-exponent/2) inside the band (0 outside), the record's expected mean square is
-    (1/n^2) sum_k |H_k|^2 E|W_k|^2 over all n bins; H is scaled so that it equals
-    (reference_rms 10^(L/20))^2. One record's RMS then deviates from it by the usual
-    chi-square spread (about sqrt(1 / bins in the band)).
+    With :math:`X_k = H_k W_k` (W complex Gaussian) and :math:`H_k = f_k^{-\alpha/2}` inside the
+    band (0 outside), the record's expected mean square is
+    :math:`n^{-2} \sum_k |H_k|^2 E|W_k|^2` over all n bins (Parseval); H is scaled so that it
+    equals :math:`(x_\mathrm{ref} 10^{L/20})^2`. One record's RMS then deviates from it by the
+    usual chi-square spread (about sqrt(1 / bins in the band)).
     """
     low, high = _band(spec, fs)
     freq = np.fft.rfftfreq(n, 1.0 / fs)
