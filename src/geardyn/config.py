@@ -17,12 +17,16 @@ Schema (all values SI, as everywhere in geardyn)::
     [system]            pinion_mass, gear_mass, pinion_inertia, gear_inertia, bearing_stiffness,
                         bearing_damping, mesh_damping_ratio, friction_coefficient, backlash, ...
     [system.housing]    mass, mount_stiffness | mount_frequency_hz, damping_ratio
+    [system.errors]     gear errors (geardyn.GearErrors): pinion_runout, gear_runout,
+                        *_eccentricity, *_phase_deg, pinion_pitch, gear_pitch
     [operation]         pinion_speed_rpm, pinion_torque
     [[faults]]          type = "crack" | "pit" | "missing", plus that fault's fields
     [stiffness]         revolutions, points_per_mesh, root = "trochoid" | "simplified",
                         elasticity = "plane_strain" | "plane_stress"
     [simulation]        duration, fs, settle, snr_db, seed, sensor_location,
                         sensor_direction_deg, sensor_quantity
+    [calibration]       what ``geardyn calibrate`` fits (geardyn.calibration.settings);
+                        accepted and checked here, not used by a simulation
 """
 
 from __future__ import annotations
@@ -125,7 +129,8 @@ FAULT_TYPES: dict[str, tuple[str, dict[str, tuple]]] = {
                            "center_radius": _POS}),
     "missing": ("MissingTooth", dict(_FAULT_COMMON)),
 }
-_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation")
+_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation",
+             "calibration")
 
 
 def _fmt_bounds(low, high, brackets: str) -> str:
@@ -287,6 +292,7 @@ class SimulationConfig:
     faults: tuple[Mapping[str, Any], ...] = ()
     stiffness: Mapping[str, Any] = field(default_factory=dict)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    calibration: Mapping[str, Any] = field(default_factory=dict)
 
     # -- building the objects ---------------------------------------------------------------
     def build_pair(self, base_pair=None):
@@ -332,6 +338,14 @@ class SimulationConfig:
             with _context(self.source, "system.housing"):
                 kwargs["housing"] = _build_housing(getattr(base_system, "housing", None),
                                                    kwargs["housing"])
+        if "errors" in kwargs:
+            from geardyn.dynamics.errors import GearErrors
+
+            with _context(self.source, "system.errors"):
+                base_errors = getattr(base_system, "errors", None)
+                kwargs["errors"] = (dataclasses.replace(base_errors, **kwargs["errors"])
+                                    if base_errors is not None
+                                    else GearErrors(**kwargs["errors"]))
         if pair is not base_system.pair:
             kwargs["pair"] = pair
         if not kwargs:
@@ -386,6 +400,8 @@ class SimulationConfig:
             out["faults"] = [dict(f) for f in self.faults]
         out["simulation"] = {k: v for k, v in dataclasses.asdict(self.simulation).items()
                              if v is not None}
+        if self.calibration:
+            out["calibration"] = dict(self.calibration)
         return out
 
     def to_toml(self) -> str:
@@ -433,13 +449,23 @@ def parse_simulation_config(mapping: Mapping[str, Any],
             f"gears.{name}.material", table.get("material", {}), _MATERIAL_KEYS, source)
 
     system_extra = _class_fields("geardyn.dynamics.model", "GearSystem",
-                                 exclude=("pair", "housing", *_OPERATION_KEYS))
+                                 exclude=("pair", "housing", "errors", *_OPERATION_KEYS))
     system_table = mapping.get("system", {})
     system = _check_table("system", system_table, _SYSTEM_KEYS, source, extra=system_extra,
-                          subtables=("housing",))
+                          subtables=("housing", "errors"))
     if isinstance(system_table, Mapping) and "housing" in system_table:
         system["housing"] = _check_table("system.housing", system_table["housing"],
                                          _HOUSING_KEYS, source)
+    if isinstance(system_table, Mapping) and "errors" in system_table:
+        # GearErrors checks the values (ranges, one pitch deviation per tooth) at build time
+        system["errors"] = _check_table("system.errors", system_table["errors"], {}, source,
+                                        extra=_class_fields("geardyn.dynamics.errors",
+                                                            "GearErrors"))
+    calibration = mapping.get("calibration", {})
+    if "calibration" in mapping:
+        from geardyn.calibration.settings import parse_calibration
+
+        parse_calibration(calibration, source)
     operation = _check_table("operation", mapping.get("operation", {}), _OPERATION_KEYS, source)
     stiffness = _check_table("stiffness", mapping.get("stiffness", {}), _STIFFNESS_KEYS, source)
     sim = _check_table("simulation", mapping.get("simulation", {}), _SIMULATION_KEYS, source)
@@ -450,7 +476,7 @@ def parse_simulation_config(mapping: Mapping[str, Any],
         pinion_material=parts["pinion_material"], gear_material=parts["gear_material"],
         center_distance=top.get("center_distance"),
         system=system, operation=operation, faults=faults, stiffness=stiffness,
-        simulation=SimulationSettings(**sim),
+        simulation=SimulationSettings(**sim), calibration=dict(calibration),
     )
 
 

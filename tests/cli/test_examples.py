@@ -22,7 +22,10 @@ def test_every_example_config_builds():
     assert {p.stem for p in configs} >= {"healthy", "crack", "pit", "missing"}
     for path in configs:
         system, faults, settings, _ = load_simulation_config(path).build()
-        assert settings.fs == 51200.0 and system.pinion_speed_rpm == 1800.0, path.name
+        if path.stem.startswith("gear0"):  # the measured 23/46 rig (tests/calibration)
+            assert settings.fs == 25600.0 and system.pinion_speed_rpm == 2000.0, path.name
+        else:  # the seed's cases
+            assert settings.fs == 51200.0 and system.pinion_speed_rpm == 1800.0, path.name
 
 
 def test_crack_growth_series_is_monotonic(tmp_path):

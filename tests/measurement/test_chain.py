@@ -19,17 +19,15 @@ from geardyn.measurement import (
     ColouredNoise,
     ImpulsiveNoise,
     MeasurementChain,
-    Sensor,
+    SensorPath,
     ShaftLine,
     SpeedFluctuation,
     ToneLine,
     apply_chain,
-    chain_streams,
-    coloured_noise,
-    impulses,
-    speed_profile,
-    speed_ratio,
 )
+from geardyn.measurement.chain import chain_streams, speed_profile
+from geardyn.measurement.sources import coloured_noise, impulses
+from geardyn.measurement.speed import speed_ratio
 
 
 def _tone_amplitude(x, fs, frequency_hz):
@@ -156,7 +154,7 @@ def test_impulses_follow_poisson_and_peak_at_the_level():
 def test_sensor_resonance_and_lowpass_gains_are_analytic():
     fs, n = 25600.0, 25600
     t = np.arange(n) / fs
-    sensor = Sensor(sensitivity=0.01, resonance_hz=8000.0, quality_factor=20.0,
+    sensor = SensorPath(sensitivity=0.01, resonance_hz=8000.0, quality_factor=20.0,
                     lowpass_hz=10000.0, lowpass_order=8)
     for f in (766.0, 8000.0, 10000.0):
         out = apply_chain(MeasurementChain(sensor=sensor), np.sin(2 * np.pi * f * t), fs,
@@ -167,8 +165,8 @@ def test_sensor_resonance_and_lowpass_gains_are_analytic():
         assert _tone_amplitude(out, fs, f) == pytest.approx(0.01 * resonance * lowpass,
                                                             rel=1e-9)
     # at f_r the resonance gain is Q; at f_c the Butterworth is -3.01 dB
-    assert abs(Sensor(resonance_hz=1e3, quality_factor=20.0).response(1e3)) == pytest.approx(20)
-    assert abs(Sensor(lowpass_hz=1e3).response(1e3)) == pytest.approx(1 / math.sqrt(2))
+    assert abs(SensorPath(resonance_hz=1e3, quality_factor=20.0).response(1e3)) == pytest.approx(20)
+    assert abs(SensorPath(lowpass_hz=1e3).response(1e3)) == pytest.approx(1 / math.sqrt(2))
 
 
 def test_streams_are_independent_and_reproducible():
@@ -198,11 +196,12 @@ def test_the_empty_chain_changes_nothing():
     (lambda: SpeedFluctuation(drift_std=0.5), "speed.drift_std must be in [0, 0.1]"),
     (lambda: ShaftLine("motor"), "shaft_line.shaft must be one of 'pinion', 'gear'"),
     (lambda: ColouredNoise(band_hz=(5000.0, 100.0)), "noise.band_hz[1] must be in (5000"),
-    (lambda: Sensor(lowpass_order=40), "sensor.lowpass_order must be an integer in [1, 16]"),
+    (lambda: SensorPath(lowpass_order=40), "sensor.lowpass_order must be an integer in [1, 16]"),
     (lambda: MeasurementChain(tones=[3.0]), "chain.tones[0] must be a ToneLine"),
     (lambda: coloured_noise(ColouredNoise(exponent=1.0), 100, 1000.0, 1.0,
                             np.random.default_rng(0)), "noise.band_hz[0] must be > 0 Hz"),
-    (lambda: chain_streams(-1), "seed must be an integer >= 0"),
+    (lambda: chain_streams(-1), "seed must be an integer >= 0 or a tuple"),
+    (lambda: chain_streams((1, -2)), "seed must be an integer >= 0 or a tuple"),
 ])
 def test_bad_chain_input_is_refused(make, words):
     with pytest.raises(GearDesignError) as info:

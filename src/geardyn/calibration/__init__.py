@@ -2,20 +2,16 @@
 
 - :func:`calibrate` -> :class:`CalibrationResult` (fitted values, residuals per feature,
   identifiability statement, the fitted rig)
-- :class:`Parameter` (what to fit, with bounds), :class:`Rig` (system + sensor direction)
-- :func:`line_features`, :func:`estimate_mesh_frequency`, :func:`tsa_mesh_retention`
+- :class:`Parameter` (what to fit, with bounds; names in ``PARAMETER_NAMES``), :class:`Rig`
+  (system + sensor direction; ``geardyn.calibration.parameters.set_value`` changes one)
+- :func:`line_features` -> :class:`LineFeatures`, :func:`simulated_features`,
+  :func:`tsa_mesh_retention` (``geardyn.calibration.features`` also holds the line estimators
+  and ``estimate_mesh_frequency``)
 """
 
-from geardyn.calibration.features import (
-    LineFeatures,
-    estimate_mesh_frequency,
-    line_amplitudes,
-    line_features,
-    tsa_mesh_retention,
-)
+from geardyn.calibration.features import LineFeatures, line_features, tsa_mesh_retention
 from geardyn.calibration.fit import CalibrationResult, calibrate, simulated_features
-from geardyn.calibration.parameters import PARAMETER_NAMES, Parameter, Rig, get_value, set_value
+from geardyn.calibration.parameters import PARAMETER_NAMES, Parameter, Rig
 
 __all__ = ["PARAMETER_NAMES", "CalibrationResult", "LineFeatures", "Parameter", "Rig",
-           "calibrate", "estimate_mesh_frequency", "get_value", "line_amplitudes",
-           "line_features", "set_value", "simulated_features", "tsa_mesh_retention"]
+           "calibrate", "line_features", "simulated_features", "tsa_mesh_retention"]

@@ -90,6 +90,18 @@ class LineFeatures:
     amplitudes : ndarray
         The line amplitudes behind them (signal unit), harmonics first then sidebands.
     mesh_frequency_hz : float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.calibration import line_features
+    >>> fs = 25600.0
+    >>> t = np.arange(int(fs)) / fs
+    >>> x = np.sin(2 * np.pi * 766.0 * t) + 0.1 * np.sin(2 * np.pi * 1532.0 * t)
+    >>> feats = line_features(x, fs, 766.0, (23, 46), harmonics=(1, 2), sideband_harmonics=(),
+    ...                       method="exact")
+    >>> {k: round(v, 3) for k, v in feats.as_dict().items()}
+    {'h1': 0.0, 'h2': -20.0}
     """
 
     names: tuple
@@ -98,6 +110,13 @@ class LineFeatures:
     mesh_frequency_hz: float
 
     def as_dict(self) -> dict[str, float]:
+        """The features by name.
+
+        Returns
+        -------
+        dict
+            ``{name: level [dB]}``.
+        """
         return {n: float(v) for n, v in zip(self.names, self.values_db, strict=True)}
 
 
@@ -125,6 +144,21 @@ def line_features(signal, fs, mesh_frequency_hz: float, teeth: tuple[int, int], 
         ``line_amplitudes``.
     half_width_hz : float, optional
         Band half-width; default 0.4 f_g (half way to the next gear sideband), at most 4 Hz.
+
+    Returns
+    -------
+    LineFeatures
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.calibration import line_features
+    >>> fs, f_m = 25600.0, 766.0
+    >>> t = np.arange(2 * int(fs)) / fs
+    >>> x = (1 + 0.2 * np.cos(2 * np.pi * f_m / 23 * t)) * np.sin(2 * np.pi * f_m * t)
+    >>> feats = line_features(x, fs, f_m, (23, 46), harmonics=(1,))
+    >>> round(feats.as_dict()["h1-fp"], 1)          # AM index 0.2: each sideband m/2
+    -20.0
     """
     z_p, z_g = (int(t) for t in teeth)
     f_m = require_positive("mesh_frequency_hz", mesh_frequency_hz)
@@ -160,9 +194,33 @@ def tsa_mesh_retention(signal, fs, shaft_frequency_hz: float, teeth: int, *,
     TSA's mesh order is up to the interpolation), so a drift loses what no constant speed can
     follow; 1.0 for a record at exactly constant speed.
 
+    Parameters
+    ----------
+    signal : array_like
+        The record.
+    fs : float
+        [Hz].
+    shaft_frequency_hz : float
+        Approximate shaft speed [Hz] (of the gear with ``teeth``).
+    teeth : int
+        Its tooth count (the mesh order).
+    search_hz : float, optional
+        Half-width of the speed search [Hz].
+
     Returns
     -------
-    (retention, shaft_frequency_hz) : the share [-] and the best constant speed [Hz].
+    (retention, shaft_frequency_hz) : tuple of float
+        The share [-] and the best constant speed [Hz].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.calibration import tsa_mesh_retention
+    >>> fs = 25600.0
+    >>> t = np.arange(2 * int(fs)) / fs
+    >>> kept, speed = tsa_mesh_retention(np.sin(2 * np.pi * 23 * 33.3 * t), fs, 33.3, 23)
+    >>> round(kept, 2)
+    1.0
     """
     from geardyn import signals
 

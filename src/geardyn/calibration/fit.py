@@ -48,8 +48,33 @@ def simulated_features(rig: Rig, fs: float, *, location: str = "housing",
                        revolutions: int | None = None) -> tuple[LineFeatures, np.ndarray]:
     """Line features of the rig's simulated sensor signal over one period of its lines.
 
-    Returns (features, signal). ``revolutions``: pinion revolutions simulated (default: the
-    errors' period, at least the hunting period when sidebands of the gear are features).
+    Parameters
+    ----------
+    rig : Rig
+    fs : float
+        Sampling rate [Hz].
+    location : str
+        Sensor location (``Response.signal``).
+    harmonics, sideband_harmonics
+        As in :func:`line_features`.
+    stiffness : MeshStiffness, optional
+        The pair's record, reused across runs.
+    revolutions : int, optional
+        Pinion revolutions simulated; default the hunting period z_g / gcd(z_p, z_g) (a whole
+        gear revolution, so that both shafts' sidebands fall on the record's DFT bins).
+
+    Returns
+    -------
+    (LineFeatures, ndarray)
+        The features (``"exact"`` estimator) and the simulated signal.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.calibration import Rig, simulated_features
+    >>> rig = Rig(geardyn.reference_system(errors=geardyn.GearErrors(pinion_runout=2e-6)))
+    >>> feats, x = simulated_features(rig, 51200.0)   # doctest: +SKIP
+    >>> feats.as_dict()["h1-fp"]                       # doctest: +SKIP
     """
     from geardyn.dynamics.simulate import simulate
 
@@ -91,6 +116,15 @@ class CalibrationResult:
         Simulations run.
     wall_time : float
         [s].
+    weights : ndarray
+        The weight of each feature's residual.
+
+    Examples
+    --------
+    From :func:`calibrate` (its example makes one):
+
+    >>> result.table()                  # doctest: +SKIP
+    >>> print(result.identifiability())  # doctest: +SKIP
     """
 
     parameters: tuple
@@ -106,7 +140,7 @@ class CalibrationResult:
     determined: np.ndarray
     evaluations: int
     wall_time: float
-    weights: np.ndarray = field(repr=False, default=None)
+    weights: np.ndarray | None = field(repr=False, default=None)
 
     @property
     def residual_before(self) -> np.ndarray:
@@ -119,31 +153,57 @@ class CalibrationResult:
         return self.after.values_db - self.measured.values_db
 
     def value_interval(self, i: int) -> tuple[float, float]:
-        """The fitted value of parameter i -+ one linearised standard deviation, clipped to
-        the bounds (on the parameter's own scale)."""
+        """The fitted value -+ one linearised standard deviation.
+
+        Parameters
+        ----------
+        i : int
+            Index of the parameter.
+
+        Returns
+        -------
+        (float, float)
+            Clipped to the bounds, on the parameter's own (log or linear) scale.
+        """
         p = self.parameters[i]
         u = p.to_unit(self.fitted[i])
         s = self.std_unit[i]
         return p.from_unit(u - s), p.from_unit(u + s)
 
     def identifiability(self) -> str:
-        """A plain statement: which parameters the data determine, and which they do not."""
+        """A plain statement: which parameters the data determine, and which they do not.
+
+        Returns
+        -------
+        str
+            One line per parameter, the singular values, the unseen combinations.
+        """
         lines = []
         for i, p in enumerate(self.parameters):
             low, high = self.value_interval(i)
             state = "determined" if self.determined[i] else "NOT determined by these features"
+            u = p.to_unit(self.fitted[i])
+            if u < 1e-3 or u > 1 - 1e-3:
+                state += (f"; at its {'lower' if u < 0.5 else 'upper'} bound (the data would "
+                          "move it beyond)")
             lines.append(f"{p.name} = {self.fitted[i]:.4g} (1-sigma {low:.4g} .. {high:.4g}, "
                          f"{self.std_unit[i]:.2f} of its range): {state}")
         s = self.singular_values
         lines.append("singular values of the Jacobian [dB per range]: "
-                     + ", ".join(f"{v:.3g}" for v in s))
+                     + ", ".join(f"{abs(v):.3g}" for v in s))
         for d in self.null_directions:
             combo = " + ".join(f"{w:+.2f} {name}" for name, w in d.items() if abs(w) > 0.2)
             lines.append(f"the features do not see the combination {combo}")
         return "\n".join(lines)
 
     def table(self):
-        """Per-feature residuals before and after (pandas DataFrame)."""
+        """Per-feature levels and residuals before and after.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Indexed by feature.
+        """
         import pandas as pd
 
         return pd.DataFrame({"measured_db": self.measured.values_db,
@@ -158,7 +218,7 @@ def _progress(total: int, enabled: bool):
     if not enabled:
         return None
     try:
-        from tqdm import tqdm
+        from tqdm import tqdm  # type: ignore[import-untyped]
     except ImportError:  # pragma: no cover - tqdm is a dependency
         return None
     return tqdm(total=total, desc="calibrate", unit="sim", leave=False)
@@ -166,9 +226,9 @@ def _progress(total: int, enabled: bool):
 
 def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
               location: str = "housing", harmonics=(1, 2, 3, 4), sideband_harmonics=(1,),
-              weights: dict | None = None, samples: int = 48, starts: int = 2,
-              max_evaluations: int = 400, sigma_db: float = 1.0, seed: int = 0,
-              progress: bool = True) -> CalibrationResult:
+              weights: dict | None = None, samples: int = 40, starts: int = 2,
+              max_evaluations: int = 80, generations: int = 15, sigma_db: float = 1.0,
+              seed: int = 0, progress: bool = True) -> CalibrationResult:
     """Fit ``parameters`` of ``rig`` so that its simulated features meet the measured ones.
 
     Parameters
@@ -190,6 +250,9 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
         ``{feature name: weight}`` (default 1 each) on the dB residuals.
     samples : int
         Latin-hypercube points of the global start (0: start from the rig's values only).
+    generations : int
+        Generations of differential evolution run on that population (0: the sample only);
+        each costs ``samples`` simulations.
     starts : int
         Local least-squares runs from the best points (the rig's own values always compete).
     max_evaluations : int
@@ -204,6 +267,17 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
     Returns
     -------
     CalibrationResult
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.calibration import Parameter, Rig, calibrate, simulated_features
+    >>> truth = Rig(geardyn.reference_system(errors=geardyn.GearErrors(pinion_runout=3e-6)))
+    >>> measured, _ = simulated_features(truth, 51200.0)            # doctest: +SKIP
+    >>> start = Rig(geardyn.reference_system(errors=geardyn.GearErrors(pinion_runout=1e-6)))
+    >>> result = calibrate(measured, start, [Parameter("errors.pinion_runout", 0.0, 1e-5)],
+    ...                    fs=51200.0, samples=4, generations=0)   # doctest: +SKIP
+    >>> print(result.identifiability())                              # doctest: +SKIP
     """
     import scipy.optimize
     from scipy.stats import qmc
@@ -254,7 +328,7 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
     options = {"location": location, "harmonics": harmonics,
                "sideband_harmonics": sideband_harmonics, "stiffness": stiffness}
     count = [0]
-    bar = _progress(samples + starts * max_evaluations, progress)
+    bar = _progress(samples * (1 + generations) + (starts + 1) * max_evaluations, progress)
 
     def rig_at(u):
         out = rig
@@ -271,18 +345,38 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
 
     before = simulated_features(rig, fs, **options)[0]
     candidates = [(float(np.sum((w * (before.values_db - target.values_db)) ** 2)), u0)]
-    if samples > 0:
+    if samples > 0 and generations > 0:
+        # differential evolution from a Latin-hypercube population: every trial point is a
+        # candidate for the local runs (the population's best after each generation)
+        population = qmc.LatinHypercube(d=len(parameters), seed=seed).random(samples)
+
+        def cost(u):
+            r = residual(u)
+            value = float(np.sum(r * r))
+            candidates.append((value, np.array(u)))
+            return value
+
+        scipy.optimize.differential_evolution(
+            cost, [(0.0, 1.0)] * len(parameters), init=population, maxiter=generations,
+            polish=False, seed=seed, tol=0.0, updating="immediate")
+    elif samples > 0:
         points = qmc.LatinHypercube(d=len(parameters), seed=seed).random(samples)
         for u in points:
             r = residual(u)
             candidates.append((float(np.sum(r * r)), u))
     candidates.sort(key=lambda c: c[0])
-    best = None
+    best: Any = None
     for _, u_start in candidates[: max(1, starts)]:
         fit = scipy.optimize.least_squares(residual, u_start, bounds=(0.0, 1.0),
                                            diff_step=1e-2, x_scale=1.0,
                                            max_nfev=max_evaluations, xtol=1e-4, ftol=1e-6)
         if best is None or fit.cost < best.cost:
+            best = fit
+    if best.status == 0:  # stopped by max_evaluations: carry on from the best point once
+        fit = scipy.optimize.least_squares(residual, best.x, bounds=(0.0, 1.0),
+                                           diff_step=1e-2, x_scale=1.0,
+                                           max_nfev=max_evaluations, xtol=1e-4, ftol=1e-6)
+        if fit.cost <= best.cost:
             best = fit
     if bar is not None:
         bar.close()

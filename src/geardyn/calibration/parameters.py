@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_real, suggest
@@ -59,6 +60,13 @@ class Parameter:
     log : bool, optional
         Search on a log scale (needs low > 0); default: log for stiffness, damping, torque,
         housing mass and mount frequency, linear otherwise.
+
+    Examples
+    --------
+    >>> from geardyn.calibration import Parameter
+    >>> p = Parameter("bearing_stiffness.pinion", 1e7, 1e9)
+    >>> p.log, p.to_unit(1e8), round(p.from_unit(0.5))
+    (True, 0.5, 100000000)
     """
 
     name: str
@@ -87,13 +95,35 @@ class Parameter:
         object.__setattr__(self, "log", bool(log))
 
     def to_unit(self, value: float) -> float:
-        """The value on the search scale [0, 1]."""
+        """The value on the search scale.
+
+        Parameters
+        ----------
+        value : float
+            In the parameter's unit.
+
+        Returns
+        -------
+        float
+            0 at ``low``, 1 at ``high`` (log or linear in between).
+        """
         if self.log:
             return math.log(value / self.low) / math.log(self.high / self.low)
         return (value - self.low) / (self.high - self.low)
 
     def from_unit(self, u: float) -> float:
-        """The value at u in [0, 1] of the search scale."""
+        """The value at a point of the search scale.
+
+        Parameters
+        ----------
+        u : float
+            In [0, 1] (clipped).
+
+        Returns
+        -------
+        float
+            The value in the parameter's unit.
+        """
         u = min(max(float(u), 0.0), 1.0)
         if self.log:
             return self.low * (self.high / self.low) ** u
@@ -102,9 +132,23 @@ class Parameter:
 
 @dataclass(frozen=True)
 class Rig:
-    """What a calibration changes: the gear system and the sensor direction [deg] (None: 90)."""
+    """What a calibration changes: the gear system and the sensor direction.
 
-    system: object
+    Parameters
+    ----------
+    system : GearSystem
+    sensor_direction_deg : float, optional
+        Sensor axis from the x towards the y axis [deg]; None: 90 (the line of action).
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.calibration import Rig
+    >>> Rig(geardyn.reference_system(), 45.0).sensor_direction_deg
+    45.0
+    """
+
+    system: Any
     sensor_direction_deg: float | None = None
 
 

@@ -5,7 +5,8 @@
     [calibration]
     harmonics = [1, 2, 3, 4]          # mesh harmonics whose levels (re the largest) are fitted
     sideband_harmonics = [1]          # harmonics whose first sidebands (+-f_p, +-f_g) are fitted
-    samples = 80                      # Latin-hypercube points of the global start
+    samples = 40                      # Latin-hypercube points of the global start
+    generations = 15                  # differential-evolution generations on them (0: none)
     starts = 2                        # local least-squares runs from the best of them
     max_evaluations = 80              # simulations per local run, at most
     seed = 0
@@ -29,8 +30,8 @@ from geardyn.calibration.parameters import Parameter
 
 __all__ = ["CalibrationSettings", "fitted_tables", "parse_calibration"]
 
-_KEYS = ("harmonics", "sideband_harmonics", "samples", "starts", "max_evaluations", "seed",
-         "sigma_db", "parameters", "weights")
+_KEYS = ("harmonics", "sideband_harmonics", "samples", "generations", "starts",
+         "max_evaluations", "seed", "sigma_db", "parameters", "weights")
 _PARAMETER_KEYS = ("name", "low", "high", "log")
 
 
@@ -41,7 +42,8 @@ class CalibrationSettings:
     parameters: tuple
     harmonics: tuple = (1, 2, 3, 4)
     sideband_harmonics: tuple = (1,)
-    samples: int = 80
+    samples: int = 40
+    generations: int = 15
     starts: int = 2
     max_evaluations: int = 80
     seed: int = 0
@@ -51,7 +53,8 @@ class CalibrationSettings:
     def options(self) -> dict[str, Any]:
         """Keyword arguments of ``geardyn.calibration.calibrate``."""
         return {"harmonics": self.harmonics, "sideband_harmonics": self.sideband_harmonics,
-                "samples": self.samples, "starts": self.starts,
+                "samples": self.samples, "generations": self.generations,
+                "starts": self.starts,
                 "max_evaluations": self.max_evaluations, "seed": self.seed,
                 "sigma_db": self.sigma_db, "weights": dict(self.weights or {})}
 
@@ -101,7 +104,8 @@ def parse_calibration(table: Any, source: str = "<config>") -> CalibrationSettin
     if "sideband_harmonics" in table:
         out["sideband_harmonics"] = _ints(source, "sideband_harmonics",
                                           table["sideband_harmonics"], 1, 50)
-    for key, low, high in (("samples", 0, 100_000), ("starts", 1, 100),
+    for key, low, high in (("samples", 0, 100_000), ("generations", 0, 10_000),
+                           ("starts", 1, 100),
                            ("max_evaluations", 1, 100_000), ("seed", 0, 2**63 - 1)):
         if key in table:
             out[key] = require_int(f"{source}: calibration.{key}", table[key], low, high)
@@ -145,3 +149,8 @@ def fitted_tables(config: Mapping[str, Any], result) -> dict[str, Any]:
         else:
             sys_table[head] = float(value)
     return tables
+
+
+def strip_calibration(tables: Mapping[str, Any]) -> dict[str, Any]:
+    """The config's tables without ``[calibration]`` (which ``geardyn simulate`` ignores)."""
+    return {k: v for k, v in tables.items() if k != "calibration"}

@@ -94,6 +94,17 @@ class GearErrors:
     The transmission error they make is :meth:`transmission_error`; the dynamics apply it
     through each pair's no-load gap (module docstring). ``GearSystem`` checks the pitch lengths
     against the tooth counts.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> errors = geardyn.GearErrors(pinion_runout=2e-6, gear_eccentricity=5e-6)
+    >>> pair = geardyn.reference_system().pair
+    >>> errors.period_revolutions(pair)     # the gear carries an error: the hunting period
+    84
+    >>> float(errors.tooth_deviation("pinion", 23)[0])   # R sin(0)
+    0.0
+    >>> system = geardyn.reference_system(errors=errors)  # then simulate(system, ...)
     """
 
     pinion_runout: float = 0.0
@@ -133,7 +144,13 @@ class GearErrors:
         return not self._side_zero("gear")
 
     def check(self, pair) -> None:
-        """Raise ``GearDesignError`` unless each pitch sequence has one value per tooth."""
+        """Raise ``GearDesignError`` unless each pitch sequence has one value per tooth.
+
+        Parameters
+        ----------
+        pair : GearPair
+            The pair whose tooth counts the sequences must match.
+        """
         for side in ("pinion", "gear"):
             values = getattr(self, f"{side}_pitch")
             teeth = getattr(pair, side).teeth
@@ -142,16 +159,36 @@ class GearErrors:
                                       f"({teeth}) or none; got {len(values)}")
 
     def period_revolutions(self, pair) -> int:
-        """Pinion revolutions after which the errors repeat: 1, or the hunting period
-        z_g / gcd(z_p, z_g) when the gear carries an error."""
+        """Pinion revolutions after which the errors repeat.
+
+        Parameters
+        ----------
+        pair : GearPair
+
+        Returns
+        -------
+        int
+            1, or the hunting period z_g / gcd(z_p, z_g) when the gear carries an error.
+        """
         if not self.on_gear:
             return 1
         z_p, z_g = pair.pinion.teeth, pair.gear.teeth
         return z_g // math.gcd(z_p, z_g)
 
     def tooth_deviation(self, side: str, teeth: int) -> np.ndarray:
-        """Position deviation f_i of each tooth of one gear [m]: its pitch values plus the
-        runout pattern R sin(2 pi i / z + phase); shape (teeth,)."""
+        """Position deviation f_i of each tooth of one gear [m].
+
+        Parameters
+        ----------
+        side : {"pinion", "gear"}
+        teeth : int
+            Its tooth count z.
+
+        Returns
+        -------
+        ndarray, shape (teeth,)
+            The pitch values plus the runout pattern R sin(2 pi i / z + phase).
+        """
         i = np.arange(teeth)
         runout = getattr(self, f"{side}_runout")
         phase = math.radians(getattr(self, f"{side}_runout_phase_deg"))

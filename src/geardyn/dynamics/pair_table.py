@@ -86,23 +86,50 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     """
     if errors is not None and errors.is_zero:
         errors = None
-    key = (pair, gap_limit, errors, repeat)
+    # with errors: the record's table with one curve per pair (cached), then the errors
+    # written into its gap columns (cheap: a calibration changes the errors at every run)
+    per_pair = errors is not None
+    key = (pair, gap_limit, per_pair, repeat)
     hit = _TABLES.get(id(stiffness))
     if hit is not None and hit[0]() is stiffness and hit[1] == key:
-        return hit[2], dict(hit[3])
-    table, entries = _pair_table(stiffness, pair, geometric_table, gap_limit, errors, repeat)
-    try:
-        ref = weakref.ref(stiffness)
-    except TypeError:  # a record type without weak references: not cached
-        return table, entries
-    while len(_TABLES) >= _TABLES_MAX:
-        _TABLES.pop(next(iter(_TABLES)))
-    _TABLES[id(stiffness)] = (ref, key, table, dict(entries))
+        table, entries, layout = hit[2], dict(hit[3]), hit[4]
+    else:
+        table, entries, layout = _pair_table(stiffness, pair, geometric_table, gap_limit,
+                                             per_pair, repeat)
+        try:
+            ref = weakref.ref(stiffness)
+        except TypeError:  # a record type without weak references: not cached
+            ref = None
+        if ref is not None:
+            while len(_TABLES) >= _TABLES_MAX:
+                _TABLES.pop(next(iter(_TABLES)))
+            _TABLES[id(stiffness)] = (ref, key, table, dict(entries), layout)
+    if errors is not None:
+        table = _with_errors(table, layout, errors, pair)
     return table, entries
 
 
-def _pair_table(stiffness, pair, geometric_table, gap_limit, errors=None, repeat=1):
-    """``pair_table`` without the cache."""
+def _with_errors(table, layout, errors, pair):
+    """A copy of a per-pair table with each pair's gap raised by its delta_k(theta)."""
+    n_pairs, n_loc, start = layout["n_pairs"], layout["n_loc"], layout["start"]
+    # node c of pair k lies at angle index c - offset + k points (kernel: v = u + offset)
+    u = (np.arange(n_loc)[None, :] - layout["offset"]
+         + layout["points"] * np.arange(n_pairs)[:, None])
+    delta = errors.transmission_error(pair, u * layout["step_angle"],
+                                      np.arange(n_pairs)[:, None])
+    e = layout["gap"][None, :]
+    e_rows = np.where(e >= EMPTY_GAP, EMPTY_GAP, e + delta)
+    slopes = K.monotone_slopes(e_rows)
+    out = table.copy()
+    block = out[start: start + n_pairs * (n_loc - 1)].reshape(n_pairs, n_loc - 1, 8)
+    block[:, :, 1], block[:, :, 3] = e_rows[:, :-1], slopes[:, :-1]
+    block[:, :, 5], block[:, :, 7] = e_rows[:, 1:], slopes[:, 1:]
+    return out
+
+
+def _pair_table(stiffness, pair, geometric_table, gap_limit, per_pair=False, repeat=1):
+    """``pair_table`` without the cache and the errors; also returns the layout of the curves
+    (``per_pair``: one curve per pair, in pair order)."""
     angle = np.asarray(stiffness.angle, dtype=float)
     n = angle.size
     z_p = pair.pinion.teeth
@@ -165,18 +192,11 @@ def _pair_table(stiffness, pair, geometric_table, gap_limit, errors=None, repeat
     curves = np.pad(curves, ((0, 0), (1, 1)))
     e = np.pad(e, 1, constant_values=EMPTY_GAP)
     n_loc = e.size
-    if errors is None:
-        unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
-        e_rows = np.broadcast_to(e, unique.shape)
-    else:
-        # node c of pair k lies at angle index c - offset + k points (kernel: v = u + offset)
-        offset = n_before + 1
-        u = np.arange(n_loc)[None, :] - offset + points * np.arange(n_pairs)[:, None]
-        theta = u * (2.0 * math.pi * int(stiffness.revolutions) * repeat / n)
-        delta = errors.transmission_error(pair, theta, np.arange(n_pairs)[:, None])
-        e_rows = np.where(e[None, :] >= EMPTY_GAP, EMPTY_GAP, e[None, :] + delta)
-        # every pair has its own gap curve now: one curve per pair, no search for duplicates
+    if per_pair:  # every pair gets its own gap curve (the errors): no search for duplicates
         unique, curve_of_pair = curves, np.arange(n_pairs)
+    else:
+        unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
+    e_rows = np.broadcast_to(e, unique.shape)
     curve_of_pair = np.asarray(curve_of_pair).ravel()
     slopes_k = K.monotone_slopes(unique)
     slopes_e = K.monotone_slopes(e_rows)
@@ -199,7 +219,10 @@ def _pair_table(stiffness, pair, geometric_table, gap_limit, errors=None, repeat
         K.P_EXT_LOOKUP: n_geom + n_pairs + rows.shape[0],
         K.P_EXT_LOOKUP_ROWS: lookup.shape[0] // (n + 1),
     }
-    return table, entries
+    layout = {"n_pairs": n_pairs, "n_loc": n_loc, "start": n_geom + n_pairs,
+              "offset": n_before + 1, "points": points, "gap": e,
+              "step_angle": 2.0 * math.pi * int(stiffness.revolutions) * repeat / n}
+    return table, entries, layout
 
 
 def _pair_lookup(n, offset, points, n_pairs, n_loc, curve_start, curves):

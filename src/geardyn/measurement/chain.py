@@ -7,7 +7,7 @@ In the order a rig applies them:
    and the shaft angle follows it (``speed_profile``; the stored tacho and angle come from it);
 2. mechanical sources added to the vibration: shaft-order lines (``ShaftLine``, locked to the
    shaft angle), non-synchronous lines (``ToneLine``), impacts (``ImpulsiveNoise``);
-3. the sensor path (``Sensor``): mounted resonance and anti-alias low-pass, then sensitivity;
+3. the sensor path (``SensorPath``): mounted resonance and anti-alias low-pass, then sensitivity;
 4. the noise floor (``ColouredNoise``), relative to the signal at the sensor's output.
 
 Random parts draw from their own streams of one seed (``numpy.random.SeedSequence(seed)``
@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from geardyn._errors import GearDesignError
-from geardyn.measurement.sensor import Sensor, sensor_response
+from geardyn.measurement.sensor import SensorPath, sensor_response
 from geardyn.measurement.sources import (
     ColouredNoise,
     ImpulsiveNoise,
@@ -77,15 +77,25 @@ class MeasurementChain:
     shaft_lines : sequence of ShaftLine
     tones : sequence of ToneLine
     impulses : ImpulsiveNoise, optional
-    sensor : Sensor, optional
+    sensor : SensorPath, optional
     noise : ColouredNoise, optional
+
+    Examples
+    --------
+    >>> from geardyn.measurement import ColouredNoise, MeasurementChain, ShaftLine
+    >>> chain = MeasurementChain(shaft_lines=[ShaftLine("pinion", 1.0, -20.0)],
+    ...                          noise=ColouredNoise(-60.0, 0.0))
+    >>> chain.labels()["chain.noise.level_db"]
+    -60.0
+    >>> MeasurementChain().is_identity
+    True
     """
 
     speed: SpeedFluctuation | None = None
     shaft_lines: tuple = ()
     tones: tuple = ()
     impulses: ImpulsiveNoise | None = None
-    sensor: Sensor | None = None
+    sensor: SensorPath | None = None
     noise: ColouredNoise | None = None
 
     def __post_init__(self):
@@ -94,7 +104,7 @@ class MeasurementChain:
         set_(self, "shaft_lines", _tuple_of("shaft_lines", self.shaft_lines, ShaftLine))
         set_(self, "tones", _tuple_of("tones", self.tones, ToneLine))
         set_(self, "impulses", _optional("impulses", self.impulses, ImpulsiveNoise))
-        set_(self, "sensor", _optional("sensor", self.sensor, Sensor))
+        set_(self, "sensor", _optional("sensor", self.sensor, SensorPath))
         set_(self, "noise", _optional("noise", self.noise, ColouredNoise))
 
     @property
@@ -104,9 +114,15 @@ class MeasurementChain:
                 and not self.tones and self.impulses is None and self.sensor is None
                 and self.noise is None)
 
-    def labels(self) -> dict[str, float | str]:
-        """Flat ``{"chain.part.field": value}`` of the parts that are on (dataset labels)."""
-        out: dict[str, float | str] = {}
+    def labels(self) -> dict[str, Any]:
+        """The parts that are on, flat (dataset labels).
+
+        Returns
+        -------
+        dict
+            ``{"chain.part.field": value}``.
+        """
+        out: dict[str, Any] = {}
         for name in ("speed", "impulses", "sensor", "noise"):
             part = getattr(self, name)
             if part is not None:
@@ -122,14 +138,21 @@ class MeasurementChain:
 
 
 def chain_streams(seed: Any) -> dict[str, np.random.Generator]:
-    """Independent generators for the random parts, from one seed (int >= 0 or SeedSequence)."""
+    """Independent generators for the random parts, from one seed: an int >= 0, a tuple of
+    them (the entropy of a ``SeedSequence``: a dataset gives (spec seed, sample index)), or a
+    ``SeedSequence``."""
+    def valid(v):
+        return isinstance(v, Integral) and not isinstance(v, bool) and v >= 0
+
     if isinstance(seed, np.random.SeedSequence):
         sequence = seed
-    elif isinstance(seed, Integral) and not isinstance(seed, bool) and seed >= 0:
+    elif valid(seed):
         sequence = np.random.SeedSequence(int(seed))
+    elif isinstance(seed, (tuple, list)) and seed and all(valid(v) for v in seed):
+        sequence = np.random.SeedSequence([int(v) for v in seed])
     else:
-        raise GearDesignError(f"seed must be an integer >= 0 (results must be reproducible); "
-                              f"got {seed!r}")
+        raise GearDesignError(f"seed must be an integer >= 0 or a tuple of them (results must "
+                              f"be reproducible); got {seed!r}")
     return {name: np.random.default_rng(child)
             for name, child in zip(STREAMS, sequence.spawn(len(STREAMS)), strict=True)}
 
@@ -178,6 +201,16 @@ class MeasuredSignal:
         Times of the impacts added [s] (empty without impulses).
     labels : dict
         ``MeasurementChain.labels()``, plus the seed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.measurement import MeasurementChain, apply_chain
+    >>> t = np.arange(2560) / 25600.0
+    >>> record = apply_chain(MeasurementChain(), np.sin(2e3 * t), 25600.0, 209.4 * t,
+    ...                      gear_ratio=2.0)
+    >>> record.signal.shape, record.tacho.shape
+    ((2560,), (2560,))
     """
 
     signal: np.ndarray
@@ -208,7 +241,25 @@ def apply_chain(chain: MeasurementChain, signal, fs: float, pinion_angle, *,
     seed : int or SeedSequence
         Seed of the random parts (``chain_streams``).
     speed_ratio_used : array_like (n,), optional
-        The speed ratio the signal was simulated with (stored; default: from the angle).
+        The speed ratio the signal was simulated with (stored; default: the angle's rate over
+        its mean).
+
+    Returns
+    -------
+    MeasuredSignal
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.measurement import MeasurementChain, ToneLine, apply_chain
+    >>> fs = 25600.0
+    >>> t = np.arange(25600) / fs
+    >>> x = 2.0 * np.sin(2 * np.pi * 766.0 * t)              # RMS sqrt(2)
+    >>> chain = MeasurementChain(tones=[ToneLine(171.0, level_db=-20.0)])
+    >>> out = apply_chain(chain, x, fs, 2 * np.pi * 33.3 * t, gear_ratio=2.0)
+    >>> spectrum = np.abs(np.fft.rfft(out.signal)) * 2 / t.size
+    >>> round(float(spectrum[171]), 6)                        # sqrt(2) sqrt(2) 10^(-20/20)
+    0.2
     """
     from geardyn.signals._checks import as_signal
 
@@ -248,5 +299,7 @@ def apply_chain(chain: MeasurementChain, signal, fs: float, pinion_angle, *,
         ratio = omega / omega.mean() if omega.mean() != 0 else np.ones(n)
     else:
         ratio = np.asarray(speed_ratio_used, dtype=float)
-    labels = {**chain.labels(), "chain.seed": int(seed) if isinstance(seed, Integral) else -1}
+    labels = {**chain.labels(),
+              "chain.seed": (int(seed) if isinstance(seed, Integral) else
+                             list(seed) if isinstance(seed, (tuple, list)) else -1)}
     return MeasuredSignal(x, float(fs), theta, ratio, pulse_signal(theta), times, labels)

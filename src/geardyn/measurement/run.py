@@ -32,9 +32,34 @@ def simulate_measurement(system: Any, duration: float, chain: MeasurementChain |
     leaves the structural resonances where the nominal speed puts the lines near them (an
     error of the order of the speed deviation over the resonance's relative bandwidth).
 
+    Parameters
+    ----------
+    system : GearSystem
+    duration : float
+        Length of the record [s].
+    chain : MeasurementChain, optional
+        Default: the empty chain (the plain simulated signal, its nominal angle and tacho).
+    seed : int or tuple of int
+        Seed of the random parts (``geardyn.measurement.chain.chain_streams``).
+    fs : float
+        Sampling rate [Hz].
+    location, direction_deg, quantity
+        The sensor (``Response.signal``).
+    faults, stiffness, settle
+        As in ``geardyn.simulate``.
+
     Returns
     -------
     MeasuredSignal
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.measurement import MeasurementChain, SpeedFluctuation, simulate_measurement
+    >>> chain = MeasurementChain(speed=SpeedFluctuation(drift_std=2e-4))
+    >>> record = simulate_measurement(geardyn.reference_system(), 0.1, chain, seed=1)
+    >>> record.signal.size, round(float(record.speed_ratio.mean()), 2)
+    (5120, 1.0)
     """
     from geardyn.dynamics.simulate import simulate
 

@@ -17,11 +17,11 @@ import numpy as np
 
 from geardyn._validate import require_in_range, require_int
 
-__all__ = ["Sensor", "sensor_response"]
+__all__ = ["SensorPath", "sensor_response"]
 
 
 @dataclass(frozen=True)
-class Sensor:
+class SensorPath:
     """Sensitivity, mounted resonance and anti-alias filter of the measurement path.
 
     Parameters
@@ -37,6 +37,13 @@ class Sensor:
         Anti-alias corner f_c [Hz] (-3 dB); None (default): none.
     lowpass_order : int
         Butterworth order N, in [1, 16]; default 8 (48 dB per octave).
+
+    Examples
+    --------
+    >>> from geardyn.measurement import SensorPath
+    >>> path = SensorPath(sensitivity=0.0102, resonance_hz=8000.0, quality_factor=20.0)
+    >>> round(abs(complex(path.response(8000.0))), 6)    # gain Q at the resonance
+    20.0
     """
 
     sensitivity: float = 1.0
@@ -61,7 +68,18 @@ class Sensor:
                                                 1, 16))
 
     def response(self, frequency_hz) -> np.ndarray:
-        """Complex frequency response H(f) of resonance and low-pass (sensitivity excluded)."""
+        """Complex frequency response H(f) of resonance and low-pass (sensitivity excluded).
+
+        Parameters
+        ----------
+        frequency_hz : float or array_like
+            [Hz].
+
+        Returns
+        -------
+        ndarray of complex
+            H(f), shaped like ``frequency_hz``.
+        """
         f = np.asarray(frequency_hz, dtype=float)
         h = np.ones(f.shape, dtype=complex)
         if self.resonance_hz is not None:
@@ -75,7 +93,7 @@ class Sensor:
         return h
 
 
-def sensor_response(sensor: Sensor, signal: np.ndarray, fs: float) -> np.ndarray:
+def sensor_response(sensor: SensorPath, signal: np.ndarray, fs: float) -> np.ndarray:
     """The signal through the sensor path: H(f) on its DFT, times the sensitivity."""
     x = np.asarray(signal, dtype=float)
     if sensor.resonance_hz is None and sensor.lowpass_hz is None:

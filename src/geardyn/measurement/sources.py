@@ -41,6 +41,14 @@ class ShaftLine:
         Line RMS re the signal RMS [dB], in [-200, 40].
     phase_deg : float
         Phase at shaft angle 0 [deg]: A sin(order theta + phase).
+
+    Examples
+    --------
+    >>> from geardyn.measurement import ShaftLine
+    >>> unbalance = ShaftLine("pinion", order=1.0, level_db=-20.0)
+    >>> misalignment = ShaftLine("gear", order=2.0, level_db=-26.0, phase_deg=30.0)
+    >>> unbalance.level_db
+    -20.0
     """
 
     shaft: str = "pinion"
@@ -70,6 +78,12 @@ class ToneLine:
         Line RMS re the signal RMS [dB], in [-200, 40].
     phase_deg : float
         Phase at t = 0 [deg].
+
+    Examples
+    --------
+    >>> from geardyn.measurement import ToneLine
+    >>> ToneLine(171.6, level_db=-30.0).frequency_hz   # a line no shaft explains (gear0 rig)
+    171.6
     """
 
     frequency_hz: float = 50.0
@@ -97,6 +111,13 @@ class ColouredNoise:
     band_hz : (float, float), optional
         (low, high) edges [Hz] outside which the PSD is zero; default (0, fs/2). With an
         exponent > 0 the low edge must be > 0 (the PSD diverges at 0).
+
+    Examples
+    --------
+    >>> from geardyn.measurement import ColouredNoise
+    >>> floor = ColouredNoise(level_db=-60.0, exponent=1.0, band_hz=(10.0, 12000.0))  # pink
+    >>> floor.band_hz
+    (10.0, 12000.0)
     """
 
     level_db: float = -60.0
@@ -171,6 +192,12 @@ class ImpulsiveNoise:
         Frequency of the ring (the structure's resonance the impact excites) [Hz], > 0.
     damping_ratio : float
         zeta of the ring, in (0, 1); it decays as exp(-zeta 2 pi f t).
+
+    Examples
+    --------
+    >>> from geardyn.measurement import ImpulsiveNoise
+    >>> ImpulsiveNoise(rate_hz=2.0, level_db=6.0, ring_hz=3000.0).damping_ratio
+    0.05
     """
 
     rate_hz: float = 2.0

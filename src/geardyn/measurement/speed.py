@@ -46,6 +46,14 @@ class SpeedFluctuation:
         (1: once per pinion revolution; z_p / z_g: once per gear revolution).
     periodic_phase_deg : float
         Its phase at t = 0 [deg].
+
+    Examples
+    --------
+    >>> from geardyn.measurement import MeasurementChain, SpeedFluctuation
+    >>> drift = SpeedFluctuation(drift_std=2e-4, drift_time_constant=1.0)
+    >>> drift.is_constant
+    False
+    >>> chain = MeasurementChain(speed=drift)   # simulate_measurement(system, 1.0, chain)
     """
 
     drift_std: float = 0.0
