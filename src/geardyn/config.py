@@ -25,6 +25,8 @@ Schema (all values SI, as everywhere in geardyn)::
                         elasticity = "plane_strain" | "plane_stress"
     [simulation]        duration, fs, settle, snr_db, seed, sensor_location,
                         sensor_direction_deg, sensor_quantity
+    [chain.*]           the measurement chain (geardyn.measurement.tables): speed, shaft_lines,
+                        tones, impulses, sensor, noise
     [calibration]       what ``geardyn calibrate`` fits (geardyn.calibration.settings);
                         accepted and checked here, not used by a simulation
 """
@@ -129,7 +131,7 @@ FAULT_TYPES: dict[str, tuple[str, dict[str, tuple]]] = {
                            "center_radius": _POS}),
     "missing": ("MissingTooth", dict(_FAULT_COMMON)),
 }
-_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation",
+_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation", "chain",
              "calibration")
 
 
@@ -293,6 +295,7 @@ class SimulationConfig:
     stiffness: Mapping[str, Any] = field(default_factory=dict)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     calibration: Mapping[str, Any] = field(default_factory=dict)
+    chain: Mapping[str, Any] = field(default_factory=dict)
 
     # -- building the objects ---------------------------------------------------------------
     def build_pair(self, base_pair=None):
@@ -377,7 +380,20 @@ class SimulationConfig:
                 sensor=Sensor(settings.sensor_location, settings.sensor_direction_deg,
                               settings.sensor_quantity),
                 duration=settings.duration, fs=settings.fs, settle=settings.settle,
-                noise=Noise(settings.snr_db, settings.seed))
+                noise=Noise(settings.snr_db, settings.seed), chain=self.build_chain())
+
+    def build_chain(self):
+        """The ``[chain]`` table as a ``geardyn.measurement.MeasurementChain`` (None if absent).
+
+        Returns
+        -------
+        MeasurementChain or None
+        """
+        if not self.chain:
+            return None
+        from geardyn.measurement.tables import chain_from_table
+
+        return chain_from_table(self.chain, self.source)
 
     # -- metadata ----------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
@@ -400,6 +416,8 @@ class SimulationConfig:
             out["faults"] = [dict(f) for f in self.faults]
         out["simulation"] = {k: v for k, v in dataclasses.asdict(self.simulation).items()
                              if v is not None}
+        if self.chain:
+            out["chain"] = dict(self.chain)
         if self.calibration:
             out["calibration"] = dict(self.calibration)
         return out
@@ -461,6 +479,11 @@ def parse_simulation_config(mapping: Mapping[str, Any],
         system["errors"] = _check_table("system.errors", system_table["errors"], {}, source,
                                         extra=_class_fields("geardyn.dynamics.errors",
                                                             "GearErrors"))
+    chain = mapping.get("chain", {})
+    if "chain" in mapping:
+        from geardyn.measurement.tables import chain_from_table
+
+        chain_from_table(chain, source)  # every key and value checked here
     calibration = mapping.get("calibration", {})
     if "calibration" in mapping:
         from geardyn.calibration.settings import parse_calibration
@@ -476,7 +499,7 @@ def parse_simulation_config(mapping: Mapping[str, Any],
         pinion_material=parts["pinion_material"], gear_material=parts["gear_material"],
         center_distance=top.get("center_distance"),
         system=system, operation=operation, faults=faults, stiffness=stiffness,
-        simulation=SimulationSettings(**sim), calibration=dict(calibration),
+        simulation=SimulationSettings(**sim), calibration=dict(calibration), chain=dict(chain),
     )
 
 

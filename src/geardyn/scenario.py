@@ -18,6 +18,12 @@ alone and later stages slot in at a named place:
 4. :func:`measure` -- the sensor signal (location, direction, quantity) of the response;
 5. :func:`add_measurement_noise` -- seeded white noise at ``Noise.snr_db``.
 
+The measurement chain (``geardyn.measurement``, issue 17) is the ``chain`` field: its speed
+fluctuation drives step 3 (``simulate(..., speed_ratio=...)``, the stiffness read at the
+integrated shaft angle), its lines, impacts, sensor path and coloured noise go on the clean
+sensor signal between steps 4 and 5 (:func:`apply_measurement_chain`), drawn from the noise's
+seed (its own streams, so the white noise stays the same draw).
+
 The measurement chain (speed fluctuation, extra lines, coloured noise, sensor path; issue 17)
 goes between steps 4 and 5: a ``chain`` field of :class:`Scenario` applied to the clean sensor
 signal in :meth:`Scenario.run` where the comment ``# measurement chain`` stands (a speed
@@ -55,6 +61,9 @@ __all__ = [
     "Sensor",
     "StiffnessOptions",
     "add_measurement_noise",
+    "apply_measurement_chain",
+    "chain_seed",
+    "chain_speed_ratio",
     "measure",
     "record_revolutions",
     "scenario_stiffness",
@@ -244,6 +253,10 @@ class Scenario:
         Discarded start-up time [s]; None: ``geardyn.simulate`` chooses (whole revolutions).
     noise : Noise
         Measurement noise on the sensor signal (default: none).
+    chain : MeasurementChain, optional
+        The measurement chain (``geardyn.measurement.MeasurementChain``): speed fluctuation,
+        shaft-order and other lines, impacts, sensor path, coloured noise; None (default):
+        none, the seed's model.
 
     Examples
     --------
@@ -263,6 +276,7 @@ class Scenario:
     fs: float = 51200.0
     settle: float | None = None
     noise: Noise = field(default_factory=Noise)
+    chain: Any = None
 
     def __post_init__(self):
         put = object.__setattr__
@@ -286,6 +300,14 @@ class Scenario:
         put(self, "fs", require_in_range("fs", self.fs, 0.0, 1e8, low_open=True))
         if self.settle is not None:
             put(self, "settle", require_in_range("settle", self.settle, 0.0, 3600.0))
+        if self.chain is not None:
+            from geardyn.measurement.chain import MeasurementChain
+
+            if not isinstance(self.chain, MeasurementChain):
+                raise GearDesignError(f"chain must be a geardyn.measurement.MeasurementChain or "
+                                      f"None; got {type(self.chain).__name__}")
+            if self.chain.is_identity:
+                put(self, "chain", None)
         if self.sensor.location == "housing" and self.system.housing is None:
             raise GearDesignError("sensor location 'housing' needs system.housing; got None "
                                   "(give GearSystem a Housing, or Sensor(location='pinion'))")
@@ -316,12 +338,16 @@ class Scenario:
         -------
         dict
             ``faults``, ``pinion_speed_rpm``, ``pinion_torque``, ``friction_coefficient``,
-            ``sensor`` and ``snr_db``.
+            ``sensor``, ``snr_db``, and the chain's parameters (``chain.<part>.<field>``,
+            ``MeasurementChain.labels``) when there is one.
         """
-        return {"faults": self.faults, "pinion_speed_rpm": self.system.pinion_speed_rpm,
-                "pinion_torque": self.system.pinion_torque,
-                "friction_coefficient": self.system.friction_coefficient,
-                "sensor": self.sensor, "snr_db": self.noise.snr_db}
+        out = {"faults": self.faults, "pinion_speed_rpm": self.system.pinion_speed_rpm,
+               "pinion_torque": self.system.pinion_torque,
+               "friction_coefficient": self.system.friction_coefficient,
+               "sensor": self.sensor, "snr_db": self.noise.snr_db}
+        if self.chain is not None:
+            out.update(self.chain.labels())
+        return out
 
     def mesh_stiffness(self):
         """The stiffness record of steps 1-2.
@@ -352,10 +378,12 @@ class Scenario:
         step("dynamics")
         response = simulate_response(self, stiffness)
         clean = measure(response, self.sensor)
-        # measurement chain (issue 17): applied to `clean` here, before the noise
+        recorded = apply_measurement_chain(self, response, clean)
+        if recorded is not None:
+            clean = recorded.signal
         signal = add_measurement_noise(clean, self.noise)
         return ScenarioResult(scenario=self, stiffness=stiffness, response=response,
-                              clean_signal=clean, signal=signal)
+                              clean_signal=clean, signal=signal, recorded=recorded)
 
 
 @dataclass(frozen=True, eq=False)
@@ -374,6 +402,9 @@ class ScenarioResult:
         The sensor signal before noise [``units``].
     signal : ndarray (n,)
         The measured signal: ``clean_signal`` plus the scenario's noise.
+    recorded : MeasuredSignal or None
+        With a measurement chain: the chain's record (its signal is ``clean_signal``; the
+        pinion angle, speed ratio and tacho the dynamics followed). None without one.
 
     Examples
     --------
@@ -389,6 +420,7 @@ class ScenarioResult:
     response: Any
     clean_signal: np.ndarray
     signal: np.ndarray
+    recorded: Any = None
 
     @property
     def faults(self) -> tuple:
@@ -535,8 +567,103 @@ def simulate_response(scenario: Scenario, stiffness):
     """
     from geardyn.dynamics.simulate import simulate
 
+    ratio = chain_speed_ratio(scenario)
+    options = {} if ratio is None else {"speed_ratio": ratio}
     return simulate(scenario.system, scenario.duration, faults=scenario.faults, fs=scenario.fs,
-                    settle=scenario.settle, stiffness=stiffness)
+                    settle=scenario.settle, stiffness=stiffness, **options)
+
+
+def chain_seed(scenario: Scenario) -> np.random.SeedSequence:
+    """The seed of the chain's random parts: the noise seed's entropy on its own spawn key.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    numpy.random.SeedSequence
+        ``SeedSequence(noise seed, spawn_key=(17,))``: independent of the white noise's
+        stream, the same for the same sample whoever computes it.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.scenario import chain_seed
+    >>> chain_seed(geardyn.Scenario(noise=geardyn.Noise(seed=(3, 7)))).entropy
+    [3, 7]
+    """
+    seed = scenario.noise.seed
+    entropy = list(seed) if isinstance(seed, tuple) else int(seed)
+    return np.random.SeedSequence(entropy, spawn_key=(17,))
+
+
+def chain_speed_ratio(scenario: Scenario):
+    """The speed ratio of the chain's fluctuation on the output grid, or None (constant).
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    ndarray (n,) or None
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.measurement import MeasurementChain, SpeedFluctuation
+    >>> from geardyn.scenario import chain_speed_ratio
+    >>> chain = MeasurementChain(speed=SpeedFluctuation(periodic_amplitude=0.01))
+    >>> ratio = chain_speed_ratio(geardyn.Scenario(duration=0.1, chain=chain))
+    >>> ratio.size, round(float(ratio.max()), 3)
+    (5120, 1.01)
+    """
+    chain = scenario.chain
+    if chain is None or chain.speed is None or chain.speed.is_constant:
+        return None
+    from geardyn.measurement.chain import speed_profile
+
+    return speed_profile(chain, scenario.n_samples, scenario.fs,
+                         scenario.system.pinion_speed_rpm, chain_seed(scenario)).ratio
+
+
+def apply_measurement_chain(scenario: Scenario, response, clean: np.ndarray):
+    """Between steps 4 and 5: the chain's lines, impacts, sensor path and coloured noise.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    response : Response
+        Of step 3 (its ``pinion_angle`` follows the speed fluctuation).
+    clean : ndarray (n,)
+        The clean sensor signal of step 4.
+
+    Returns
+    -------
+    MeasuredSignal or None
+        None without a chain.
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.measurement import MeasurementChain, ToneLine
+    >>> scenario = geardyn.Scenario(duration=0.05, settle=0.0,
+    ...                             chain=MeasurementChain(tones=[ToneLine(171.6, -20.0)]))
+    >>> result = scenario.run()
+    >>> result.recorded.labels["chain.tones[0].frequency_hz"]
+    171.6
+    """
+    chain = scenario.chain
+    if chain is None:
+        return None
+    from geardyn.measurement.chain import apply_chain
+
+    pair = scenario.system.pair
+    ratio = chain_speed_ratio(scenario)
+    return apply_chain(chain, clean, scenario.fs, np.asarray(response.pinion_angle)[:clean.size],
+                       gear_ratio=pair.gear.teeth / pair.pinion.teeth, seed=chain_seed(scenario),
+                       speed_ratio_used=np.ones(clean.size) if ratio is None else ratio)
 
 
 def measure(response, sensor: Sensor) -> np.ndarray:

@@ -111,7 +111,8 @@ def test_constant_speed_tsa_keeps_the_whole_mesh_line(rig_23_46):
 def test_drift_loses_a_measured_like_share_of_the_mesh_line(rig_23_46):
     system = rig_23_46()
     # the drift of the gear0 record (docs/measurement.md: 2.5e-4 std, oscillating at ~6 Hz
-    # plus a slow part); over 11 s the record keeps 0.93 of its mesh line at the best speed
+    # plus a slow part); over 11 s the record keeps 0.928 of its mesh line at the best speed,
+    # this simulated record 0.915 (seeds 1-5: 0.65-0.95, a slow drift differs per record)
     chain = MeasurementChain(speed=SpeedFluctuation(drift_std=1.5e-4, drift_time_constant=2.0,
                                                     periodic_amplitude=2.5e-4,
                                                     periodic_order=6.25 / (2000 / 60)))

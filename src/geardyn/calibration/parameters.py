@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from geardyn._errors import GearDesignError
-from geardyn._validate import require_real, suggest
+from geardyn._validate import require_bool, require_real, suggest
 
 __all__ = ["PARAMETER_NAMES", "Parameter", "Rig", "get_value", "set_value"]
 
@@ -87,6 +87,7 @@ class Parameter:
         log = self.log
         if log is None:
             log = any(self.name.startswith(p) for p in _LOG)
+        log = require_bool(f"{self.name}.log", log)
         if log and low <= 0.0:
             raise GearDesignError(f"{self.name}: a log-scale parameter needs low > 0; got "
                                   f"{low!r}")

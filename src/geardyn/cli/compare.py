@@ -16,17 +16,14 @@ def _simulated(path: Path, fs: float | None, channel: str | None, duration: floa
     if path.suffix.lower() == ".toml":
         from geardyn.calibration.settings import strip_calibration
         from geardyn.config import parse_simulation_config, read_toml
-        from geardyn.measurement import simulate_measurement
 
-        built = parse_simulation_config(strip_calibration(read_toml(path)),
-                                        source=path.name).build()
-        settings = built.settings
-        record = simulate_measurement(built.system, duration or settings.duration, None,
-                                      fs=settings.fs, location=settings.sensor_location,
-                                      direction_deg=settings.sensor_direction_deg,
-                                      quantity=settings.sensor_quantity, faults=built.faults)
-        pair = built.system.pair
-        return (record.signal, settings.fs, built.system.pinion_rotation_hz,
+        config = parse_simulation_config(strip_calibration(read_toml(path)), source=path.name)
+        scenario = config.scenario()  # with its [chain], if any
+        if duration is not None:
+            scenario = scenario.replace(duration=duration)
+        result = scenario.run()
+        pair = scenario.system.pair
+        return (result.signal, scenario.fs, scenario.system.pinion_rotation_hz,
                 (pair.pinion.teeth, pair.gear.teeth))
     from geardyn.cli.calibrate import read_measured
 

@@ -115,7 +115,7 @@ def _base(spec: SweepSpec):
         _BASES[spec.hash] = Scenario(
             system=config.build_system(), stiffness=StiffnessOptions(**config.stiffness),
             sensor=Sensor(spec.sensor_location, spec.sensor_direction_deg),
-            duration=spec.duration, fs=spec.fs, settle=spec.settle)
+            duration=spec.duration, fs=spec.fs, settle=spec.settle, chain=config.build_chain())
     return _BASES[spec.hash]
 
 
@@ -147,6 +147,8 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
     from geardyn.signals import indicators
 
     scenario = task_scenario(spec, task)
+    if scenario.chain is not None:  # a chain draws its drift, impacts and floor per sample
+        return _chain_samples(spec, task, scenario)
     result = scenario.run()
     n = scenario.n_samples
     # only what is stored or measured: the response filters each state row on first access
@@ -168,6 +170,38 @@ def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:
         values = {}
         if spec.indicators:
             table = indicators(measured, spec.fs, shaft_hz, teeth=teeth).as_dict()
+            values = {name: float(table[name]) for name in spec.indicators}
+        results.append(SampleResult(index, signals, values))
+    return results
+
+
+def _chain_samples(spec: SweepSpec, task: Task, scenario) -> list[SampleResult]:
+    """One run per sample: the chain's random parts (speed drift, impacts, coloured floor) are
+    drawn from the sample's seed (spec seed, index), as its white noise is, so a sample is the
+    same whichever worker computes it and in whichever order; the drift changes the dynamics,
+    so each sample is its own simulation."""
+    from geardyn.scenario import Noise
+    from geardyn.signals import indicators
+
+    n = scenario.n_samples
+    system = scenario.system
+    shaft_hz = system.pinion_speed_rpm / 60.0
+    teeth = system.pair.pinion.teeth
+    drifting = scenario.chain.speed is not None and not scenario.chain.speed.is_constant
+    results = []
+    for index, snr_db, _ in task.samples:
+        result = scenario.replace(noise=Noise(snr_db, (spec.seed, index))).run()
+        measured = result.signal[:n].astype(spec.dtype)
+        signals = {name: measured if name == "acceleration" else
+                   np.asarray(getattr(result, name))[:n] for name in spec.signals}
+        values = {}
+        if spec.indicators:
+            # the TSA follows the tacho the chain recorded (the speed drifts)
+            if drifting:
+                table = indicators(measured, spec.fs, teeth=teeth,
+                                   tacho=result.recorded.tacho[:n]).as_dict()
+            else:
+                table = indicators(measured, spec.fs, shaft_hz, teeth=teeth).as_dict()
             values = {name: float(table[name]) for name in spec.indicators}
         results.append(SampleResult(index, signals, values))
     return results

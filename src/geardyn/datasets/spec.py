@@ -70,7 +70,7 @@ AXES = {
 }
 _DISTRIBUTIONS = ("uniform", "loguniform", "integers")
 _DTYPES = ("float32", "float64")
-_BASE_TABLES = ("gears", "system", "operation", "stiffness")
+_BASE_TABLES = ("gears", "system", "operation", "stiffness", "chain")
 _TOP_KEYS = ("dataset", "axes", "cases", *_BASE_TABLES)
 _DATASET_KEYS = ("name", "seed", "duration", "fs", "settle", "samples_per_combination",
                  "signals", "indicators", "dtype", "sensor_location", "sensor_direction_deg")

@@ -52,6 +52,9 @@ def _tuple_of(name: str, values: Any, cls: type) -> tuple:
         return ()
     if isinstance(values, cls):
         return (values,)
+    if not isinstance(values, (list, tuple)):
+        raise GearDesignError(f"chain.{name} must be a sequence of {cls.__name__}; got "
+                              f"{type(values).__name__}")
     values = tuple(values)
     for i, v in enumerate(values):
         if not isinstance(v, cls):
@@ -299,7 +302,10 @@ def apply_chain(chain: MeasurementChain, signal, fs: float, pinion_angle, *,
         ratio = omega / omega.mean() if omega.mean() != 0 else np.ones(n)
     else:
         ratio = np.asarray(speed_ratio_used, dtype=float)
-    labels = {**chain.labels(),
-              "chain.seed": (int(seed) if isinstance(seed, Integral) else
-                             list(seed) if isinstance(seed, (tuple, list)) else -1)}
+    if isinstance(seed, np.random.SeedSequence):
+        entropy: Any = seed.entropy
+        stated = np.atleast_1d(entropy).tolist() + list(seed.spawn_key)
+    else:
+        stated = int(seed) if isinstance(seed, Integral) else list(seed)
+    labels = {**chain.labels(), "chain.seed": stated}
     return MeasuredSignal(x, float(fs), theta, ratio, pulse_signal(theta), times, labels)

@@ -2,35 +2,25 @@
 
 from __future__ import annotations
 
-import inspect
 from typing import Any
 
 import numpy as np
 
-from geardyn.measurement.chain import MeasuredSignal, MeasurementChain, apply_chain, speed_profile
+from geardyn.measurement.chain import MeasuredSignal, MeasurementChain, apply_chain
 
 __all__ = ["simulate_measurement"]
-
-
-def _supports_speed_ratio() -> bool:
-    from geardyn.dynamics.simulate import simulate
-
-    return "speed_ratio" in inspect.signature(simulate).parameters
 
 
 def simulate_measurement(system: Any, duration: float, chain: MeasurementChain | None = None, *,
                          seed: Any = 0, fs: float = 51200.0, location: str = "housing",
                          direction_deg: float | None = None, quantity: str = "acceleration",
-                         faults=(), stiffness: Any = None, settle: float | None = None
-                         ) -> MeasuredSignal:
+                         faults=(), settle: float | None = None) -> MeasuredSignal:
     """Simulate ``system`` and record it through ``chain`` (all parts optional).
 
-    The speed fluctuation is drawn first (``speed_profile``); the dynamics follow it: with
-    ``simulate(..., speed_ratio=...)`` the mesh stiffness is read at the integrated shaft
-    angle. Without that option the constant-speed response is resampled at the fluctuating
-    angle, x(t) = x_c(theta(t) / omega): exact for a vibration locked to the shaft angle, it
-    leaves the structural resonances where the nominal speed puts the lines near them (an
-    error of the order of the speed deviation over the resonance's relative bandwidth).
+    A shortcut for ``geardyn.Scenario(..., chain=chain, noise=Noise(None, seed)).run()``: the
+    speed fluctuation drives the dynamics (``simulate(..., speed_ratio=...)``, the mesh
+    stiffness read at the integrated shaft angle), then the chain's lines, impacts, sensor
+    path and floor are drawn from ``seed`` (``geardyn.scenario.chain_seed``).
 
     Parameters
     ----------
@@ -40,13 +30,13 @@ def simulate_measurement(system: Any, duration: float, chain: MeasurementChain |
     chain : MeasurementChain, optional
         Default: the empty chain (the plain simulated signal, its nominal angle and tacho).
     seed : int or tuple of int
-        Seed of the random parts (``geardyn.measurement.chain.chain_streams``).
+        Seed of the random parts.
     fs : float
         Sampling rate [Hz].
     location, direction_deg, quantity
-        The sensor (``Response.signal``).
-    faults, stiffness, settle
-        As in ``geardyn.simulate``.
+        The sensor (``geardyn.scenario.Sensor``).
+    faults, settle
+        As in ``geardyn.Scenario``.
 
     Returns
     -------
@@ -61,34 +51,17 @@ def simulate_measurement(system: Any, duration: float, chain: MeasurementChain |
     >>> record.signal.size, round(float(record.speed_ratio.mean()), 2)
     (5120, 1.0)
     """
-    from geardyn.dynamics.simulate import simulate
+    from geardyn.scenario import Noise, Scenario, Sensor
 
-    chain = MeasurementChain() if chain is None else chain
-    n = max(1, round(duration * fs))
-    omega = system.omega_pinion
-    constant = chain.speed is None or chain.speed.is_constant
-    options = {"faults": faults, "stiffness": stiffness, "settle": settle, "fs": fs}
-    if constant or _supports_speed_ratio():
-        profile = speed_profile(chain, n, fs, system.pinion_speed_rpm, seed)
-        if constant:
-            response = simulate(system, duration, **options)
-        else:
-            response = simulate(system, duration, speed_ratio=profile.ratio, **options)
-        x = response.signal(direction_deg, location=location, quantity=quantity)
-        angle = getattr(response, "pinion_angle", None)
-        angle = np.asarray(angle) if angle is not None else profile.angle
-        ratio = profile.ratio
-    else:
-        # the record starts at pinion angle 0 (whole-revolution settle): the profile too
-        profile = speed_profile(chain, n, fs, system.pinion_speed_rpm, seed)
-        span = float(profile.angle[-1]) / omega
-        response = simulate(system, span + 8.0 / fs, **options)
-        x_c = response.signal(direction_deg, location=location, quantity=quantity)
-        from geardyn.signals.tsa import _spline_coefficients, _spline_evaluate
-
-        position = np.clip(profile.angle / omega * fs, 0.0, x_c.size - 1.0)
-        x = _spline_evaluate(_spline_coefficients(x_c), position)
-        angle, ratio = profile.angle + response.pinion_angle[0], profile.ratio
-    gear_ratio = system.pair.gear.teeth / system.pair.pinion.teeth
-    return apply_chain(chain, x, fs, angle, gear_ratio=gear_ratio, seed=seed,
-                       speed_ratio_used=ratio)
+    scenario = Scenario(system=system, faults=tuple(faults),
+                        sensor=Sensor(location, direction_deg, quantity), duration=duration,
+                        fs=fs, settle=settle, noise=Noise(None, seed), chain=chain)
+    result = scenario.run()
+    if result.recorded is not None:
+        return result.recorded
+    pair = system.pair
+    clean = result.clean_signal
+    return apply_chain(MeasurementChain(), clean, fs,
+                       np.asarray(result.response.pinion_angle)[: clean.size],
+                       gear_ratio=pair.gear.teeth / pair.pinion.teeth, seed=seed,
+                       speed_ratio_used=np.ones(clean.size))
