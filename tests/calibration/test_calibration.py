@@ -110,15 +110,16 @@ def test_constant_speed_tsa_keeps_the_whole_mesh_line(rig_23_46):
 
 def test_drift_loses_a_measured_like_share_of_the_mesh_line(rig_23_46):
     system = rig_23_46()
-    # the drift of the gear0 record (docs/measurement.md: 2.5e-4 std, oscillating at ~6 Hz
-    # plus a slow part); over 11 s the record keeps 0.928 of its mesh line at the best speed,
-    # this simulated record 0.915 (seeds 1-5: 0.65-0.95, a slow drift differs per record)
-    chain = MeasurementChain(speed=SpeedFluctuation(drift_std=1.5e-4, drift_time_constant=2.0,
-                                                    periodic_amplitude=2.5e-4,
+    # the speed of the gear0 record (docs/measurement.md): 2.5e-4 RMS, mostly an oscillation
+    # near 6.25 Hz, and a slow smooth drift (1-s means: 6e-5 RMS). Over 11 s the record keeps
+    # 0.928 of its mesh line at the best constant speed; this simulated record 0.969 (seeds
+    # 1-5: 0.91-0.99), the same rig at constant speed 0.999
+    chain = MeasurementChain(speed=SpeedFluctuation(drift_std=7e-5, drift_time_constant=5.0,
+                                                    periodic_amplitude=3.4e-4,
                                                     periodic_order=6.25 / (2000 / 60)))
     result = simulate_measurement(system, 11.0, chain, seed=1, fs=FS)
     kept, _ = tsa_mesh_retention(result.signal, FS, 2000 / 60, 23)
-    assert 0.85 < kept < 0.97
+    assert 0.9 < kept < 0.99
 
 
 def test_parameters_set_and_get_on_a_rig(rig_23_46):

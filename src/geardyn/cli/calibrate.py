@@ -143,7 +143,7 @@ def calibrate(
         source = " ".join(line.lstrip("# ").strip() for line in _header(config)[:3])
         fig = plot_calibration(result, signal, rate, before, after,
                                title=f"{config.name} on {measured.name}: before and after",
-                               note=f"measured: {measured.name}. {source}"[:230])
+                               note=f"measured: {measured.name}. {source}"[:200])
         fig.savefig(out / f"{stem}_calibration.png", dpi=120)
         written.append(out / f"{stem}_calibration.png")
     console.print(table.round(2).to_string(), markup=False)

@@ -82,6 +82,6 @@ def plot_calibration(result, measured_signal, fs, before_signal, after_signal, *
                          ha="center", va="bottom", fontsize=7)
     if title:
         fig.suptitle(title)
-    if note:
-        fig.text(0.01, 0.002, note, fontsize=7, color="0.35", ha="left", va="bottom")
+    if note:  # a figure-level x label: the constrained layout keeps room for it
+        fig.supxlabel(note, fontsize=7, color="0.35")
     return fig
