@@ -57,7 +57,7 @@ def test_calibration_recovers_known_parameters_through_the_chain(rig_23_46):
                   Parameter("errors.gear_runout", 0.0, 1e-5)]
     result = calibrate(measured.signal, start, parameters, fs=FS, samples=24, generations=0,
                        starts=2, max_evaluations=40, progress=False)
-    # measured recovery: 1e-3, 1.5e-3, 2e-4, 1.3e-3 relative; the chain (drift, lines off the
+    # measured recovery: 7e-4, 4.8e-3, 8e-4, 3e-4 relative; the chain (drift, lines off the
     # features, a -45 dB pink floor) moves the features by <= 0.02 dB
     np.testing.assert_allclose(result.fitted, [5e7, 450.0, 2e-6, 4e-6], rtol=0.02)
     assert np.max(np.abs(result.residual_after)) < 0.2
