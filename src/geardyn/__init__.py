@@ -16,7 +16,7 @@ except PackageNotFoundError:  # running from a source tree that was not installe
     __version__ = "0+unknown"
 
 # public name -> module that defines it; names in _MODULES are the modules themselves
-_MODULES = {"iso6336", "signals", "datasets", "plots"}
+_MODULES = {"iso6336", "signals", "datasets", "plots", "measurement"}
 _EXPORTS = {
     "GearDesignError": "geardyn._errors",
     "GearDesignWarning": "geardyn._errors",
@@ -38,6 +38,7 @@ _EXPORTS = {
     "MissingTooth": "geardyn.faults",
     # dynamics
     "GearSystem": "geardyn.dynamics.model",
+    "GearErrors": "geardyn.dynamics.errors",
     "reference_system": "geardyn.dynamics.model",
     "simulate": "geardyn.dynamics.simulate",
     "simulate_batch": "geardyn.dynamics.simulate",
@@ -53,6 +54,8 @@ _EXPORTS = {
     "Noise": "geardyn.scenario",
     # analysis and figures
     "signals": "geardyn.signals",
+    "measurement": "geardyn.measurement",
+    "MeasurementChain": "geardyn.measurement",
     "datasets": "geardyn.datasets",
     "plots": "geardyn.plots",
     "plot_tooth": "geardyn.plots",

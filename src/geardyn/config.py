@@ -17,12 +17,18 @@ Schema (all values SI, as everywhere in geardyn)::
     [system]            pinion_mass, gear_mass, pinion_inertia, gear_inertia, bearing_stiffness,
                         bearing_damping, mesh_damping_ratio, friction_coefficient, backlash, ...
     [system.housing]    mass, mount_stiffness | mount_frequency_hz, damping_ratio
+    [system.errors]     gear errors (geardyn.GearErrors): pinion_runout, gear_runout,
+                        *_eccentricity, *_phase_deg, pinion_pitch, gear_pitch
     [operation]         pinion_speed_rpm, pinion_torque
     [[faults]]          type = "crack" | "pit" | "missing", plus that fault's fields
     [stiffness]         revolutions, points_per_mesh, root = "trochoid" | "simplified",
                         elasticity = "plane_strain" | "plane_stress"
     [simulation]        duration, fs, settle, snr_db, seed, sensor_location,
                         sensor_direction_deg, sensor_quantity
+    [chain.*]           the measurement chain (geardyn.measurement.tables): speed, shaft_lines,
+                        tones, impulses, sensor, noise
+    [calibration]       what ``geardyn calibrate`` fits (geardyn.calibration.settings);
+                        accepted and checked here, not used by a simulation
 """
 
 from __future__ import annotations
@@ -61,7 +67,8 @@ __all__ = [
 _POS = ("real", 0.0, None, "(")      # > 0
 _GEAR_NAMES = ("pinion", "gear")
 _OPERATION = ("pinion_speed_rpm", "pinion_torque")
-_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation")
+_TOP_KEYS = ("gears", "system", "operation", "faults", "stiffness", "simulation", "chain",
+             "calibration")
 # [simulation] key -> (spec class, field): the run's Scenario, Sensor and Noise
 _SIMULATION_FIELDS = {
     "duration": ("Scenario", "duration"), "fs": ("Scenario", "fs"),
@@ -249,6 +256,8 @@ class SimulationConfig:
     faults: tuple[Mapping[str, Any], ...] = ()
     stiffness: Mapping[str, Any] = field(default_factory=dict)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    calibration: Mapping[str, Any] = field(default_factory=dict)
+    chain: Mapping[str, Any] = field(default_factory=dict)
 
     # -- building the objects ---------------------------------------------------------------
     def build_pair(self, base_pair=None):
@@ -294,6 +303,14 @@ class SimulationConfig:
             with _context(self.source, "system.housing"):
                 kwargs["housing"] = _build_housing(getattr(base_system, "housing", None),
                                                    kwargs["housing"])
+        if "errors" in kwargs:
+            from geardyn.dynamics.errors import GearErrors
+
+            with _context(self.source, "system.errors"):
+                base_errors = getattr(base_system, "errors", None)
+                kwargs["errors"] = (dataclasses.replace(base_errors, **kwargs["errors"])
+                                    if base_errors is not None
+                                    else GearErrors(**kwargs["errors"]))
         if pair is not base_system.pair:
             kwargs["pair"] = pair
         if not kwargs:
@@ -325,7 +342,20 @@ class SimulationConfig:
                 sensor=Sensor(settings.sensor_location, settings.sensor_direction_deg,
                               settings.sensor_quantity),
                 duration=settings.duration, fs=settings.fs, settle=settings.settle,
-                noise=Noise(settings.snr_db, settings.seed))
+                noise=Noise(settings.snr_db, settings.seed), chain=self.build_chain())
+
+    def build_chain(self):
+        """The ``[chain]`` table as a ``geardyn.measurement.MeasurementChain`` (None if absent).
+
+        Returns
+        -------
+        MeasurementChain or None
+        """
+        if not self.chain:
+            return None
+        from geardyn.measurement.tables import chain_from_table
+
+        return chain_from_table(self.chain, self.source)
 
     # -- metadata ----------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
@@ -348,6 +378,10 @@ class SimulationConfig:
             out["faults"] = [dict(f) for f in self.faults]
         out["simulation"] = {k: v for k, v in dataclasses.asdict(self.simulation).items()
                              if v is not None}
+        if self.chain:
+            out["chain"] = dict(self.chain)
+        if self.calibration:
+            out["calibration"] = dict(self.calibration)
         return out
 
     def to_toml(self) -> str:
@@ -397,10 +431,27 @@ def parse_simulation_config(mapping: Mapping[str, Any],
 
     system_table = mapping.get("system", {})
     system = _check_table("system", system_table, tables["system"], source,
-                          subtables=("housing",))
+                          subtables=("housing", "errors"))
     if isinstance(system_table, Mapping) and "housing" in system_table:
         system["housing"] = _check_table("system.housing", system_table["housing"],
                                          tables["housing"], source)
+    if isinstance(system_table, Mapping) and "errors" in system_table:
+        # GearErrors checks the values (ranges, one pitch deviation per tooth) at build time
+        from geardyn.dynamics.errors import GearErrors
+
+        names = {f.name: None for f in dataclasses.fields(GearErrors)}
+        system["errors"] = _check_table("system.errors", system_table["errors"], {}, source,
+                                        extra=names)
+    chain = mapping.get("chain", {})
+    if "chain" in mapping:
+        from geardyn.measurement.tables import chain_from_table
+
+        chain_from_table(chain, source)  # every key and value checked here
+    calibration = mapping.get("calibration", {})
+    if "calibration" in mapping:
+        from geardyn.calibration.settings import parse_calibration
+
+        parse_calibration(calibration, source)
     operation = _check_table("operation", mapping.get("operation", {}), tables["operation"],
                              source)
     stiffness = _check_table("stiffness", mapping.get("stiffness", {}), tables["stiffness"],
@@ -413,7 +464,7 @@ def parse_simulation_config(mapping: Mapping[str, Any],
         pinion_material=parts["pinion_material"], gear_material=parts["gear_material"],
         center_distance=top.get("center_distance"),
         system=system, operation=operation, faults=faults, stiffness=stiffness,
-        simulation=SimulationSettings(**sim),
+        simulation=SimulationSettings(**sim), calibration=dict(calibration), chain=dict(chain),
     )
 
 

@@ -45,6 +45,9 @@ class MeshPlan:
         vector by ``_kernels.pack_params``.
     k_max, k_mean : float
         Largest and mean total stiffness [N/m] (the step and the mesh damping).
+    curves : dict or None
+        Where the per-pair gap curves are (``pair_table.with_errors`` writes gear errors
+        there); None unless the plan was built ``per_pair``.
     """
 
     table: np.ndarray
@@ -53,23 +56,32 @@ class MeshPlan:
     layout: K.ExtendedLayout | None
     k_max: float
     k_mean: float
+    curves: dict | None = None
 
 
-def mesh_plan(stiffness: Any, pair: Any, contact: str) -> MeshPlan:
-    """The ``MeshPlan`` of a record for a pair and contact model, built once per record."""
-    key = (pair, contact)
+def mesh_plan(stiffness: Any, pair: Any, contact: str, per_pair: bool = False,
+              repeat: int = 1) -> MeshPlan:
+    """The ``MeshPlan`` of a record for a pair and contact model, built once per record.
+
+    ``per_pair`` (extended contact): one gap curve per pair, for gear errors; ``repeat``: the
+    record tiled this many times (errors whose period is longer than the record's).
+    """
+    key = (pair, contact, per_pair, repeat)
     plans = getattr(stiffness, "__dict__", {}).get(_CACHE_ATTRIBUTE)
     if plans is not None and key in plans:
         return plans[key]
     table, period = mesh_table(stiffness, pair)
+    if repeat > 1:
+        table, period = np.tile(table, (1, repeat)), period * repeat
     kernel_table = np.ascontiguousarray(table.T)  # angle-major: one angle per cache line
-    layout = None
+    layout = curves = None
     if contact == "extended":
         from geardyn.dynamics.pair_table import pair_table
 
-        kernel_table, layout = pair_table(stiffness, pair, kernel_table)
+        kernel_table, layout, curves = pair_table(stiffness, pair, kernel_table,
+                                                  per_pair=per_pair, repeat=repeat)
     plan = MeshPlan(table, period, kernel_table, layout, float(table[0].max()),
-                    float(table[0].mean()))
+                    float(table[0].mean()), curves if per_pair else None)
     if hasattr(stiffness, "__dict__"):  # a record type without instance attributes: no cache
         if plans is None:
             plans = {}
@@ -78,7 +90,8 @@ def mesh_plan(stiffness: Any, pair: Any, contact: str) -> MeshPlan:
     return plan
 
 
-def static_state(system: Any, mesh: MeshPlan, params: np.ndarray) -> np.ndarray:
+def static_state(system: Any, mesh: MeshPlan, params: np.ndarray,
+                 kernel_table: np.ndarray | None = None) -> np.ndarray:
     """Static deflection (6,) at pinion angle 0 (``simulate.static_deflection``).
 
     Geometric model: the linear solve of ``_static_state_geometric`` at the table's first
@@ -90,7 +103,8 @@ def static_state(system: Any, mesh: MeshPlan, params: np.ndarray) -> np.ndarray:
         return q0
     from geardyn.dynamics.pair_table import static_state_extended
 
-    return static_state_extended(system, params, mesh.kernel_table, q0)
+    table = mesh.kernel_table if kernel_table is None else kernel_table  # gear errors: its own
+    return static_state_extended(system, params, table, q0)
 
 
 def mesh_table(stiffness: Any, pair: Any) -> tuple[np.ndarray, float]:

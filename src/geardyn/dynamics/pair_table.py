@@ -32,13 +32,14 @@ from geardyn._errors import GearDesignError
 from geardyn.dynamics import _kernels as K
 from geardyn.geometry.contact import DEFAULT_GAP_LIMIT, extension_limits, no_load_gap
 
-__all__ = ["pair_table"]
+__all__ = ["pair_table", "with_errors"]
 
 EMPTY_GAP = 1.0  # [m] gap of the padding nodes: no compression ever reaches it
 
 
 def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
-               gap_limit: float = DEFAULT_GAP_LIMIT) -> tuple[np.ndarray, K.ExtendedLayout]:
+               gap_limit: float = DEFAULT_GAP_LIMIT, per_pair: bool = False,
+               repeat: int = 1) -> tuple[np.ndarray, K.ExtendedLayout, dict]:
     """The packed kernel table of the extended contact model and where its parts are.
 
     Parameters
@@ -54,6 +55,13 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
         packed table for the back flank.
     gap_limit : float
         Largest gap of the extension zones [m].
+    per_pair : bool
+        One curve per pair, in pair order (gear errors raise each pair's gap curve by its own
+        delta_k(theta): ``with_errors``), instead of one per distinct curve.
+    repeat : int
+        The record is repeated this many times (its pairs' curves tiled): the period of the
+        errors may be longer than the record's (a gear runout on a pinion-only record);
+        ``geometric_table`` must already span the repeated record.
 
     Returns
     -------
@@ -63,6 +71,8 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     layout : _kernels.ExtendedLayout
         Offsets, sizes and pair kinematics, by name; ``_kernels.pack_params`` puts them where
         the kernel reads them (this module does not know the parameter vector's layout).
+    curves : dict
+        Where the gap curves are, for ``with_errors``.
 
     Notes
     -----
@@ -123,12 +133,18 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
     if not np.all(np.isfinite(e)):
         raise GearDesignError("internal: extension positions outside the corner geometry")
     curves = on_line[:, np.clip(local, 0, last)]
+    if repeat > 1:  # pair k of the longer period is pair k mod n_pairs of the record
+        curves = np.tile(curves, (repeat, 1))
+        n, n_pairs = n * repeat, n_pairs * repeat
     # padding nodes: no pair there
     curves = np.pad(curves, ((0, 0), (1, 1)))
     e = np.pad(e, 1, constant_values=EMPTY_GAP)
-    unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
-    curve_of_pair = np.asarray(curve_of_pair).ravel()
     n_loc = e.size
+    if per_pair:  # every pair gets its own gap curve (the errors): no search for duplicates
+        unique, curve_of_pair = curves, np.arange(n_pairs)
+    else:
+        unique, curve_of_pair = np.unique(curves, axis=0, return_inverse=True)
+    curve_of_pair = np.asarray(curve_of_pair).ravel()
     e_rows = np.broadcast_to(e, unique.shape)
     slopes_k = K.monotone_slopes(unique)
     slopes_e = K.monotone_slopes(e_rows)
@@ -148,7 +164,33 @@ def pair_table(stiffness: Any, pair: Any, geometric_table: np.ndarray,
         line_of_action=float(pair.line_of_action_length),
         pitch=float(pair.pitch_point_position), n_angle=n, n_geometric=n_geom,
         lookup_row=n_geom + n_pairs + rows.shape[0], lookup_rows=lookup.shape[0] // (n + 1))
-    return table, layout
+    curve_layout = {"n_pairs": n_pairs, "n_loc": n_loc, "start": n_geom + n_pairs,
+                    "offset": n_before + 1, "points": points, "gap": e,
+                    "step_angle": 2.0 * math.pi * int(stiffness.revolutions) * repeat / n}
+    return table, layout, curve_layout
+
+
+def with_errors(table: np.ndarray, curves: dict, errors: Any, pair: Any) -> np.ndarray:
+    """A copy of a per-pair table (``pair_table(per_pair=True)``) with each pair's gap raised
+    by its no-load transmission error delta_k(theta) (``GearErrors.transmission_error``).
+
+    Cheap next to the table itself: a calibration changes the errors at every run and reuses
+    the record's table.
+    """
+    n_pairs, n_loc, start = curves["n_pairs"], curves["n_loc"], curves["start"]
+    # node c of pair k lies at angle index c - offset + k points (kernel: v = u + offset)
+    u = (np.arange(n_loc)[None, :] - curves["offset"]
+         + curves["points"] * np.arange(n_pairs)[:, None])
+    delta = errors.transmission_error(pair, u * curves["step_angle"],
+                                      np.arange(n_pairs)[:, None])
+    e = curves["gap"][None, :]
+    e_rows = np.where(e >= EMPTY_GAP, EMPTY_GAP, e + delta)
+    slopes = K.monotone_slopes(e_rows)
+    out = table.copy()
+    block = out[start: start + n_pairs * (n_loc - 1)].reshape(n_pairs, n_loc - 1, 8)
+    block[:, :, 1], block[:, :, 3] = e_rows[:, :-1], slopes[:, :-1]
+    block[:, :, 5], block[:, :, 7] = e_rows[:, 1:], slopes[:, 1:]
+    return out
 
 
 def _pair_lookup(n, offset, points, n_pairs, n_loc, curve_start, curves):

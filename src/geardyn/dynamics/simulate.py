@@ -101,9 +101,25 @@ def static_deflection(system: GearSystem, stiffness: Any = None,
     True
     """
     stiffness, faults = _record_for(system, faults, stiffness)
-    mesh = mesh_plan(stiffness, system.pair, system.contact)
+    mesh, kernel_table = _mesh(system, stiffness)
     params = K.pack_params(system, system.mesh_damping(mesh.k_mean), mesh.period, mesh.layout)
-    return static_state(system, mesh, params)
+    return static_state(system, mesh, params, kernel_table)
+
+
+def _mesh(system: GearSystem, stiffness: Any) -> tuple[Any, np.ndarray]:
+    """The record's mesh plan (cached on it) and the kernel table with the system's gear
+    errors written into each pair's gap curve (the plan's own table when there are none)."""
+    errors = system.errors
+    if errors is None or errors.is_zero:
+        mesh = mesh_plan(stiffness, system.pair, system.contact)
+        return mesh, mesh.kernel_table
+    from geardyn.dynamics.pair_table import with_errors
+
+    # the errors' period may be longer than the record's: the record is tiled to span it
+    revolutions = int(stiffness.revolutions)
+    repeat = math.lcm(revolutions, errors.period_revolutions(system.pair)) // revolutions
+    mesh = mesh_plan(stiffness, system.pair, system.contact, per_pair=True, repeat=repeat)
+    return mesh, with_errors(mesh.kernel_table, mesh.curves, errors, system.pair)
 
 
 def _compute_stiffness(system: GearSystem, faults) -> Any:
@@ -216,7 +232,7 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
         settle = require_in_range("settle", settle, 0.0, 3600.0)
     _require_run_memory(system, duration, settle, fs, anti_alias)
     stiffness, faults = _record_for(system, faults, stiffness)
-    mesh = mesh_plan(stiffness, system.pair, system.contact)  # once per record (cached on it)
+    mesh, kernel_table = _mesh(system, stiffness)  # the plan once per record (cached on it)
     k_max, k_mean = mesh.k_max, mesh.k_mean
     check_load(system, k_mean)
     c_mesh = system.mesh_damping(k_mean)
@@ -262,14 +278,13 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     t0 = settle - n_lead * store_interval
 
     if initial_state is None:
-        q0, v0 = static_state(system, mesh, params), np.zeros(6)
+        q0, v0 = static_state(system, mesh, params, kernel_table), np.zeros(6)
     else:
         state = require_finite_array("initial_state", initial_state, ndim=2)
         if state.shape != (2, 6):
             raise GearDesignError(f"initial_state must be (2, 6) [displacement; velocity]; got "
                                   f"shape {state.shape}")
         q0, v0 = state[0].copy(), state[1].copy()
-    kernel_table = mesh.kernel_table
     record_time = start_time + np.arange(n_out) / fs
     if speed_ratio is None:
         speed = np.zeros((0, 2))
