@@ -119,6 +119,7 @@ def _mesh(system: GearSystem, stiffness: Any) -> tuple[Any, np.ndarray]:
     revolutions = int(stiffness.revolutions)
     repeat = math.lcm(revolutions, errors.period_revolutions(system.pair)) // revolutions
     mesh = mesh_plan(stiffness, system.pair, system.contact, per_pair=True, repeat=repeat)
+    assert mesh.curves is not None  # a per-pair plan of the extended model (GearSystem checks)
     return mesh, with_errors(mesh.kernel_table, mesh.curves, errors, system.pair)
 
 
