@@ -42,7 +42,10 @@ typecheck: $(STAMP)
 
 # -W --keep-going: every warning (a broken cross-reference, a docstring numpydoc cannot parse,
 # a gallery script that fails) fails the build, and all of them are listed at once.
+# The API pages and the gallery are generated anew each time: stubs left from an older tree
+# (a module added or renamed since) made autosummary fail with "stub file not found".
 docs: $(DOCS_STAMP)
+	rm -rf docs/_build docs/api docs/auto_examples docs/sg_execution_times.rst
 	MPLBACKEND=Agg $(BIN)/sphinx-build -b html -W --keep-going -q docs docs/_build/html
 	@echo "docs: open docs/_build/html/index.html"
 
