@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from geardyn import GearDesignError
-from geardyn.study import HARMONICS, analyze_signal
+from geardyn.signals import analyze_signal
+from geardyn.signals.analysis import HARMONICS
 
 FS = 51200.0
 FP = 30.0

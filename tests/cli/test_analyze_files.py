@@ -121,7 +121,7 @@ def test_harmonics_follow_the_rate_and_the_limit_is_named():
     """A 6.4 kHz record of the reference rig: 4 x 690 + 6 x 30 = 2940 Hz < 3200 Hz but
     5 x 690 + 180 = 3630 Hz > 3200 Hz, so harmonics 1..4 are analysed, and the note says why."""
     from geardyn import GearDesignError
-    from geardyn.study import analyze_signal
+    from geardyn.signals import analyze_signal
 
     fs = 6400.0
     t = np.arange(int(1.0 * fs)) / fs

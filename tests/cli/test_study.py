@@ -14,7 +14,7 @@ import itertools
 import numpy as np
 import pytest
 
-from geardyn.study import CLAIM_THRESHOLDS, SEED_CASES, run_study
+from geardyn.study import CLAIM_NAMES, CLAIM_THRESHOLDS, SEED_CASES, run_study
 
 DURATION = 0.3
 
@@ -43,6 +43,8 @@ def test_study_runs_the_four_seed_cases(study):
 
 def test_every_claim_has_numbers_and_a_verdict(study):
     assert len(study.claims) == 9
+    assert tuple(c.name for c in study.claims) == CLAIM_NAMES  # each claim under its own name
+    assert len(set(CLAIM_NAMES)) == 9
     for claim in study.claims:
         assert claim.verdict in ("holds", "does not hold")
         assert any(ch.isdigit() for ch in claim.measured)
@@ -60,7 +62,7 @@ def test_healthy_spectrum_is_dominated_by_mesh_harmonics(study):
     f_top = a.spectrum.frequency_hz[band][np.argmax(a.spectrum.amplitude[band])]
     k = round(f_top / 690.0)
     assert k >= 1 and abs(f_top - k * 690.0) <= 2 * a.spectrum.resolution_hz
-    assert study.claims[0].holds
+    assert study.claim("healthy_mesh_dominates").holds
 
 
 def test_missing_tooth_tvms_is_zero_where_no_other_pair_meshes(study):
@@ -120,7 +122,7 @@ def test_pit_sidebands_are_not_much_weaker_than_the_crack_s(study):
     pins that finding."""
     ratio_db = 10 * np.log10(_sbe(study, "pit") / _sbe(study, "crack"))
     assert ratio_db > CLAIM_THRESHOLDS["pit_vs_crack_sideband_db"] + 2.0
-    assert not study.claims[3].holds  # the pit claim says so
+    assert not study.claim("pit_sidebands_weaker_than_crack").holds  # the claim says so
 
 
 def test_every_fault_raises_the_residual_kurtosis(study):
@@ -135,7 +137,8 @@ def test_every_fault_raises_the_residual_kurtosis(study):
 
 
 def test_ordering_claims_report_what_was_measured(study):
-    sbe_claim, na4_claim = study.claims[-2:]
+    sbe_claim = study.claim("ordering_sideband_energy")
+    na4_claim = study.claim("ordering_kurtosis")
     order = ("missing", "crack", "pit", "healthy")
     sbe = [_sbe(study, k) for k in order]
     na4 = [_na4(study, k) for k in order]
@@ -195,8 +198,8 @@ def test_report_compares_stiffness_models(study, tmp_path):
     # The report takes the studies of other stiffness models and adds their TVMS overlaid and
     # each model's claims. Given here the same (PE) study under a second name -- an FE study
     # needs FE builds of four designs -- so every number in the FE column must equal the PE one.
-    from geardyn.report import figure_stiffness_models, write_study_outputs
-    from geardyn.study import seed_config
+    from geardyn.plots import figure_stiffness_models
+    from geardyn.study import seed_config, write_study_outputs
 
     written = write_study_outputs(study, tmp_path, compare={"fe": study})
     assert {"tvms_models.png", "claims_pe.md", "claims_fe.md"} <= set(written)
@@ -212,3 +215,12 @@ def test_report_compares_stiffness_models(study, tmp_path):
     np.testing.assert_allclose(lines[0].get_ydata(), crack.total[:n] / 1e8, rtol=1e-15)
     # the model reaches the record through the config's [stiffness] table
     assert seed_config("healthy", model="fe").build()[3]["model"] == "fe"
+
+
+def test_a_claim_is_looked_up_by_name_and_an_unknown_name_is_refused(study):
+    from geardyn import GearDesignError
+
+    for name in CLAIM_NAMES:
+        assert study.claim(name).name == name
+    with pytest.raises(GearDesignError, match="claim must be one of 'healthy_mesh_dominates'"):
+        study.claim("crack_dominates")

@@ -292,7 +292,7 @@ def _speed(record, recording, pulses_name, options, z):
 def _analyze_one(console, recording, name, pulses_name, options, stem) -> dict[str, Any]:
     from geardyn import signals
     from geardyn.cli.simulate import print_summary
-    from geardyn.study import analyze_signal
+    from geardyn.signals import analyze_signal
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", GearDesignWarning)
@@ -385,7 +385,8 @@ def _write(out: Path, stem: str, record, analysis, time_start: float, env,
     import pandas as pd
 
     from geardyn.cli._paths import output_folder
-    from geardyn.report import _png, figure_spectra, figure_tsa, figure_waveforms, figure_zoom
+    from geardyn.plots import figure_spectra, figure_tsa, figure_waveforms, figure_zoom
+    from geardyn.report.page import png
 
     output_folder(out)
     ind = out / f"{stem}_indicators.csv"
@@ -401,6 +402,7 @@ def _write(out: Path, stem: str, record, analysis, time_start: float, env,
         fs=record.fs,
         time_start=time_start,
         units=record.units,
+        quantity=record.name,
     )
     cases = {stem: case}
     paths = [ind, side]
@@ -421,6 +423,6 @@ def _write(out: Path, stem: str, record, analysis, time_start: float, env,
                                    f"harmonic {estimate.harmonic}"), "speed"))
     for fig, suffix in figures:
         path = out / f"{stem}_{suffix}.png"
-        path.write_bytes(_png(fig))
+        path.write_bytes(png(fig))
         paths.append(path)
     return paths

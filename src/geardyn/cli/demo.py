@@ -44,9 +44,10 @@ def print_cases(console, study) -> None:
     base = max(study.cases["healthy"].analysis.total_sideband_energy, 1e-300)
     first = next(iter(study.cases.values()))
     where = (f"{first.config.simulation.sensor_location} sensor, "
-             f"{getattr(first.system, 'contact', 'geometric')} contact")
-    table = Table(title=escape(f"Cases ({where}): rms, peak [m/s^2]; SB = synchronous sideband "
-                               "energy re healthy; k_min = min TVMS; loss = contact lost"))
+             f"{first.system.contact} contact")
+    table = Table(title=escape(f"Cases ({where}): rms, peak [{first.units}]; SB = synchronous "
+                               "sideband energy re healthy; k_min = min TVMS; loss = contact "
+                               "lost"))
     for col in ("case", "rms", "peak", "NA4", "FM4", "SB dB", "k_min N/m", "loss %"):
         table.add_column(col, justify="left" if col == "case" else "right")
     for name, case in study.cases.items():
@@ -125,8 +126,7 @@ def demo(
     """
     from geardyn._validate import require_choice
     from geardyn.cli._paths import output_folder
-    from geardyn.report import write_study_outputs
-    from geardyn.study import SEED_CASES, run_study
+    from geardyn.study import SEED_CASES, run_study, write_study_outputs
 
     console = make_console(quiet)
     models = {"both": ("pe", "fe")}.get(model, (model,))

@@ -19,7 +19,6 @@ def print_summary(console, analysis, title: str) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-
     table = Table(title=escape(title))
     table.add_column("indicator")
     table.add_column("value", justify="right")
@@ -183,18 +182,16 @@ def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
 
 def _write_figures(case, out: Path) -> list[Path]:
     from geardyn import mesh_stiffness
-    from geardyn.report import (
-        _html_table,
-        _parameters,
-        _png,
+    from geardyn.plots import (
         figure_spectra,
         figure_tsa,
         figure_tvms,
         figure_waveforms,
         figure_zoom,
-        indicator_table,
-        write_report,
     )
+    from geardyn.report import indicator_table, write_report
+    from geardyn.report.page import html_table, png
+    from geardyn.report.tables import parameter_rows
 
     name = case.name
     cases = {name: case}
@@ -208,15 +205,15 @@ def _write_figures(case, out: Path) -> list[Path]:
     ]
     paths, embedded = [], []
     for heading, fig, suffix in figs:
-        png = _png(fig)
+        data = png(fig)
         path = out / f"{name}_{suffix}.png"
-        path.write_bytes(png)
+        path.write_bytes(data)
         paths.append(path)
-        embedded.append((heading, png, ""))
+        embedded.append((heading, data, ""))
     row = indicator_table(cases)[name]
     tables = [
-        ("Indicators", _html_table(["metric", name], [[k, v] for k, v in row.items()])),
-        ("Parameters", _html_table(["parameter", "value"], _parameters(case))),
+        ("Indicators", html_table(["metric", name], [[k, v] for k, v in row.items()])),
+        ("Parameters", html_table(["parameter", "value"], parameter_rows(case))),
         ("Config", f"<pre>{html.escape(case.config.to_toml())}</pre>"),
     ]
     paths.append(

@@ -1,8 +1,9 @@
 """Matplotlib figures for every result type; each function returns the Figure it drew.
 
 One module per stage (``plots/geometry.py``, ``plots/stiffness.py``, ``plots/dynamics.py``,
-``plots/signals.py``); the names are re-exported here lazily so that importing geardyn does not
-import matplotlib.
+``plots/signals.py``, ``plots/calibration.py``) and ``plots/cases.py`` for analysed cases
+side by side (the ``figure_*`` functions); the names are re-exported here lazily so that
+importing geardyn does not import matplotlib.
 """
 
 from __future__ import annotations
@@ -20,6 +21,11 @@ _EXPORTS = {
     "plot_tsa": "geardyn.plots.signals",
     "plot_speed": "geardyn.plots.signals",
     "plot_indicators": "geardyn.plots.signals",
+    # analysed cases side by side (the seed study's report, geardyn simulate and analyze)
+    **{name: "geardyn.plots.cases" for name in (
+        "figure_indicators", "figure_sideband_energy", "figure_spectra",
+        "figure_stiffness_models", "figure_tsa", "figure_tvms", "figure_waveforms",
+        "figure_zoom")},
 }
 
 __all__ = list(_EXPORTS)

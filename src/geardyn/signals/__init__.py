@@ -9,9 +9,12 @@ measured records go through exactly the same analysis as simulated ones.
 - :func:`indicators` -> :class:`Indicators` (RMS ... SER), and the single indicators
 - :func:`estimate_speed` -> :class:`SpeedEstimate` (shaft speed and synthetic tacho pulses from
   a mesh harmonic's phase), :func:`check_speed`, :func:`mesh_from_spectrum`
+- :func:`analyze_signal` -> :class:`SignalAnalysis`: all of the above on one signal, as a
+  diagnostician reads it (:func:`mesh_harmonics`: which harmonics a rate allows)
 - :func:`add_noise`
 """
 
+from geardyn.signals.analysis import SignalAnalysis, analyze_signal, mesh_harmonics
 from geardyn.signals.indicators import (
     Indicators,
     crest_factor,
@@ -45,10 +48,12 @@ __all__ = [
     "WINDOWS",
     "Indicators",
     "SidebandTable",
+    "SignalAnalysis",
     "SpeedCheck",
     "SpeedEstimate",
     "Spectrum",
     "add_noise",
+    "analyze_signal",
     "check_speed",
     "crest_factor",
     "decompose",
@@ -63,6 +68,7 @@ __all__ = [
     "m6a",
     "m8a",
     "mesh_from_spectrum",
+    "mesh_harmonics",
     "na4",
     "normalized_moment",
     "order_spectrum",
