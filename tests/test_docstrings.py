@@ -32,37 +32,8 @@ IDS = [p.fullname for p in PUBLIC]
 
 # Names whose docstrings were incomplete when this test was written (issue 16); each is expected
 # to fail (test_pending_names_still_fail: once fixed, it leaves this list). New public names are
-# never added here: document them.
-PENDING = frozenset({
-    "geardyn.config.BuiltSimulation",
-    "geardyn.config.SimulationConfig",
-    "geardyn.config.SimulationSettings",
-    "geardyn.config.dump_toml",
-    "geardyn.config.load_simulation_config",
-    "geardyn.config.parse_simulation_config",
-    "geardyn.config.parse_simulation_text",
-    "geardyn.report.figure_indicators",
-    "geardyn.report.figure_sideband_energy",
-    "geardyn.report.figure_spectra",
-    "geardyn.report.figure_tsa",
-    "geardyn.report.figure_tvms",
-    "geardyn.report.figure_waveforms",
-    "geardyn.report.figure_zoom",
-    "geardyn.report.indicator_table",
-    "geardyn.report.markdown_table",
-    "geardyn.report.write_report",
-    "geardyn.report.write_study_outputs",
-    "geardyn.study.CaseResult",
-    "geardyn.study.Claim",
-    "geardyn.study.SignalAnalysis",
-    "geardyn.study.Study",
-    "geardyn.study.analysis_shaft",
-    "geardyn.study.analyze_signal",
-    "geardyn.study.check_claims",
-    "geardyn.study.run_case",
-    "geardyn.study.run_study",
-    "geardyn.study.seed_config",
-})
+# never added here: document them. (Empty: every public name is documented.)
+PENDING: frozenset[str] = frozenset()
 DONE = [p for p in PUBLIC if p.fullname not in PENDING]
 
 

@@ -211,6 +211,15 @@ class SimulationSettings:
         along the line of action.
     sensor_quantity : {"acceleration", "velocity", "displacement"}
         What the sensor measures [m/s^2, m/s, m].
+
+    Examples
+    --------
+    >>> from geardyn.config import SimulationSettings, parse_simulation_text
+    >>> SimulationSettings().units
+    'm/s^2'
+    >>> settings = parse_simulation_text("[simulation]\\nduration = 0.5\\nsnr_db = 20").simulation
+    >>> settings.duration, settings.snr_db, settings.fs
+    (0.5, 20.0, 51200.0)
     """
 
     duration: float = 1.0
@@ -229,7 +238,29 @@ class SimulationSettings:
 
 
 class BuiltSimulation(NamedTuple):
-    """What :meth:`SimulationConfig.build` returns: ``system, faults, settings, stiffness``."""
+    """What :meth:`SimulationConfig.build` returns: the objects a config describes.
+
+    Attributes
+    ----------
+    system : GearSystem
+        The reference system with the config's gears, system and operation.
+    faults : tuple of fault specs
+        ``RootCrack``, ``SurfacePit``, ``MissingTooth`` in file order, checked against the pair.
+    settings : SimulationSettings
+        The ``[simulation]`` table.
+    stiffness_options : dict
+        The ``[stiffness]`` keys given (``geardyn.StiffnessOptions`` arguments).
+
+    Examples
+    --------
+    >>> from geardyn.config import parse_simulation_text
+    >>> built = parse_simulation_text('[[faults]]\\ntype = "missing"\\ntooth = 3').build()
+    >>> built.faults
+    (MissingTooth(gear='pinion', tooth=3),)
+    >>> system, faults, settings, options = built
+    >>> system.pair.pinion.teeth, settings.duration, options
+    (23, 1.0, {})
+    """
 
     system: Any
     faults: tuple
@@ -242,7 +273,48 @@ class SimulationConfig:
     """One validated simulation config: the overrides of the reference rig that a file states.
 
     Construct with :func:`parse_simulation_config` or :func:`load_simulation_config`; turn into
-    geardyn objects with :meth:`build`. Mappings hold only the keys that were given.
+    geardyn objects with :meth:`build` or :meth:`scenario`. Mappings hold only the keys that
+    were given (already checked against the schema: names, types and ranges).
+
+    Attributes
+    ----------
+    source : str
+        Where it came from (a file name), prefixed to every error message.
+    pinion, gear : mapping
+        ``[gears.pinion]``, ``[gears.gear]``: ``Gear`` fields to override.
+    pinion_material, gear_material : mapping
+        ``[gears.*.material]``: ``Material`` fields to override.
+    center_distance : float or None
+        ``[gears] center_distance`` [m]; None: from the profile shifts.
+    system : mapping
+        ``[system]``: ``GearSystem`` fields, with ``housing`` and ``errors`` sub-tables.
+    operation : mapping
+        ``[operation]``: ``pinion_speed_rpm``, ``pinion_torque``.
+    faults : tuple of mapping
+        ``[[faults]]``, each with its ``type``.
+    stiffness : mapping
+        ``[stiffness]``: ``geardyn.StiffnessOptions`` fields.
+    simulation : SimulationSettings
+        ``[simulation]``, with its defaults filled in.
+    calibration : mapping
+        ``[calibration]``, for ``geardyn calibrate`` (checked, not used by a simulation).
+    chain : mapping
+        ``[chain.*]``: the measurement chain (:meth:`build_chain`).
+
+    Examples
+    --------
+    >>> from geardyn.config import parse_simulation_config
+    >>> config = parse_simulation_config(
+    ...     {"operation": {"pinion_speed_rpm": 1200.0},
+    ...      "faults": [{"type": "pit", "tooth": 2}], "simulation": {"duration": 0.5}},
+    ...     source="pit.toml")
+    >>> config.operation, config.faults[0]["type"]
+    ({'pinion_speed_rpm': 1200.0}, 'pit')
+    >>> scenario = config.scenario()
+    >>> scenario.system.pinion_speed_rpm, scenario.duration, scenario.faults[0].tooth
+    (1200.0, 0.5, 2)
+    >>> parse_simulation_config(config.to_dict(), source="pit.toml") == config
+    True
     """
 
     source: str = "<config>"
@@ -260,8 +332,19 @@ class SimulationConfig:
     chain: Mapping[str, Any] = field(default_factory=dict)
 
     # -- building the objects ---------------------------------------------------------------
-    def build_pair(self, base_pair=None):
-        """The ``GearPair``: the reference pair with this config's gear overrides."""
+    def build_pair(self, base_pair: Any = None) -> Any:
+        """The ``GearPair``: the reference pair with this config's gear overrides.
+
+        Parameters
+        ----------
+        base_pair : GearPair, optional
+            The pair the overrides apply to (default: the reference system's).
+
+        Returns
+        -------
+        GearPair
+            ``base_pair`` itself when the config changes no gear.
+        """
         from geardyn import GearPair
 
         if base_pair is None:
@@ -282,7 +365,13 @@ class SimulationConfig:
             return GearPair(gears[0], gears[1], center_distance=self.center_distance)
 
     def build_faults(self) -> tuple:
-        """The fault specs (``RootCrack``, ``SurfacePit``, ``MissingTooth``) in file order."""
+        """The fault specs (``RootCrack``, ``SurfacePit``, ``MissingTooth``) in file order.
+
+        Returns
+        -------
+        tuple of fault specs
+            Each validated by its own class (not yet against a pair: see :meth:`build`).
+        """
         from geardyn.faults import FAULT_KINDS
 
         out = []
@@ -293,8 +382,19 @@ class SimulationConfig:
                 out.append(cls(**kwargs))
         return tuple(out)
 
-    def build_system(self, base_system=None):
-        """The ``GearSystem``: the reference with this config's pair, system and operation."""
+    def build_system(self, base_system: Any = None) -> Any:
+        """The ``GearSystem``: the reference with this config's pair, system and operation.
+
+        Parameters
+        ----------
+        base_system : GearSystem, optional
+            The system the overrides apply to (default: ``geardyn.reference_system()``).
+
+        Returns
+        -------
+        GearSystem
+            ``base_system`` itself when the config changes nothing of it.
+        """
         if base_system is None:
             base_system = _reference()
         pair = self.build_pair(base_system.pair)
@@ -318,8 +418,20 @@ class SimulationConfig:
         with _context(self.source, "system"):
             return dataclasses.replace(base_system, **kwargs)
 
-    def build(self, base_system=None) -> BuiltSimulation:
-        """Construct ``(system, faults, settings, stiffness_options)``; their checks apply here."""
+    def build(self, base_system: Any = None) -> BuiltSimulation:
+        """Construct ``(system, faults, settings, stiffness_options)``; their checks apply here.
+
+        Parameters
+        ----------
+        base_system : GearSystem, optional
+            The system the overrides apply to (default: ``geardyn.reference_system()``).
+
+        Returns
+        -------
+        BuiltSimulation
+            The system, the faults (checked against its pair), the settings and the stiffness
+            options.
+        """
         from geardyn.faults import check_faults
 
         system = self.build_system(base_system)
@@ -329,8 +441,19 @@ class SimulationConfig:
                 check_faults(system.pair, faults)
         return BuiltSimulation(system, faults, self.simulation, dict(self.stiffness))
 
-    def scenario(self, base_system=None):
-        """The :class:`geardyn.Scenario` this config describes (every check applies here)."""
+    def scenario(self, base_system: Any = None) -> Any:
+        """The :class:`geardyn.Scenario` this config describes (every check applies here).
+
+        Parameters
+        ----------
+        base_system : GearSystem, optional
+            The system the overrides apply to (default: ``geardyn.reference_system()``).
+
+        Returns
+        -------
+        Scenario
+            System, faults, stiffness options, sensor, sampling, noise and chain.
+        """
         from geardyn.scenario import Noise, Scenario, Sensor, StiffnessOptions
 
         system, faults, settings, options = self.build(base_system)
@@ -344,12 +467,13 @@ class SimulationConfig:
                 duration=settings.duration, fs=settings.fs, settle=settings.settle,
                 noise=Noise(settings.snr_db, settings.seed), chain=self.build_chain())
 
-    def build_chain(self):
+    def build_chain(self) -> Any:
         """The ``[chain]`` table as a ``geardyn.measurement.MeasurementChain`` (None if absent).
 
         Returns
         -------
         MeasurementChain or None
+            The chain, or None when the config has no ``[chain]`` table.
         """
         if not self.chain:
             return None
@@ -359,7 +483,13 @@ class SimulationConfig:
 
     # -- metadata ----------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        """The config as a plain nested dict (the TOML tables that were given, plus simulation)."""
+        """The config as a plain nested dict (the TOML tables that were given, plus simulation).
+
+        Returns
+        -------
+        dict
+            Tables by name, as :func:`parse_simulation_config` reads them.
+        """
         out: dict[str, Any] = {}
         gears: dict[str, Any] = {}
         for name, over, mat in (("pinion", self.pinion, self.pinion_material),
@@ -385,7 +515,13 @@ class SimulationConfig:
         return out
 
     def to_toml(self) -> str:
-        """The config as TOML text that :func:`parse_simulation_config` reads back identically."""
+        """The config as TOML text that :func:`parse_simulation_text` reads back identically.
+
+        Returns
+        -------
+        str
+            TOML text (:func:`dump_toml` of :meth:`to_dict`).
+        """
         return dump_toml(self.to_dict())
 
 
@@ -403,11 +539,26 @@ def parse_simulation_config(mapping: Mapping[str, Any],
     source : str
         Name used in error messages (the file name).
 
+    Returns
+    -------
+    SimulationConfig
+        The validated overrides, with the ``[simulation]`` defaults filled in.
+
     Raises
     ------
     GearDesignError
         On an unknown key (with a suggestion), a wrong type or a value out of range; the
         message names the key path, the allowed values and the value found.
+
+    Examples
+    --------
+    >>> from geardyn.config import parse_simulation_config
+    >>> parse_simulation_config({"system": {"friction_coefficient": 0.05}}).system
+    {'friction_coefficient': 0.05}
+    >>> parse_simulation_config({"system": {"pinion_mas": 1.0}}, source="rig.toml")
+    Traceback (most recent call last):
+    ...
+    geardyn._errors.GearDesignError: rig.toml: unknown key 'system.pinion_mas'; ...(did you mean 'pinion_mass'?)
     """
     if not isinstance(mapping, Mapping):
         raise GearDesignError(f"{source}: a config must be a table; got {type(mapping).__name__}")
@@ -525,12 +676,61 @@ def _loads(text: str, source: str) -> dict:
 
 
 def load_simulation_config(path: str | Path) -> SimulationConfig:
-    """Read and validate a TOML config file (see the module docstring for the schema)."""
+    """Read and validate a TOML config file (see the module docstring for the schema).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file (UTF-8, a byte-order mark or UTF-16 accepted).
+
+    Returns
+    -------
+    SimulationConfig
+        Its validated content; ``source`` is the file's name.
+
+    Raises
+    ------
+    GearDesignError
+        The file cannot be read or decoded, is not TOML, or fails the schema.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from geardyn.config import load_simulation_config
+    >>> _ = Path("slow.toml").write_text("[operation]\\npinion_speed_rpm = 600.0\\n")
+    >>> config = load_simulation_config("slow.toml")
+    >>> config.source, config.operation["pinion_speed_rpm"]
+    ('slow.toml', 600.0)
+    """
     return parse_simulation_config(read_toml(path), source=Path(path).name)
 
 
 def parse_simulation_text(text: str, source: str = "<config>") -> SimulationConfig:
-    """Parse TOML text and validate it (TOML syntax errors become ``GearDesignError``)."""
+    """Parse TOML text and validate it (TOML syntax errors become ``GearDesignError``).
+
+    Parameters
+    ----------
+    text : str
+        The content of a config file.
+    source : str
+        Name used in error messages.
+
+    Returns
+    -------
+    SimulationConfig
+        The validated config.
+
+    Examples
+    --------
+    >>> from geardyn.config import parse_simulation_text
+    >>> config = parse_simulation_text('[[faults]]\\ntype = "crack"\\ndepth = 2e-3')
+    >>> config.faults
+    ({'type': 'crack', 'depth': 0.002},)
+    >>> parse_simulation_text("[simulation\\n", source="bad.toml")
+    Traceback (most recent call last):
+    ...
+    geardyn._errors.GearDesignError: bad.toml: not valid TOML: ...
+    """
     return parse_simulation_config(_loads(text, source), source=source)
 
 
@@ -592,7 +792,34 @@ def _toml_value(value: Any) -> str:
 
 
 def dump_toml(data: Mapping[str, Any], _prefix: str = "") -> str:
-    """Write a nested mapping of scalars, lists, tables and arrays of tables as TOML text."""
+    """Write a nested mapping of scalars, lists, tables and arrays of tables as TOML text.
+
+    Parameters
+    ----------
+    data : mapping
+        Scalars (str, bool, int, float), lists of scalars, mappings (tables) and lists of
+        mappings (arrays of tables); scalars of a table come before its sub-tables.
+
+    Returns
+    -------
+    str
+        TOML text that ``tomllib.loads`` reads back as ``data``.
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from geardyn.config import dump_toml
+    >>> data = {"simulation": {"duration": 0.5}, "faults": [{"type": "missing", "tooth": 3}]}
+    >>> print(dump_toml(data), end="")
+    [simulation]
+    duration = 0.5
+    <BLANKLINE>
+    [[faults]]
+    type = "missing"
+    tooth = 3
+    >>> tomllib.loads(dump_toml(data)) == data
+    True
+    """
     lines: list[str] = []
     scalars = {k: v for k, v in data.items()
                if not isinstance(v, Mapping) and not (isinstance(v, list) and v

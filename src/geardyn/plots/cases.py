@@ -223,8 +223,8 @@ def figure_spectra(cases: Mapping[str, Any], f_max: float | None = None) -> Any:
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_spectra
     >>> fig = figure_spectra(cases, f_max=2000.0)
-    >>> fig.axes[-1].get_xlim()
-    (0.0, 2000.0)
+    >>> [float(f) for f in fig.axes[-1].get_xlim()]
+    [0.0, 2000.0]
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
@@ -335,8 +335,10 @@ def figure_tsa(cases: Mapping[str, Any]) -> Any:
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_tsa
     >>> fig = figure_tsa(cases)
-    >>> fig.axes[0].get_xlim(), fig.axes[1].get_title()[:5]
-    ((0.0, 360.0), 'root ')
+    >>> [float(a) for a in fig.axes[0].get_xlim()]
+    [0.0, 360.0]
+    >>> fig.axes[1].get_title(loc="left")[:10]
+    'root crack'
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """

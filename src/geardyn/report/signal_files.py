@@ -33,8 +33,8 @@ def write_case_signals(out: Path, cases: Mapping[str, Any]) -> list[Path]:
     >>> case = run_case("crack", seed_config("crack", duration=0.2, fs=12800.0))
     >>> [path] = write_case_signals(Path("."), {"crack": case})
     >>> recording = read_recording(path)
-    >>> recording.fs, recording.attrs["teeth"], recording.attrs["faults"][:10]
-    (12800.0, 23, 'root crack')
+    >>> recording.fs, recording.attrs["teeth"], recording.attrs["faults"]
+    (12800.0, 23, 'crack:pinion:0')
     """
     from geardyn.faults import format_fault
     from geardyn.io import write_signal

@@ -152,7 +152,7 @@ class SignalAnalysis:
     >>> x = np.cos(2 * np.pi * z * f_shaft * t) * (1 + 0.2 * np.cos(2 * np.pi * f_shaft * t))
     >>> a = analyze_signal(x, fs, f_shaft, z)
     >>> a.harmonics, round(a.mesh_hz, 6)
-    ((1, 2, 3), 690.0)
+    ((1, 2, 3, 4, 5), 690.0)
     >>> round(float(a.harmonic_amplitude[0]), 3)  # the carrier, amplitude 1
     1.0
     >>> round(a.total_sideband_energy, 4)      # two lines of 0.2 / 2: 2 x 0.1^2
