@@ -306,7 +306,7 @@ def check_claims(cases: Mapping[str, Any]) -> tuple[Claim, ...]:
     ----------
     cases : mapping of str to CaseResult
         The analysed ``"healthy"``, ``"crack"``, ``"pit"`` and ``"missing"`` cases
-        (:func:`run_case`; :attr:`Study.cases`).
+        (:func:`run_case`; ``Study.cases``).
 
     Returns
     -------
