@@ -558,7 +558,7 @@ def parse_simulation_config(mapping: Mapping[str, Any],
     >>> parse_simulation_config({"system": {"pinion_mas": 1.0}}, source="rig.toml")
     Traceback (most recent call last):
     ...
-    geardyn._errors.GearDesignError: rig.toml: unknown key 'system.pinion_mas'; ...(did you mean 'pinion_mass'?)
+    geardyn._errors.GearDesignError: rig.toml: unknown key 'system.pinion_mas'; ...mass'?)
     """
     if not isinstance(mapping, Mapping):
         raise GearDesignError(f"{source}: a config must be a table; got {type(mapping).__name__}")

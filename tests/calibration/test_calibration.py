@@ -15,15 +15,7 @@ import pytest
 
 import geardyn
 from geardyn import GearDesignError
-from geardyn.calibration import (
-    Parameter,
-    Rig,
-    calibrate,
-    line_features,
-    simulated_features,
-    tsa_mesh_retention,
-)
-from geardyn.calibration.features import line_amplitudes
+from geardyn.calibration import Parameter, Rig, calibrate, simulated_features
 from geardyn.calibration.fit import _identifiability
 from geardyn.calibration.parameters import get_value, set_value
 from geardyn.calibration.settings import parse_calibration
@@ -36,6 +28,8 @@ from geardyn.measurement import (
     ToneLine,
     simulate_measurement,
 )
+from geardyn.signals import line_features, tsa_mesh_retention
+from geardyn.signals.lines import line_amplitudes
 
 FS = 25600.0
 

@@ -14,9 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from geardyn.calibration import Rig, line_features, simulated_features
-from geardyn.calibration.features import estimate_mesh_frequency
+from geardyn.calibration import Rig, simulated_features
 from geardyn.config import load_simulation_config
+from geardyn.signals import line_features
+from geardyn.signals.lines import estimate_mesh_frequency
 
 ROOT = Path(__file__).resolve().parents[2]
 RIG = ROOT / "examples" / "gear0_rig.toml"

@@ -1,6 +1,6 @@
 r"""Model updating: fit chosen rig parameters so the simulated sensor signal meets a measured one.
 
-The residual is the difference in dB between the line features (``features.line_features``)
+The residual is the difference in dB between the line features (``geardyn.signals.line_features``)
 of the simulated and the measured signal. Each evaluation simulates the rig over the period of
 its mesh (one gear revolution's hunting period when the gear carries an error) after the
 default settle, at the measured sampling rate, and reads the lines exactly (the record is
@@ -27,8 +27,8 @@ from typing import Any
 import numpy as np
 
 from geardyn._errors import GearDesignError
-from geardyn.calibration.features import LineFeatures, line_features
 from geardyn.calibration.parameters import Parameter, Rig, get_value, set_value
+from geardyn.signals.lines import LineFeatures, line_features
 
 __all__ = ["CalibrationResult", "calibrate", "simulated_features"]
 
@@ -305,7 +305,7 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
     else:
         if fs is None:
             raise GearDesignError("fs is required with a measured signal; got None")
-        from geardyn.calibration.features import estimate_mesh_frequency
+        from geardyn.signals.lines import estimate_mesh_frequency
 
         f_m = estimate_mesh_frequency(measured, fs, system.mesh_frequency_hz)
         target = line_features(measured, fs, f_m, teeth, harmonics=harmonics,

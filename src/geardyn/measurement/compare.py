@@ -1,7 +1,7 @@
 """A measured and a simulated signal side by side: spectra, order spectra, TSA, indicators.
 
 Both go through exactly the same analysis (``geardyn.signals`` and the line features of
-``geardyn.calibration.features``), each at its own mean speed: the measured one's from its mesh
+``geardyn.signals.lines``), each at its own mean speed: the measured one's from its mesh
 line (``estimate_mesh_frequency``), the simulated one's given. Levels are shown re each
 record's largest mesh harmonic, so the unknown sensitivity cancels.
 """
@@ -16,12 +16,12 @@ import numpy as np
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_int, require_positive
-from geardyn.calibration.features import (
+from geardyn.signals._checks import as_signal, require_fs
+from geardyn.signals.lines import (
     estimate_mesh_frequency,
     line_features,
     tsa_mesh_retention,
 )
-from geardyn.signals._checks import as_signal, require_fs
 
 __all__ = ["Comparison", "SignalSummary", "compare", "summarize"]
 

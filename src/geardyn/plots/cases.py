@@ -40,6 +40,13 @@ def _color(name: str) -> str:
     return _COLORS.get(name, "tab:green")
 
 
+def _case_rows(cases: Mapping[str, Any], row_height: float) -> tuple[Any, list[Any]]:
+    """A figure of one full-width axes per case, sharing x, and those axes top to bottom."""
+    fig, axes = _plt().subplots(len(cases), 1, figsize=(9, row_height * len(cases) + 0.6),
+                                sharex=True, squeeze=False)
+    return fig, list(axes[:, 0])
+
+
 def _unit(case: Any) -> str:
     """The case's signal unit for an axis label (mathtext for a square)."""
     return (getattr(case, "units", "") or "signal unit").replace("^2", "$^2$")
@@ -159,10 +166,8 @@ def figure_waveforms(cases: Mapping[str, Any], revolutions: float = 4.0) -> Any:
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
-    plt = _plt()
-    fig, axes = plt.subplots(len(cases), 1, figsize=(9, 1.9 * len(cases) + 0.6), sharex=True,
-                             squeeze=False)
-    for ax, (name, case) in zip(axes[:, 0], cases.items(), strict=True):
+    fig, axes = _case_rows(cases, 1.9)
+    for ax, (name, case) in zip(axes, cases.items(), strict=True):
         fp = case.analysis.shaft_hz
         t = case.time_start + np.arange(case.signal.size) / case.fs
         t_rev = np.ceil(case.time_start * fp - 1e-9) / fp
@@ -175,7 +180,7 @@ def figure_waveforms(cases: Mapping[str, Any], revolutions: float = 4.0) -> Any:
         ax.set_title(case.label, fontsize=9, loc="left")
         ax.grid(alpha=0.3)
     shaft = _common(cases, "shaft", "shaft")
-    axes[-1, 0].set_xlabel(f"time from a revolution start [ms] (dotted: {shaft} revolutions)")
+    axes[-1].set_xlabel(f"time from a revolution start [ms] (dotted: {shaft} revolutions)")
     quantity = _common(cases, "quantity", "signal")
     fig.suptitle(f"{quantity.capitalize()} waveforms")
     fig.tight_layout()
@@ -228,10 +233,8 @@ def figure_spectra(cases: Mapping[str, Any], f_max: float | None = None) -> Any:
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
-    plt = _plt()
-    fig, axes = plt.subplots(len(cases), 1, figsize=(9, 2.0 * len(cases) + 0.6), sharex=True,
-                             squeeze=False)
-    for ax, (name, case) in zip(axes[:, 0], cases.items(), strict=True):
+    fig, axes = _case_rows(cases, 2.0)
+    for ax, (name, case) in zip(axes, cases.items(), strict=True):
         a = case.analysis
         top = f_max or (a.sidebands.harmonics[-1] + 0.5) * a.mesh_hz
         spec = a.spectrum
@@ -244,9 +247,9 @@ def figure_spectra(cases: Mapping[str, Any], f_max: float | None = None) -> Any:
         ax.set_ylabel("dB re max")
         ax.set_title(case.label, fontsize=9, loc="left")
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(loc="upper right", fontsize=8, frameon=False)
-    axes[-1, 0].set_xlabel("frequency [Hz] (dashed: k f_m)")
-    axes[-1, 0].set_xlim(0, top)
+    axes[0].legend(loc="upper right", fontsize=8, frameon=False)
+    axes[-1].set_xlabel("frequency [Hz] (dashed: k f_m)")
+    axes[-1].set_xlim(0, top)
     fig.suptitle("Amplitude spectra (Hann)")
     fig.tight_layout()
     return fig
@@ -284,10 +287,8 @@ def figure_zoom(cases: Mapping[str, Any], harmonic: int = 2, orders: int = 8) ->
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
-    plt = _plt()
-    fig, axes = plt.subplots(len(cases), 1, figsize=(9, 1.9 * len(cases) + 0.6), sharex=True,
-                             squeeze=False)
-    for ax, (name, case) in zip(axes[:, 0], cases.items(), strict=True):
+    fig, axes = _case_rows(cases, 1.9)
+    for ax, (name, case) in zip(axes, cases.items(), strict=True):
         a = case.analysis
         table = a.sidebands
         centre = harmonic * a.mesh_hz
@@ -305,8 +306,8 @@ def figure_zoom(cases: Mapping[str, Any], harmonic: int = 2, orders: int = 8) ->
         ax.set_ylabel(f"dB re {harmonic} f_m")
         ax.set_title(case.label, fontsize=9, loc="left")
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel(f"frequency [Hz] around {harmonic} f_m (markers: +-k f_p)")
-    axes[-1, 0].set_xlim(lo, hi)
+    axes[-1].set_xlabel(f"frequency [Hz] around {harmonic} f_m (markers: +-k f_p)")
+    axes[-1].set_xlim(lo, hi)
     fig.suptitle(f"Zoom around {harmonic} f_m (flat-top, dB re the harmonic)")
     fig.tight_layout()
     return fig
@@ -342,10 +343,8 @@ def figure_tsa(cases: Mapping[str, Any]) -> Any:
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
-    plt = _plt()
-    fig, axes = plt.subplots(len(cases), 1, figsize=(9, 1.9 * len(cases) + 0.6), sharex=True,
-                             squeeze=False)
-    for ax, (name, case) in zip(axes[:, 0], cases.items(), strict=True):
+    fig, axes = _case_rows(cases, 1.9)
+    for ax, (name, case) in zip(axes, cases.items(), strict=True):
         sync = case.analysis.tsa
         ax.plot(np.degrees(sync.angle), sync.residual, color=_color(name), lw=0.8)
         ax.axvline(np.degrees(case.analysis.residual_peak_angle), color="k", ls=":", lw=0.8)
@@ -362,9 +361,9 @@ def figure_tsa(cases: Mapping[str, Any]) -> Any:
                      loc="left")
         ax.grid(alpha=0.3)
     shaft = _common(cases, "shaft", "shaft")
-    axes[-1, 0].set_xlabel(f"{shaft} angle [deg] (dotted: largest |residual|; shaded: the "
+    axes[-1].set_xlabel(f"{shaft} angle [deg] (dotted: largest |residual|; shaded: the "
                            "faulted tooth in mesh)")
-    axes[-1, 0].set_xlim(0, 360)
+    axes[-1].set_xlim(0, 360)
     fig.suptitle(f"Time-synchronous average residual over one {shaft} revolution")
     fig.tight_layout()
     return fig

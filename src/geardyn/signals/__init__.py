@@ -11,6 +11,8 @@ measured records go through exactly the same analysis as simulated ones.
   a mesh harmonic's phase), :func:`check_speed`, :func:`mesh_from_spectrum`
 - :func:`analyze_signal` -> :class:`SignalAnalysis`: all of the above on one signal, as a
   diagnostician reads it (:func:`mesh_harmonics`: which harmonics a rate allows)
+- :func:`line_features` -> :class:`LineFeatures` (mesh-harmonic and sideband levels in dB, as a
+  calibration compares them), :func:`tsa_mesh_retention`
 - :func:`add_noise`
 """
 
@@ -30,6 +32,7 @@ from geardyn.signals.indicators import (
     rms,
     tsa_sideband_energy_ratio,
 )
+from geardyn.signals.lines import LineFeatures, line_features, tsa_mesh_retention
 from geardyn.signals.noise import add_noise
 from geardyn.signals.sidebands import SidebandTable, sidebands
 from geardyn.signals.spectrum import WINDOWS, Spectrum, envelope_spectrum, order_spectrum, spectrum
@@ -47,6 +50,7 @@ __all__ = [
     "TSA",
     "WINDOWS",
     "Indicators",
+    "LineFeatures",
     "SidebandTable",
     "SignalAnalysis",
     "SpeedCheck",
@@ -65,6 +69,7 @@ __all__ = [
     "indicators",
     "kurtosis",
     "line_amplitude",
+    "line_features",
     "m6a",
     "m8a",
     "mesh_from_spectrum",
@@ -77,5 +82,6 @@ __all__ = [
     "sidebands",
     "spectrum",
     "tsa",
+    "tsa_mesh_retention",
     "tsa_sideband_energy_ratio",
 ]

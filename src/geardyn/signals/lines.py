@@ -1,4 +1,4 @@
-r"""What a calibration compares: the levels of the mesh harmonics and their shaft sidebands.
+r"""The levels of the mesh harmonics and their shaft sidebands, as a calibration compares them.
 
 Two estimators of a line's amplitude, one per kind of record, that agree on a stationary line:
 
@@ -94,7 +94,7 @@ class LineFeatures:
     Examples
     --------
     >>> import numpy as np
-    >>> from geardyn.calibration import line_features
+    >>> from geardyn.signals import line_features
     >>> fs = 25600.0
     >>> t = np.arange(int(fs)) / fs
     >>> x = np.sin(2 * np.pi * 766.0 * t) + 0.1 * np.sin(2 * np.pi * 1532.0 * t)
@@ -152,7 +152,7 @@ def line_features(signal, fs, mesh_frequency_hz: float, teeth: tuple[int, int], 
     Examples
     --------
     >>> import numpy as np
-    >>> from geardyn.calibration import line_features
+    >>> from geardyn.signals import line_features
     >>> fs, f_m = 25600.0, 766.0
     >>> t = np.arange(2 * int(fs)) / fs
     >>> x = (1 + 0.2 * np.cos(2 * np.pi * f_m / 23 * t)) * np.sin(2 * np.pi * f_m * t)
@@ -215,7 +215,7 @@ def tsa_mesh_retention(signal, fs, shaft_frequency_hz: float, teeth: int, *,
     Examples
     --------
     >>> import numpy as np
-    >>> from geardyn.calibration import tsa_mesh_retention
+    >>> from geardyn.signals import tsa_mesh_retention
     >>> fs = 25600.0
     >>> t = np.arange(2 * int(fs)) / fs
     >>> kept, speed = tsa_mesh_retention(np.sin(2 * np.pi * 23 * 33.3 * t), fs, 33.3, 23)
