@@ -22,6 +22,7 @@ from geardyn._validate import require_choice
 __all__ = ["ELASTICITY", "PlaneModel", "lame_constants", "patch_load", "plane_model"]
 
 ELASTICITY = ("plane_strain", "plane_stress")
+_SOLVE_BLOCK = 4  # right-hand sides per SuperLU back substitution (PlaneModel.solve)
 
 
 def lame_constants(youngs_modulus: float, poisson_ratio: float,
@@ -59,7 +60,14 @@ class PlaneModel:
     def solve(self, loads: np.ndarray) -> np.ndarray:
         """Displacements (n_dofs, n_loads) [m per unit thickness] for loads (n_dofs, n_loads)."""
         u = np.zeros((self.n_dofs, loads.shape[1]))
-        u[self.free] = self.lu.solve(np.ascontiguousarray(loads[self.free]))
+        # A few right-hand sides at a time, column-major: SuperLU's block solve on all of them
+        # at once is 3-15 times slower on a loaded machine (threaded BLAS on small blocks;
+        # measured for the 38,518-unknown z = 84 model, 120 loads: 12-23 s at once, ~1 s in
+        # blocks of 4; the results agree to 2e-15).
+        rhs = loads[self.free]
+        for start in range(0, rhs.shape[1], _SOLVE_BLOCK):
+            block = np.asfortranarray(rhs[:, start:start + _SOLVE_BLOCK])
+            u[self.free, start:start + _SOLVE_BLOCK] = self.lu.solve(block)
         return u
 
     def probe(self, points: np.ndarray, directions: np.ndarray) -> csc_matrix:
