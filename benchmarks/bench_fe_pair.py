@@ -104,6 +104,12 @@ def main() -> None:
            ms_pe.mean / ms_fe.mean, ms_pe.total[double].mean() / ms_fe.total[double].mean(),
            ms_pe.total[~double].mean() / ms_fe.total[~double].mean()]
     print("  PE vs FE " + " ".join(f"{100 * (r - 1):+9.1f}%" for r in rel))
+    # issue 12's independent coupled FE pair: PE +22 % in double contact (where the maximum
+    # is), -8 % in single contact (the minimum), +14 % in the mean; rounded to 1 %
+    issue = [1.22, 0.92, 1.14, 1.22, 0.92]
+    print("  implied FE_ours / FE_independent - 1 (max~double, min~single, mean, double, "
+          "single): " + " ".join(f"{100 * (i / r - 1):+.1f}%" for i, r in zip(issue, rel,
+                                                                               strict=True)))
 
 
 if __name__ == "__main__":

@@ -96,6 +96,25 @@ def _pending_tasks(plan: Plan, status, retry_failed: bool) -> list[Task]:
     return out
 
 
+def _designs_first(spec, tasks: list[Task]) -> list[Task]:
+    """With ``[stiffness] model = "fe"``: one task of every fault design first, then the rest.
+
+    Each new design needs its FE tables built (seconds each, once: disk cache and build lock,
+    ``geardyn.stiffness.fe.cache``); the spec's order (a case's operating points one after the
+    other) would have the workers wait for each other's build of the same design, while this
+    order lets them build different designs at once. Only throughput depends on the order.
+    """
+    if dict(spec.base.get("stiffness", {})).get("model") != "fe":
+        return tasks
+    seen: set[str] = set()
+    first, rest = [], []
+    for task in tasks:
+        design = repr(sorted(sorted(f.items()) for f in task.faults))
+        (rest if design in seen else first).append(task)
+        seen.add(design)
+    return first + rest
+
+
 def _alive(pid: int) -> bool:
     """Whether process ``pid`` runs (a killed parent not yet reaped is a zombie: not alive)."""
     try:
@@ -341,7 +360,7 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
     """The body of :func:`make_dataset`, run while holding the store's lock."""
     spec = plan.spec
     writer = StoreWriter(path, spec)
-    tasks = _pending_tasks(plan, writer.status, retry_failed)
+    tasks = _designs_first(spec, _pending_tasks(plan, writer.status, retry_failed))
     total, pending = plan.n_samples, sum(len(t.samples) for t in tasks)
 
     own_cluster = own_client = None

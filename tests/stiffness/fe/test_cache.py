@@ -1,5 +1,8 @@
 """The FE disk cache: hits, relocation, corrupt and stale entries rebuilt, clearing."""
 
+import multiprocessing
+import os
+
 import numpy as np
 import pytest
 
@@ -94,3 +97,26 @@ def test_a_fault_shifted_round_the_gear_is_the_same_entry(own_cache, gear):
                             faults=(RootCrack("gear", 7),))
     assert again.from_cache and again.center_tooth == 7 and first.center_tooth == 0
     np.testing.assert_array_equal(again.compliance, first.compliance)
+
+
+def _build_in_child(queue):
+    table = _build(Gear(23, 2e-3, 20e-3, bore_radius=10e-3))
+    queue.put((table.from_cache, table.compliance))
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="the build lock is fcntl's (POSIX)")
+def test_processes_asking_at_once_build_the_table_once(own_cache):
+    # a dataset's workers ask for the same design together: one builds, the others wait for
+    # the build lock and read the entry it wrote (same numbers, one entry)
+    context = multiprocessing.get_context("fork")
+    queue = context.Queue()
+    children = [context.Process(target=_build_in_child, args=(queue,)) for _ in range(3)]
+    for child in children:
+        child.start()
+    results = [queue.get(timeout=120) for _ in children]
+    for child in children:
+        child.join(timeout=30)
+    assert sorted(from_cache for from_cache, _ in results) == [False, True, True]
+    for _, compliance in results[1:]:
+        np.testing.assert_array_equal(compliance, results[0][1])
+    assert cache_info()["entries"] == 1

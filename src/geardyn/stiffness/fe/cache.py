@@ -6,6 +6,11 @@ geardyn/Cache`` on Windows), subfolder ``fe``. One ``.npz`` file per table, writ
 (temporary file, then rename). An entry is trusted only if it loads, carries the same key and
 model version, and has the expected shapes with finite values where finite values are due;
 anything else is deleted and rebuilt.
+
+Several processes (the workers of a dataset) asking for the same table build it once: the
+builder holds an exclusive lock on ``<key>.lock`` beside the entry (``fcntl.flock``, released
+by the system if the process dies); the others wait on that lock and then read the entry.
+Where locking is unavailable (no ``fcntl``, a folder that is not writable) each builds its own.
 """
 
 from __future__ import annotations
@@ -15,12 +20,14 @@ import json
 import os
 import sys
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CACHE_ENV", "FE_MODEL_VERSION", "cache_dir", "cache_info", "clear_cache",
-           "load_entry", "store_entry", "table_key"]
+__all__ = ["CACHE_ENV", "FE_MODEL_VERSION", "build_lock", "cache_dir", "cache_info",
+           "clear_cache", "load_entry", "store_entry", "table_key"]
 
 CACHE_ENV = "GEARDYN_CACHE_DIR"
 #: Bumped whenever a change of the FE code changes its numbers: old entries become stale.
@@ -111,6 +118,31 @@ def store_entry(key: str, arrays: dict) -> Path | None:
     return _path(key)
 
 
+@contextmanager
+def build_lock(key: str) -> Iterator[None]:
+    """Hold the exclusive build lock of ``key`` (blocks while another process builds it).
+
+    The caller re-reads the entry inside the lock: whoever waited finds it built.
+    """
+    try:
+        import fcntl
+    except ImportError:  # Windows: no advisory locks here, each process builds its own
+        yield
+        return
+    folder = cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle = os.open(folder / f"{key}.lock", os.O_CREAT | os.O_RDWR, 0o644)
+    except OSError:
+        yield
+        return
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(handle)  # releases the lock
+
+
 def cache_info() -> dict:
     """Folder, number of entries and their total size [bytes]."""
     folder = cache_dir()
@@ -125,7 +157,7 @@ def clear_cache() -> int:
     if not folder.exists():
         return 0
     count = 0
-    for f in list(folder.glob("*.npz")) + list(folder.glob("*.tmp")):
+    for f in [*folder.glob("*.npz"), *folder.glob("*.tmp"), *folder.glob("*.lock")]:
         count += f.suffix == ".npz"
         f.unlink(missing_ok=True)
     return count

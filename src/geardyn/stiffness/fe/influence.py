@@ -202,14 +202,21 @@ def influence_table(gear, radii, *, teeth=DEFAULT_TEETH, elasticity: str = "plan
                      for f in faults)
     key = _cache.table_key(gear, radii, teeth, elasticity, relative, mesh, driving, 0)
     n_t, n_r = len(teeth), radii.size
-    if cache:
-        stored = _cache.load_entry(key, lambda a: _valid(a, n_t, n_r))
-        if stored is not None:
-            return _table(stored, radii, teeth, elasticity, center, driving, from_cache=True)
-    arrays = _build(gear, radii, teeth, elasticity, relative, mesh, driving, 0, progress)
-    if cache:
-        _cache.store_entry(key, arrays)
-    return _table(arrays, radii, teeth, elasticity, center, driving, from_cache=False)
+    if not cache:
+        arrays = _build(gear, radii, teeth, elasticity, relative, mesh, driving, 0, progress)
+        return _table(arrays, radii, teeth, elasticity, center, driving, from_cache=False)
+    stored = _cache.load_entry(key, lambda a: _valid(a, n_t, n_r))
+    if stored is None:
+        # one build per design across processes: a dataset's workers wait for the first
+        with _cache.build_lock(key):
+            stored = _cache.load_entry(key, lambda a: _valid(a, n_t, n_r))
+            if stored is None:
+                arrays = _build(gear, radii, teeth, elasticity, relative, mesh, driving, 0,
+                                progress)
+                _cache.store_entry(key, arrays)
+                return _table(arrays, radii, teeth, elasticity, center, driving,
+                              from_cache=False)
+    return _table(stored, radii, teeth, elasticity, center, driving, from_cache=True)
 
 
 def _valid(arrays, n_t, n_r) -> bool:
