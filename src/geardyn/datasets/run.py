@@ -107,7 +107,8 @@ def _designs_first(spec, tasks: list[Task]) -> list[Task]:
     if dict(spec.base.get("stiffness", {})).get("model") != "fe":
         return tasks
     seen: set[str] = set()
-    first, rest = [], []
+    first: list[Task] = []
+    rest: list[Task] = []
     for task in tasks:
         design = repr(sorted(sorted(f.items()) for f in task.faults))
         (rest if design in seen else first).append(task)
