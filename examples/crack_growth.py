@@ -21,8 +21,8 @@ def crack_series(depths_mm=DEPTHS_MM, duration: float = 0.5):
     """One row per depth (0 = healthy): TVMS minimum, sideband energy re healthy, NA4, FM4."""
     import pandas as pd
 
+    from geardyn.case import run_case
     from geardyn.config import parse_simulation_config
-    from geardyn.study import run_case
 
     rows = []
     for depth in (0.0, *depths_mm):

@@ -51,7 +51,8 @@ STUDY_CASES = {  # golden name -> (seed case, snr_db, seed)
 
 
 def study_arrays() -> dict:
-    from geardyn.study import run_case, seed_config
+    from geardyn.case import run_case
+    from geardyn.study import seed_config
 
     out = {}
     for key, (name, snr_db, seed) in STUDY_CASES.items():

@@ -17,12 +17,12 @@ import xarray as xr
 
 import geardyn
 from geardyn import GearDesignError, MissingTooth, RootCrack, Scenario
+from geardyn.case import run_case
 from geardyn.cli import main
 from geardyn.config import parse_simulation_config
 from geardyn.datasets import make_dataset, parse_spec
 from geardyn.io import read_signal
 from geardyn.scenario import Noise, Sensor, StiffnessOptions
-from geardyn.study import run_case
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
 

@@ -89,9 +89,9 @@ def simulate(
 
         geardyn simulate examples/*.toml --duration 0.5 --no-plots --out runs
     """
+    from geardyn.case import run_case
     from geardyn.cli._paths import output_folder
     from geardyn.config import load_simulation_config, parse_simulation_config
-    from geardyn.study import run_case
 
     console = make_console(quiet)
     options = {"duration": duration, "fs": fs, "snr_db": snr_db}

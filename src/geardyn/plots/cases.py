@@ -1,6 +1,6 @@
 """Figures that compare analysed cases side by side, as the seed's figures do.
 
-Each function takes a mapping of case name to an analysed case (:class:`geardyn.study.CaseResult`,
+Each function takes a mapping of case name to an analysed case (:class:`geardyn.case.CaseResult`,
 or any object with the attributes it names) and returns a matplotlib Figure: the mesh stiffness,
 waveforms, spectra, the zoom around a mesh harmonic, the TSA residual, the sideband energy, the
 indicators, and the stiffness models compared. ``geardyn demo``, ``geardyn simulate`` and
@@ -72,7 +72,7 @@ def figure_tvms(cases: Mapping[str, Any], healthy: Any = None,
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Cases by name (:func:`geardyn.study.run_case`), or objects with the same attributes used
+        Cases by name (:func:`geardyn.case.run_case`), or objects with the same attributes used
         here (``stiffness``, ``system``, ``faults``, ``label``); the name picks the colour (healthy
         grey, crack red, pit blue, missing purple, others green).
     healthy : MeshStiffness, optional
@@ -87,7 +87,8 @@ def figure_tvms(cases: Mapping[str, Any], healthy: Any = None,
 
     Examples
     --------
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_tvms
@@ -142,7 +143,7 @@ def figure_waveforms(cases: Mapping[str, Any], revolutions: float = 4.0) -> Any:
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Cases by name (:func:`geardyn.study.run_case`), or objects with the same attributes used
+        Cases by name (:func:`geardyn.case.run_case`), or objects with the same attributes used
         here (``analysis``, ``signal``, ``fs``, ``time_start``, ``label``, ``units``; ``shaft``
         names the shaft, ``quantity`` or the ``config``'s sensor quantity the signal); the name
         picks the colour (healthy grey, crack red, pit blue, missing purple, others green).
@@ -156,7 +157,8 @@ def figure_waveforms(cases: Mapping[str, Any], revolutions: float = 4.0) -> Any:
 
     Examples
     --------
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_waveforms
@@ -210,7 +212,7 @@ def figure_spectra(cases: Mapping[str, Any], f_max: float | None = None) -> Any:
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Cases by name (:func:`geardyn.study.run_case`), or objects with the same attributes used
+        Cases by name (:func:`geardyn.case.run_case`), or objects with the same attributes used
         here (``analysis``, ``label``); the name picks the colour (healthy grey, crack red, pit
         blue, missing purple, others green).
     f_max : float, optional
@@ -223,7 +225,8 @@ def figure_spectra(cases: Mapping[str, Any], f_max: float | None = None) -> Any:
 
     Examples
     --------
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_spectra
@@ -262,7 +265,7 @@ def figure_zoom(cases: Mapping[str, Any], harmonic: int = 2, orders: int = 8) ->
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Cases by name (:func:`geardyn.study.run_case`), or objects with the same attributes used
+        Cases by name (:func:`geardyn.case.run_case`), or objects with the same attributes used
         here (``analysis``, ``label``); the name picks the colour (healthy grey, crack red, pit
         blue, missing purple, others green).
     harmonic : int
@@ -277,7 +280,8 @@ def figure_zoom(cases: Mapping[str, Any], harmonic: int = 2, orders: int = 8) ->
 
     Examples
     --------
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_zoom
@@ -319,7 +323,7 @@ def figure_tsa(cases: Mapping[str, Any]) -> Any:
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Cases by name (:func:`geardyn.study.run_case`), or objects with the same attributes used
+        Cases by name (:func:`geardyn.case.run_case`), or objects with the same attributes used
         here (``analysis``, ``label``, ``units``; with ``shaft``, ``faults`` and ``system`` the
         faulted tooth's mesh is shaded); the name picks the colour (healthy grey, crack red, pit
         blue, missing purple, others green).
@@ -331,15 +335,16 @@ def figure_tsa(cases: Mapping[str, Any]) -> Any:
 
     Examples
     --------
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_tsa
     >>> fig = figure_tsa(cases)
     >>> [float(a) for a in fig.axes[0].get_xlim()]
     [0.0, 360.0]
-    >>> fig.axes[1].get_title(loc="left")[:10]
-    'root crack'
+    >>> fig.axes[1].get_title(loc="left")[:12]
+    'crack: NA4 ='
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
@@ -375,7 +380,7 @@ def figure_sideband_energy(cases: Mapping[str, Any]) -> Any:
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Cases by name (:func:`geardyn.study.run_case`), or objects with the same attributes used
+        Cases by name (:func:`geardyn.case.run_case`), or objects with the same attributes used
         here (``analysis``, ``label``, ``units``); the name picks the colour (healthy grey, crack
         red, pit blue, missing purple, others green).
 
@@ -386,7 +391,8 @@ def figure_sideband_energy(cases: Mapping[str, Any]) -> Any:
 
     Examples
     --------
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> from geardyn.plots import figure_sideband_energy
@@ -484,7 +490,8 @@ def figure_stiffness_models(studies: Mapping[str, Any]) -> Any:
 
     >>> from types import SimpleNamespace
     >>> from geardyn.plots import figure_stiffness_models
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> case = run_case("crack", seed_config("crack", duration=0.2, fs=12800.0))
     >>> study = SimpleNamespace(cases={"crack": case})
     >>> fig = figure_stiffness_models({"pe": study, "pe again": study})

@@ -17,7 +17,7 @@ def write_case_signals(out: Path, cases: Mapping[str, Any]) -> list[Path]:
     out : path-like
         The folder (must exist); case ``name`` goes to ``out/<name>.nc``.
     cases : mapping of str to CaseResult
-        Analysed cases by name (:func:`geardyn.study.run_case`).
+        Analysed cases by name (:func:`geardyn.case.run_case`).
 
     Returns
     -------
@@ -29,7 +29,8 @@ def write_case_signals(out: Path, cases: Mapping[str, Any]) -> list[Path]:
     >>> from pathlib import Path
     >>> from geardyn.io import read_recording
     >>> from geardyn.report.signal_files import write_case_signals
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> case = run_case("crack", seed_config("crack", duration=0.2, fs=12800.0))
     >>> [path] = write_case_signals(Path("."), {"crack": case})
     >>> recording = read_recording(path)

@@ -23,7 +23,7 @@ def indicator_table(cases: Mapping[str, Any]) -> dict[str, dict[str, float]]:
     Parameters
     ----------
     cases : mapping of str to CaseResult
-        Analysed cases by name (:func:`geardyn.study.run_case`). When one is named
+        Analysed cases by name (:func:`geardyn.case.run_case`). When one is named
         ``"healthy"``, every row also gets its sideband energy in dB re that case's.
 
     Returns
@@ -36,7 +36,8 @@ def indicator_table(cases: Mapping[str, Any]) -> dict[str, dict[str, float]]:
     Examples
     --------
     >>> from geardyn.report import indicator_table
-    >>> from geardyn.study import run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack")}
     >>> rows = indicator_table(cases)

@@ -306,7 +306,7 @@ def check_claims(cases: Mapping[str, Any]) -> tuple[Claim, ...]:
     ----------
     cases : mapping of str to CaseResult
         The analysed ``"healthy"``, ``"crack"``, ``"pit"`` and ``"missing"`` cases
-        (:func:`run_case`; ``Study.cases``).
+        (:func:`geardyn.case.run_case`; ``Study.cases``).
 
     Returns
     -------
@@ -315,7 +315,8 @@ def check_claims(cases: Mapping[str, Any]) -> tuple[Claim, ...]:
 
     Examples
     --------
-    >>> from geardyn.study import CLAIM_NAMES, check_claims, run_case, seed_config
+    >>> from geardyn.case import run_case
+    >>> from geardyn.study import CLAIM_NAMES, check_claims, seed_config
     >>> cases = {name: run_case(name, seed_config(name, duration=0.2, fs=12800.0))
     ...          for name in ("healthy", "crack", "pit", "missing")}
     >>> claims = check_claims(cases)
