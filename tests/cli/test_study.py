@@ -224,3 +224,33 @@ def test_a_claim_is_looked_up_by_name_and_an_unknown_name_is_refused(study):
         assert study.claim(name).name == name
     with pytest.raises(GearDesignError, match="claim must be one of 'healthy_mesh_dominates'"):
         study.claim("crack_dominates")
+
+
+def test_claims_and_report_read_the_rig_from_the_cases(tmp_path):
+    """The seed's four faults on pinion tooth 3 of a 25-tooth pinion, measured as velocity at
+    the pinion bearing: the claims look at tooth 3's mesh and the report names this rig, not the
+    reference's 23 teeth, tooth 0 and m/s^2."""
+    from geardyn.case import run_case
+    from geardyn.config import parse_simulation_config
+    from geardyn.plots import figure_sideband_energy, figure_waveforms
+    from geardyn.study import Study, check_claims, write_study_outputs
+
+    def config(name):
+        faults = [{**f, "tooth": 3} for f in SEED_CASES[name].get("faults", [])]
+        return parse_simulation_config(
+            {"gears": {"pinion": {"teeth": 25}}, "faults": faults,
+             "simulation": {"duration": 0.2, "fs": 12800.0, "sensor_location": "pinion",
+                            "sensor_quantity": "velocity"}}, source=name)
+
+    cases = {name: run_case(name, config(name)) for name in SEED_CASES}
+    claims = check_claims(cases)
+    study = Study(cases=cases, claims=claims, duration=0.2, wall_time=0.0)
+    # tooth 3 of 25 enters the mesh at 3 x 360 / 25 = 43.2 deg; its missing-tooth window is empty
+    assert "cracked tooth in mesh 43.2-" in study.claim("crack_impacts_once_per_revolution").measured
+    assert study.claim("missing_tvms_near_zero").holds
+    assert "750 Hz" in study.claim("healthy_mesh_dominates").statement  # 25 x 30 Hz
+    html = (write_study_outputs(study, tmp_path)["report.html"]).read_text()
+    assert "(25/84 teeth, m = 2 mm" in html and "missing tooth on pinion tooth 3;" in html
+    assert figure_sideband_energy(cases).axes[0].get_ylabel() == (
+        "sum of squared sidebands [(m/s)$^2$]")
+    assert figure_waveforms(cases).get_suptitle() == "Velocity waveforms"
