@@ -113,3 +113,28 @@ def test_tacho_follows_a_varying_speed():
     # with a 3 % speed wobble and no tacho, the TSA smears the pulse: a lower residual peak
     blind = analyze_signal(x, FS, a.shaft_hz, Z)
     assert np.max(np.abs(blind.tsa.residual)) < 0.8 * np.max(np.abs(a.tsa.residual))
+
+
+def test_harmonics_orders_and_comb_threshold_are_parameters():
+    """The seed's defaults (harmonics 1..5, orders 1..6, comb lines at 10 %) are only defaults:
+    the same AM carrier read with other ones gives the closed-form numbers of those."""
+    t = np.arange(int(FS)) / FS
+    m = 0.3
+    x = _mesh(t, m)
+    a = analyze_signal(x, FS, FP, Z, harmonics=(1, 2), orders=(1, 2, 3))
+    assert a.harmonics == (1, 2)
+    assert a.sidebands.amplitude.size == 2 * (2 * 3 + 1)  # 2 harmonics x (-3..3)
+    np.testing.assert_allclose(a.sync_sideband_energy, 2 * (m * AMPS[:2] / 2) ** 2, rtol=2e-3)
+    # comb lines up to 2 f_m + 3 f_p: the +-f_p lines of h = 1 (0.15) and h = 2 (0.075)
+    assert analyze_signal(x, FS, FP, Z, comb_relative=0.1).comb_lines == 2    # 0.15 only
+    assert analyze_signal(x, FS, FP, Z, comb_relative=0.07).comb_lines == 4   # and 0.075
+    assert analyze_signal(x, FS, FP, Z, comb_relative=0.2).comb_lines == 0
+
+
+def test_mesh_harmonics_names_the_first_harmonic_left_out():
+    from geardyn.signals import mesh_harmonics
+
+    # fs/2 = 3200 Hz: 3 x 690 + 6 x 30 = 2250 Hz fits, 5 x 690 + 180 = 3630 Hz does not
+    fit, note = mesh_harmonics(6400.0, 690.0, 30.0, harmonics=(1, 3, 5))
+    assert fit == (1, 3)
+    assert "harmonic 5 (3450 Hz) + 6 sidebands (3630 Hz)" in note
