@@ -246,7 +246,8 @@ def test_claims_and_report_read_the_rig_from_the_cases(tmp_path):
     claims = check_claims(cases)
     study = Study(cases=cases, claims=claims, duration=0.2, wall_time=0.0)
     # tooth 3 of 25 enters the mesh at 3 x 360 / 25 = 43.2 deg; its missing-tooth window is empty
-    assert "cracked tooth in mesh 43.2-" in study.claim("crack_impacts_once_per_revolution").measured
+    crack = study.claim("crack_impacts_once_per_revolution")
+    assert "cracked tooth in mesh 43.2-" in crack.measured
     assert study.claim("missing_tvms_near_zero").holds
     assert "750 Hz" in study.claim("healthy_mesh_dominates").statement  # 25 x 30 Hz
     html = (write_study_outputs(study, tmp_path)["report.html"]).read_text()
