@@ -14,8 +14,6 @@ from typing import Any
 
 import numpy as np
 
-from geardyn.plots.stiffness import plot_stiffness_models
-
 __all__ = ["figure_indicators", "figure_sideband_energy", "figure_spectra",
            "figure_stiffness_models", "figure_tsa", "figure_tvms", "figure_waveforms",
            "figure_zoom"]
@@ -500,6 +498,8 @@ def figure_stiffness_models(studies: Mapping[str, Any]) -> Any:
     >>> import matplotlib.pyplot as plt
     >>> plt.close(fig)
     """
+    from geardyn.plots.stiffness import plot_stiffness_models
+
     plt = _plt()
     names = list(next(iter(studies.values())).cases)
     fig, axes = plt.subplots(len(names), 1, figsize=(10, 2.6 * len(names) + 0.4),
