@@ -30,12 +30,12 @@ code{background:#f5f5f5;padding:0 .2em}.note{color:#555;font-size:.9em}
 
 
 def png(fig: Any) -> bytes:
-    """The figure as PNG bytes (110 dpi); the figure is closed."""
-    from geardyn.plots.cases import _plt
+    """The figure as PNG bytes (110 dpi); the figure is closed (pyplot drew it)."""
+    import matplotlib.pyplot as plt
 
     buf = _io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
-    _plt().close(fig)
+    plt.close(fig)
     return buf.getvalue()
 
 
