@@ -133,21 +133,26 @@ def _cli(*args, **kwargs):
                             start_new_session=True, **kwargs)
 
 
-# Each task of a run that is to be stopped mid-run sleeps this long, in the parent and in every
-# worker (a sitecustomize on the subprocess's path replaces the task function where the
-# dataset runner looks it up). Without it the whole 48-sample run can finish (160 samples/s
-# measured) before its first batched status write (at most 1 s behind) shows two samples done,
-# and the stop signal then reaches a finished run: exit 0 instead of 130, seen on the loaded
-# 2-core machine. With it a run lasts >= 24 x 0.25 s / 2 workers = 3 s, whatever the speed.
+# A run that is to be stopped mid-run must still be running when the signal comes, however
+# loaded the machine: a sitecustomize on the subprocess's path replaces the task function where
+# the dataset runner looks it up (parent, fork server and workers). Each process's first
+# QUICK_TASKS tasks sleep TASK_DELAY, every later one STALL seconds, so a run makes progress
+# (2 workers x 4 tasks x 2 samples = 16 samples) and then cannot finish before it is stopped.
+# A fixed delay alone (0.25 s per task: a run of >= 3 s) was not enough: at load 6 the test's
+# own status reads lag, and the SIGINT reached a finished run (exit 0 instead of 130).
 TASK_DELAY = 0.25  # [s]
+QUICK_TASKS = 4
+STALL = 30.0  # [s] longer than any stop takes; the stopped runs never wait for it
 _SLOW_TASKS = f"""
 import functools, time
 import geardyn.datasets.run as _run
 import geardyn.datasets.sample as _sample
 _task = _sample.simulate_task
+_count = [0]
 @functools.wraps(_task)
 def simulate_task(spec, task):
-    time.sleep({TASK_DELAY})
+    _count[0] += 1
+    time.sleep({TASK_DELAY} if _count[0] <= {QUICK_TASKS} else {STALL})
     return _task(spec, task)
 _sample.simulate_task = _run.simulate_task = simulate_task
 """
