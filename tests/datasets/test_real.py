@@ -127,7 +127,11 @@ depth = 1.0e-3
 
 
 def _cli(*args, **kwargs):
-    code = "import sys; from geardyn.cli import main; sys.exit(main(sys.argv[1:]))"
+    # SIGINT as a terminal delivers it: a test run started in the background by a shell without
+    # job control (a CI script, `make test &`) inherits SIGINT ignored, and so would this CLI,
+    # which then ran to completion through its Ctrl-C (exit 0, or a stall past the limits).
+    code = ("import signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+            "from geardyn.cli import main; sys.exit(main(sys.argv[1:]))")
     return subprocess.Popen([sys.executable, "-c", code, *map(str, args)], cwd=ROOT,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True, **kwargs)
@@ -138,8 +142,8 @@ def _cli(*args, **kwargs):
 # the dataset runner looks it up (parent, fork server and workers). Each process's first
 # QUICK_TASKS tasks sleep TASK_DELAY, every later one STALL seconds, so a run makes progress
 # (2 workers x 4 tasks x 2 samples = 16 samples) and then cannot finish before it is stopped.
-# A fixed delay alone (0.25 s per task: a run of >= 3 s) was not enough: at load 6 the test's
-# own status reads lag, and the SIGINT reached a finished run (exit 0 instead of 130).
+# (A fixed delay alone gives a run of >= 3 s, which a loaded machine's lagging status reads
+# could let finish before the signal.)
 TASK_DELAY = 0.25  # [s]
 QUICK_TASKS = 4
 STALL = 30.0  # [s] longer than any stop takes; the stopped runs never wait for it
