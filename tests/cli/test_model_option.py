@@ -1,5 +1,8 @@
 """--model on demo and simulate: refused before any work when wrong, applied when right."""
 
+import numpy as np
+import pytest
+
 from geardyn.cli import main
 
 
@@ -17,3 +20,56 @@ def test_simulate_model_override_reaches_the_config(tmp_path, capsys):
                  "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "model" in err and "'fem'" in err and "'fe'" in err
+
+
+# A 23/30 pair (gear bore 15 mm): its FE tables take seconds to build and are shared, through
+# the test session's disk cache, with tests/datasets/test_fe_dataset.py.
+SMALL_PAIR_FE = """
+[gears.gear]
+teeth = 30
+bore_radius = 15e-3
+
+[[faults]]
+type = "crack"
+depth = 1.0e-3
+
+[stiffness]
+model = "fe"
+points_per_mesh = 50
+
+[simulation]
+duration = 0.15
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
+def test_tvms_and_simulate_with_model_fe_use_the_fe_record(tmp_path, capsys):
+    # what the commands write must be the FE model's record: geardyn.mesh_stiffness(...,
+    # model="fe") of the config's pair, computed here independently of the CLI; the PE record
+    # of the same pair differs (measured: mean -3.9 %, pointwise -11.8 % to +12.4 %), so
+    # the comparison can fail
+    import pandas as pd
+
+    from geardyn import mesh_stiffness
+    from geardyn.config import parse_simulation_config, read_toml
+    from geardyn.io import read_signal
+
+    config = tmp_path / "small_fe.toml"
+    config.write_text(SMALL_PAIR_FE, encoding="utf-8")
+    parsed = parse_simulation_config(read_toml(config), source=str(config))
+    system, faults, _, stiffness = parsed.build()
+    fe = mesh_stiffness(system.pair, faults=faults, **stiffness)
+    pe = mesh_stiffness(system.pair, faults=faults, points_per_mesh=50)
+    assert fe.model == "fe" and np.max(np.abs(fe.total / pe.total - 1)) > 0.05
+    assert main(["tvms", "--config", str(config), "--out", str(tmp_path), "--no-plot",
+                 "--quiet"]) == 0
+    table = pd.read_csv(tmp_path / "tvms.csv")
+    np.testing.assert_allclose(table["total"].to_numpy(), fe.total, rtol=1e-12)
+    # simulate: the signal of the FE scenario (same config through geardyn.Scenario)
+    assert main(["simulate", str(config), "--out", str(tmp_path), "--no-plots",
+                 "--quiet"]) == 0
+    signal = read_signal(tmp_path / "small_fe.nc").values
+    expected = parsed.scenario().run().signal
+    np.testing.assert_allclose(signal, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    assert capsys.readouterr().out == ""
