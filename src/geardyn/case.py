@@ -94,8 +94,13 @@ class CaseResult:
 
     @property
     def units(self) -> str:
-        """Unit of the signal (from the sensor quantity of the config)."""
-        return self.config.simulation.units
+        """Unit of the signal (the sensor quantity of the config, scaled by its chain's sensor
+        sensitivity when that is not 1)."""
+        units = self.config.simulation.units
+        chain = self.config.build_chain()
+        if chain is not None and chain.sensor is not None and chain.sensor.sensitivity != 1.0:
+            return f"{chain.sensor.sensitivity:g} x {units}"
+        return units
 
     @property
     def teeth(self) -> int:
@@ -197,8 +202,17 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
     shaft_hz = system.pinion_speed_rpm / 60.0
     if shaft == "gear":
         shaft_hz *= pair.pinion.teeth / pair.gear.teeth
+    pulses = None
+    recorded = result.recorded
+    if recorded is not None and np.any(recorded.speed_ratio != 1.0):
+        # the speed fluctuates: the TSA and sidebands follow the shaft's own revolutions (the
+        # angle the dynamics integrated), as a tacho on that shaft would give them
+        from geardyn.measurement.speed import revolution_times
+
+        ratio = 1.0 if shaft == "pinion" else pair.pinion.teeth / pair.gear.teeth
+        pulses = revolution_times(recorded.pinion_angle, scenario.fs, ratio)
     analysis = analyze_signal(signal, scenario.fs, shaft_hz, getattr(pair, shaft).teeth,
-                              time_start=time_start, comb_relative=comb_relative)
+                              time_start=time_start, pulses=pulses, comb_relative=comb_relative)
     timings["analysis"] = _time.perf_counter() - started[-1][1]
     report(f"{name}: done", True)
     companions = {
@@ -206,6 +220,8 @@ def run_case(name: str, config: SimulationConfig, *, label: str | None = None,
         "transmission_error": (np.asarray(response.transmission_error), "m"),
         "contact_loss": (np.asarray(response.contact_loss), "1"),
     }
+    if recorded is not None:  # what the rig records beside the signal: its key-phasor
+        companions["tacho"] = (np.asarray(recorded.tacho), "V")
     return CaseResult(
         name=name, label=label or name, config=config, system=system,
         faults=faults, stiffness=stiffness, shaft=shaft, signal=signal, fs=scenario.fs,

@@ -24,10 +24,6 @@ integrated shaft angle), its lines, impacts, sensor path and coloured noise go o
 sensor signal between steps 4 and 5 (:func:`apply_measurement_chain`), drawn from the noise's
 seed (its own streams, so the white noise stays the same draw).
 
-The measurement chain (speed fluctuation, extra lines, coloured noise, sensor path; issue 17)
-goes between steps 4 and 5: a ``chain`` field of :class:`Scenario` applied to the clean sensor
-signal in :meth:`Scenario.run` where the comment ``# measurement chain`` stands (a speed
-fluctuation, which changes the dynamics, enters step 3 instead).
 """
 
 from __future__ import annotations
@@ -296,6 +292,8 @@ class Scenario:
                                       f"None; got {type(self.chain).__name__}")
             if self.chain.is_identity:
                 put(self, "chain", None)
+            else:  # a tone above Nyquist or a pink floor from 0 Hz: refused now, not after a run
+                self.chain.check_rate(self.fs, self.n_samples)
         if self.sensor.location == "housing" and self.system.housing is None:
             raise GearDesignError("sensor location 'housing' needs system.housing; got None "
                                   "(give GearSystem a Housing, or Sensor(location='pinion'))")
@@ -313,6 +311,17 @@ class Scenario:
         Scenario
         """
         return dataclasses.replace(self, **changes)
+
+    @property
+    def units(self) -> str:
+        """Unit of the recorded signal: the sensor quantity's (``Sensor.units``), scaled by
+        the chain's sensor sensitivity when it is not 1 (``"0.0102 x m/s^2"``: 10.2 mV/(m/s^2)
+        gives volts)."""
+        units = self.sensor.units
+        path = None if self.chain is None else self.chain.sensor
+        if path is not None and path.sensitivity != 1.0:
+            return f"{path.sensitivity:g} x {units}"
+        return units
 
     @property
     def n_samples(self) -> int:
@@ -424,7 +433,8 @@ class ScenarioResult:
 
     @property
     def units(self) -> str:
-        return self.scenario.sensor.units
+        """Unit of ``signal``: the sensor quantity's, times the chain's sensitivity if any."""
+        return self.scenario.units
 
     @property
     def time_start(self) -> float:

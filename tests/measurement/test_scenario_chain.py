@@ -8,7 +8,7 @@ import pytest
 import geardyn
 from geardyn import GearDesignError, signals
 from geardyn.config import parse_simulation_config, parse_simulation_text
-from geardyn.measurement import MeasurementChain, SpeedFluctuation, ToneLine
+from geardyn.measurement import ColouredNoise, MeasurementChain, SpeedFluctuation, ToneLine
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
 
@@ -85,3 +85,60 @@ def test_bad_chain_tables_are_refused(text, words):
     with pytest.raises(GearDesignError) as info:
         parse_simulation_text(text, "rig.toml")
     assert words in str(info.value) and "rig.toml" in str(info.value)
+
+
+def test_simulate_analyses_a_fluctuating_speed_along_the_shaft_angle():
+    # geardyn simulate / study.run_case: with a speed fluctuation the TSA follows the shaft's
+    # revolutions (from the integrated angle), as a tacho would. A 1 % speed oscillation at
+    # 7.5 Hz (order 0.25 of 30 Hz) swings the pinion angle by 0.01 x 30 / 7.5 = 0.04 rad, the
+    # mesh phase by 23 x 0.04 = 0.92 rad: a constant-speed average keeps J0(0.92) = 0.799 of
+    # the mesh order (phase modulation), the angle-following one all of it.
+    from scipy.special import j0
+
+    from geardyn.study import analyze_signal, run_case
+
+    drifting = run_case("drift", parse_simulation_text(
+        "[simulation]\nduration = 1.0\n[chain.speed]\nperiodic_amplitude = 0.01\n"
+        "periodic_order = 0.25\n", "drift.toml"))
+    steady = run_case("steady", parse_simulation_text("[simulation]\nduration = 1.0\n",
+                                                      "steady.toml"))
+
+    def mesh_order(analysis):
+        return analysis.tsa.order_amplitudes()[23]
+
+    kept = mesh_order(drifting.analysis) / mesh_order(steady.analysis)
+    constant = analyze_signal(drifting.signal, drifting.fs, 30.0, 23,
+                              time_start=drifting.time_start)
+    assert kept == pytest.approx(1.0, abs=0.01)
+    assert mesh_order(constant) / mesh_order(steady.analysis) == pytest.approx(
+        j0(23 * 0.01 * 30.0 / 7.5), rel=0.02)
+    # the key-phasor is stored beside the signal (geardyn analyze RUN.nc --tacho tacho)
+    assert drifting.companions["tacho"][1] == "V" and "tacho" not in steady.companions
+
+
+@pytest.mark.parametrize("chain, message", [
+    # a tone at or above fs / 2 = 25.6 kHz cannot be in a 51.2 kHz record
+    (MeasurementChain(tones=[ToneLine(30000.0, -20.0)]),
+     "chain.tones[0].frequency_hz must be < fs / 2 = 25600 Hz; got 30000.0"),
+    # pink noise (exponent 1, the default) from 0 Hz: its PSD f^-1 has no finite power
+    (MeasurementChain(noise=ColouredNoise(level_db=-40.0)),
+     "chain.noise.band_hz[0] must be > 0 Hz for exponent 1"),
+    # a 5 Hz-wide band in a 0.01 s record (DFT bins every 100 Hz) holds no bin
+    (MeasurementChain(noise=ColouredNoise(level_db=-40.0, band_hz=(1010.0, 1015.0))),
+     "chain.noise.band_hz must hold a DFT bin of the record (512 samples"),
+])
+def test_a_chain_the_record_cannot_hold_is_refused_before_the_run(chain, message):
+    with pytest.raises(GearDesignError) as caught:
+        geardyn.Scenario(duration=0.01, chain=chain)
+    assert message in str(caught.value)
+
+
+def test_the_sensor_sensitivity_is_in_the_signal_units():
+    # SensorPath.sensitivity: 0.0102 V per m/s^2 (100 mV/g): the record is in volts, not m/s^2
+    from geardyn.measurement import SensorPath
+
+    chain = MeasurementChain(sensor=SensorPath(sensitivity=0.0102))
+    plain = geardyn.Scenario(duration=0.02, settle=0.0).run()
+    scaled = geardyn.Scenario(duration=0.02, settle=0.0, chain=chain).run()
+    assert scaled.units == "0.0102 x m/s^2" and plain.units == "m/s^2"
+    np.testing.assert_allclose(scaled.signal, 0.0102 * plain.signal, rtol=1e-12)

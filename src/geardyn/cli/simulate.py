@@ -116,7 +116,9 @@ def simulate(
                 parse_simulation_config(data, source=f"{cfg.source} with {given}"),
                 source=cfg.source,
             )
-        system = cfg.build()[0]
+        # the whole Scenario, so that its checks (a chain part the record cannot hold, a
+        # housing sensor without a housing) refuse the config now, not after its simulation
+        system = cfg.scenario().system
         _require_analysable(cfg, system, "--duration" if duration is not None else None)
         loaded.append((config.stem, cfg))
     from geardyn.cli.demo import progress_bar

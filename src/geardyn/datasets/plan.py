@@ -23,7 +23,7 @@ from geardyn._validate import require_memory
 from geardyn.config import fault_types
 from geardyn.datasets.spec import AXES, Random, SweepSpec
 
-__all__ = ["Plan", "Task", "check_plan", "count_samples", "plan_sweep"]
+__all__ = ["Plan", "Task", "check_plan", "count_samples", "plan_sweep", "split_operating"]
 
 _OPERATING = ("pinion_speed_rpm", "pinion_torque", "friction_coefficient")
 # memory of the plan per sample while it is built: its label row (a dict of ~15 entries) and
@@ -145,7 +145,8 @@ def _base(spec: SweepSpec) -> tuple[dict[str, float], dict[str, Any]]:
     from geardyn.config import parse_simulation_config
 
     system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
-    return {k: _label_value(getattr(system, k)) for k in operating_axes()}, _plain(system)
+    return ({k: _label_value(getattr(system, k)) for k in operating_axes() if "." not in k},
+            _plain(system))
 
 
 def _label_value(value: Any) -> float:
@@ -158,8 +159,31 @@ def _label_value(value: Any) -> float:
 
 
 def operating_axes() -> tuple[str, ...]:
-    """The swept system fields: every axis of ``AXES`` but the noise level, in ``AXES`` order."""
+    """The axes of a simulation: every axis of ``AXES`` but the noise level, in ``AXES`` order
+    (``GearSystem`` fields, then ``errors.*`` and ``chain.*``: ``split_operating``)."""
     return tuple(k for k in AXES if k != "snr_db")
+
+
+def split_operating(operating: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """A task's operating values as (``GearSystem`` fields, ``errors.*`` / ``chain.*`` axes).
+
+    Parameters
+    ----------
+    operating : dict
+        ``Task.operating``.
+
+    Returns
+    -------
+    (dict, dict)
+
+    Examples
+    --------
+    >>> from geardyn.datasets.plan import split_operating
+    >>> split_operating({"pinion_torque": 20.0, "chain.noise.level_db": -40.0})
+    ({'pinion_torque': 20.0}, {'chain.noise.level_db': -40.0})
+    """
+    nested = {k: v for k, v in operating.items() if "." in k}
+    return {k: v for k, v in operating.items() if k not in nested}, nested
 
 
 def _count(value: Any) -> int:
@@ -254,7 +278,7 @@ def plan_sweep(spec: SweepSpec) -> Plan:
                                "combination": len(tasks), "replicate": replicate,
                                "snr_db": float(snr),
                                "fault_types": "+".join(f["type"] for f in faults) or "none"}
-                        row.update({k: float(chosen.get(k, base[k])) for k in columns})
+                        row.update({k: float(chosen[k] if k in chosen else base[k]) for k in columns})
                         present = {f["type"]: f for f in faults}
                         for kind, names in fault_columns.items():
                             for name in names:
@@ -316,16 +340,17 @@ def check_plan(plan: Plan) -> None:
                 check_faults(system.pair, built)
             except GearDesignError as exc:
                 raise GearDesignError(f"{where} with {_fields(task.faults)}: {exc}") from None
-        op = tuple(sorted(task.operating.items()))
+        fields, _ = split_operating(task.operating)  # errors.*, chain.*: checked by the spec
+        op = tuple(sorted(fields.items()))
         if op not in seen_operating:
             seen_operating.add(op)
             try:
-                run = dataclasses.replace(system, **task.operating)
+                run = dataclasses.replace(system, **fields)
                 if k_mean is None:  # the healthy record's mean: faults only lower it
                     k_mean = mesh_stiffness(system.pair).mean
                 check_load(run, k_mean)
             except GearDesignError as exc:
-                given = ", ".join(f"{k} = {v:g}" for k, v in task.operating.items())
+                given = ", ".join(f"{k} = {v:g}" for k, v in fields.items())
                 raise GearDesignError(f"{spec.source}: axes ({given}): {exc}") from None
 
 

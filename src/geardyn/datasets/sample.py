@@ -178,17 +178,22 @@ def _base(spec: SweepSpec):
 def task_scenario(spec: SweepSpec, task: Task):
     """The :class:`geardyn.Scenario` of one task: the base with the task's operating point and
     faults, noise-free (each sample adds its own)."""
+    from geardyn.datasets.plan import split_operating
+    from geardyn.datasets.spec import apply_nested_axes
     from geardyn.faults import FAULT_KINDS
 
     base = _base(spec)
-    system = base.system
-    if task.operating:
-        system = dataclasses.replace(system, **task.operating)
+    system, chain = base.system, base.chain
+    fields, nested = split_operating(task.operating)
+    if fields:
+        system = dataclasses.replace(system, **fields)
+    if nested:  # errors.* and chain.* axes: the sample's gear errors and measurement chain
+        system, chain = apply_nested_axes(system, chain, nested)
     faults = []
     for fault in task.faults:
         kwargs = dict(fault)
         faults.append(FAULT_KINDS[kwargs.pop("type")](**kwargs))
-    return base.replace(system=system, faults=tuple(faults))
+    return base.replace(system=system, faults=tuple(faults), chain=chain)
 
 
 def simulate_task(spec: SweepSpec, task: Task) -> list[SampleResult]:

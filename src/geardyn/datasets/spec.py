@@ -6,7 +6,10 @@ A sweep spec is a simulation config (``geardyn simulate``: ``[gears]``, ``[syste
     [dataset]      name, seed, duration, fs, settle, samples_per_combination,
                    signals, indicators, dtype
     [axes]         pinion_speed_rpm, pinion_torque, friction_coefficient, snr_db, and any other
-                   GearSystem field with a range (bearing_stiffness, mesh_damping_ratio...)
+                   GearSystem field with a range (bearing_stiffness, mesh_damping_ratio...);
+                   gear errors errors.<field> (errors.gear_runout...) and the measurement
+                   chain's parts chain.<part>.<field> (chain.speed.drift_std,
+                   chain.noise.level_db...), each a label column of its own
     [[cases]]      label, and its faults:
     [[cases.faults]]  type = "crack" | "pit" | "missing", plus that fault's fields
 
@@ -20,6 +23,7 @@ bad spec is refused before any work starts.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -80,8 +84,91 @@ def _axes() -> dict[str, tuple[tuple, str]]:
         if check[0] == "real_or_list":  # swept as one number
             check = ("real", *check[1:])
         out[name] = (check, fields[name].unit)
+    out.update(_nested_axes())
     snr = params(Noise)["snr_db"]
     out["snr_db"] = (snr.config_check(), snr.unit)
+    return out
+
+
+def _unit(name: str) -> str:
+    for suffix, unit in (("_hz", "Hz"), ("_deg", "deg"), ("_db", "dB"), ("_runout", "m"),
+                         ("_eccentricity", "m"), ("_time_constant", "s")):
+        if name.endswith(suffix):
+            return unit
+    return "-"
+
+
+def nested_axis_classes() -> dict[str, type]:
+    """``{"errors": GearErrors, "chain.speed": SpeedFluctuation, ...}``: the specs whose scalar
+    fields are sweep axes ``errors.<field>`` and ``chain.<part>.<field>`` (the chain's parts
+    of which there is one; its lists of lines are not swept)."""
+    from geardyn.dynamics.errors import GearErrors
+    from geardyn.measurement.tables import _SINGLE
+
+    return {"errors": GearErrors, **{f"chain.{part}": cls for part, cls in _SINGLE.items()}}
+
+
+_INT_BOUNDS = {"lowpass_order": (1, 16)}  # SensorPath's
+
+
+def _nested_axes() -> dict[str, tuple[tuple, str]]:
+    """The gear errors' and the chain parts' number fields as axes. Their ranges are checked by
+    building the spec with each value (``SweepSpec._check_nested_axes``), so the check here
+    is only the kind of number."""
+    out = {}
+    for prefix, cls in nested_axis_classes().items():
+        for f in dataclasses.fields(cls):
+            kind = str(f.type).split(" ")[0]
+            if kind in ("float", "int"):
+                # an int field's bounds here too, so that a fraction is refused with them
+                check = (("int", *_INT_BOUNDS[f.name], "[") if kind == "int"
+                         else ("real", None, None, "["))
+                out[f"{prefix}.{f.name}"] = (check, _unit(f.name))
+    return out
+
+
+def _refuse_varied_base(source: str, base: Mapping) -> None:
+    """A list or random draw in the base's [system.errors] or [chain.<part>] table would be
+    read as one value: point to the axis that varies it."""
+    tables = {}
+    system = base.get("system", {})
+    if isinstance(system, Mapping) and isinstance(system.get("errors"), Mapping):
+        tables["errors"] = system["errors"]
+    chain = base.get("chain", {})
+    if isinstance(chain, Mapping):
+        tables.update({f"chain.{part}": table for part, table in chain.items()
+                       if isinstance(table, Mapping)})
+    for prefix, table in tables.items():
+        for key, value in table.items():
+            axis = f"{prefix}.{key}"
+            if axis in AXES and isinstance(value, (list, tuple, Mapping)):
+                where = "system.errors" if prefix == "errors" else prefix
+                raise GearDesignError(
+                    f"{source}: [{where}] {key} must be one number (the base of every sample); "
+                    f"got {value!r}: to vary it over the samples, make it an axis: [axes] "
+                    f"{axis} = {_values_hint(value)}")
+
+
+def _values_hint(value: Any) -> str:
+    if isinstance(value, Mapping):
+        return "{" + ", ".join(f"{k} = {v!r}" for k, v in value.items()) + "}"
+    return repr(list(value))
+
+
+def _flatten_axes(axes: Mapping) -> dict[str, Any]:
+    """``[axes] errors.pinion_runout = ...`` and ``chain.speed.drift_std = ...`` arrive from
+    TOML as nested tables: their leaves (a value, a list or a random draw) get dotted keys."""
+    out: dict[str, Any] = {}
+    for key, value in axes.items():
+        if key in ("errors", "chain") and isinstance(value, Mapping):
+            for sub, inner in value.items():
+                name = f"{key}.{sub}"
+                if key == "chain" and isinstance(inner, Mapping) and "random" not in inner:
+                    out.update({f"{name}.{leaf}": v for leaf, v in inner.items()})
+                else:
+                    out[name] = inner
+        else:
+            out[key] = value
     return out
 
 
@@ -343,19 +430,22 @@ class SweepSpec:
 
         if not isinstance(self.axes, Mapping):
             raise _path_error(src, "axes", f"must be a table; got {self.axes!r}")
-        _check_keys(src, "axes", self.axes, tuple(AXES))
-        put(self, "axes", {key: _normalise_values(src, f"axes.{key}", self.axes[key], AXES[key][0])
-                           for key in AXES if key in self.axes})
+        axes = _flatten_axes(self.axes)
+        _check_keys(src, "axes", axes, tuple(AXES))
+        put(self, "axes", {key: _normalise_values(src, f"axes.{key}", axes[key], AXES[key][0])
+                           for key in AXES if key in axes})
 
         if not isinstance(self.base, Mapping):
             raise _path_error(src, "base", f"must be a mapping of tables; got {self.base!r}")
         _check_keys(src, "", self.base, _BASE_TABLES)
+        _refuse_varied_base(src, self.base)
         # The simulate config's parser checks the base tables (keys, types, ranges, typos).
         config = parse_simulation_config(dict(self.base), source=src)
         put(self, "base", {k: v for k, v in config.to_dict().items() if k in _BASE_TABLES})
 
         put(self, "cases", self._normalise_cases(self.cases))
         self._check_sampling()
+        self._check_nested_axes(config)
 
     # -- validation helpers --------------------------------------------------------------------
     def _normalise_cases(self, cases: Any) -> tuple[FaultCase, ...]:
@@ -425,6 +515,27 @@ class SweepSpec:
                                   f"revolution ({rev:g} s at {min(speeds):g} rpm) when indicators "
                                   f"are stored; got {self.duration!r}")
 
+    def _check_nested_axes(self, config) -> None:
+        """The base chain, and every value of an ``errors.*`` or ``chain.*`` axis (a grid's
+        values, a draw's bounds), built into the base system or chain they change: the specs'
+        own checks (ranges, errors need the extended contact, a tone below fs / 2, a noise band
+        with a bin) refuse a value now, naming the axis, rather than as failed samples."""
+        system, chain = config.build_system(), config.build_chain()
+        n = max(1, round(self.duration * self.fs))
+        if chain is not None and not chain.is_identity:
+            try:
+                chain.check_rate(self.fs, n)
+            except GearDesignError as exc:
+                raise GearDesignError(f"{self.source}: [chain] {exc}") from None
+        for key, value in self.axes.items():
+            if not key.startswith(("errors.", "chain.")):
+                continue
+            for v in self.axis_values(key) or ():
+                try:
+                    apply_nested_axes(system, chain, {key: v}, fs=self.fs, n=n)
+                except GearDesignError as exc:
+                    raise GearDesignError(f"{self.source}: axes.{key} = {v!r}: {exc}") from None
+
     def axis_values(self, key: str) -> list[Any] | None:
         """Bounds-relevant values of an axis (draw bounds for a Random), None if not swept.
 
@@ -484,6 +595,63 @@ class SweepSpec:
         """SHA-256 of the normalised spec: a store written by another spec is refused."""
         text = json.dumps(self.to_dict(), sort_keys=True, allow_nan=True)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def apply_nested_axes(system, chain, values: Mapping[str, Any], *, fs: float | None = None,
+                      n: int | None = None):
+    """The system and chain with the values of ``errors.*`` and ``chain.*`` axes set.
+
+    Parameters
+    ----------
+    system : GearSystem
+        The base system (its ``errors``, or none).
+    chain : MeasurementChain or None
+        The base chain (a part not in it starts from its defaults).
+    values : mapping
+        Axis name -> value, e.g. ``{"errors.gear_runout": 2e-6, "chain.speed.drift_std": 1e-3}``;
+        other names are left out.
+    fs, n : float and int, optional
+        Sampling rate [Hz] and record length: the chain is then checked against them
+        (``MeasurementChain.check_rate``).
+
+    Returns
+    -------
+    (GearSystem, MeasurementChain or None)
+
+    Examples
+    --------
+    >>> import geardyn
+    >>> from geardyn.datasets.spec import apply_nested_axes
+    >>> system, chain = apply_nested_axes(geardyn.reference_system(), None,
+    ...                                   {"errors.gear_runout": 2e-6,
+    ...                                    "chain.speed.drift_std": 1e-3})
+    >>> system.errors.gear_runout, chain.speed.drift_std
+    (2e-06, 0.001)
+    """
+    from geardyn.dynamics.errors import GearErrors
+    from geardyn.measurement.chain import MeasurementChain
+
+    classes = nested_axis_classes()
+    errors = {k.split(".", 1)[1]: v for k, v in values.items() if k.startswith("errors.")}
+    if errors:
+        base = system.errors if system.errors is not None else GearErrors()
+        system = dataclasses.replace(system, errors=dataclasses.replace(base, **errors))
+    parts: dict[str, dict[str, Any]] = {}
+    for key, v in values.items():
+        if key.startswith("chain."):
+            _, part, name = key.split(".")
+            parts.setdefault(part, {})[name] = v
+    if parts:
+        chain = chain if chain is not None else MeasurementChain()
+        changed = {}
+        for part, fields in parts.items():
+            current = getattr(chain, part)
+            changed[part] = (dataclasses.replace(current, **fields) if current is not None
+                             else classes[f"chain.{part}"](**fields))
+        chain = dataclasses.replace(chain, **changed)
+        if fs is not None and n is not None and not chain.is_identity:
+            chain.check_rate(fs, n)
+    return system, chain
 
 
 def parse_spec(mapping: Mapping[str, Any], source: str = "<spec>") -> SweepSpec:

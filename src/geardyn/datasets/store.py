@@ -57,6 +57,18 @@ def n_time(spec: SweepSpec) -> int:
     return int(round(spec.duration * spec.fs))
 
 
+def _signal_units(spec: SweepSpec, name: str) -> str:
+    """A stored signal's unit; the sensor signal's is scaled by the chain's sensitivity (the
+    per-sample label column when that is an axis)."""
+    units = SIGNALS[name]
+    if name != "acceleration":
+        return units
+    if "chain.sensor.sensitivity" in spec.axes:
+        return f"chain.sensor.sensitivity x {units}"
+    sensitivity = spec.base.get("chain", {}).get("sensor", {}).get("sensitivity", 1.0)
+    return units if sensitivity == 1.0 else f"{sensitivity:g} x {units}"
+
+
 def _template(plan: Plan):
     import dask.array as da
     import xarray as xr
@@ -70,7 +82,7 @@ def _template(plan: Plan):
     # unwritten chunks read as the fill value (NaN, status 0 = pending, error "").
     for name in spec.signals:
         data[name] = (("sample", "time"), da.full((n, nt), np.nan, dtype=dtype, chunks=(1, nt)),
-                      {"units": SIGNALS[name]})
+                      {"units": _signal_units(spec, name)})
     for name in spec.indicators:
         data[name] = ("sample", da.full(n, np.nan, chunks=SCALAR_CHUNK), {"long_name": name})
     data["status"] = ("sample", da.zeros(n, dtype=np.int8, chunks=SCALAR_CHUNK),

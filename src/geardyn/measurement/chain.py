@@ -117,6 +117,57 @@ class MeasurementChain:
                 and not self.tones and self.impulses is None and self.sensor is None
                 and self.noise is None)
 
+    def check_rate(self, fs: float, n: int) -> None:
+        """Refuse, before anything is simulated, a part that a record of ``n`` samples at ``fs``
+        cannot hold: a tone or a ring at or above fs / 2, a noise band beyond fs / 2, starting
+        at 0 Hz with a coloured exponent, or holding no DFT bin of the record.
+
+        Parameters
+        ----------
+        fs : float
+            Sampling rate of the record [Hz].
+        n : int
+            Samples in the record.
+
+        Raises
+        ------
+        GearDesignError
+            Naming the part's key path (``chain.tones[0].frequency_hz``...), the allowed range
+            and the value.
+
+        Examples
+        --------
+        >>> import geardyn
+        >>> from geardyn.measurement import ColouredNoise, MeasurementChain
+        >>> pink = MeasurementChain(noise=ColouredNoise(level_db=-40.0, exponent=1.0))
+        >>> try:
+        ...     pink.check_rate(25600.0, 25600)
+        ... except geardyn.GearDesignError as exc:
+        ...     print(str(exc)[:37])
+        chain.noise.band_hz[0] must be > 0 Hz
+        """
+        from geardyn.measurement.sources import _band
+
+        nyquist = fs / 2.0
+        for i, tone in enumerate(self.tones):
+            if not tone.frequency_hz < nyquist:
+                raise GearDesignError(f"chain.tones[{i}].frequency_hz must be < fs / 2 = "
+                                      f"{nyquist:g} Hz; got {tone.frequency_hz!r}")
+        if self.impulses is not None and not self.impulses.ring_hz < nyquist:
+            raise GearDesignError(f"chain.impulses.ring_hz must be < fs / 2 = {nyquist:g} Hz; "
+                                  f"got {self.impulses.ring_hz!r}")
+        if self.noise is not None:
+            try:
+                low, high = _band(self.noise, fs)
+            except GearDesignError as exc:
+                raise GearDesignError(f"chain.{exc}") from None
+            resolution = fs / n
+            first = math.ceil(max(low, resolution * (1.0 - 1e-12)) / resolution - 1e-9)
+            if first * resolution > high * (1.0 + 1e-12):
+                raise GearDesignError(
+                    f"chain.noise.band_hz must hold a DFT bin of the record ({n} samples at "
+                    f"fs = {fs:g} Hz: bins every {resolution:g} Hz); got ({low:g}, {high:g}) Hz")
+
     def labels(self) -> dict[str, Any]:
         """The parts that are on, flat (dataset labels).
 

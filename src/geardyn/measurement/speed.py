@@ -25,7 +25,8 @@ import numpy as np
 
 from geardyn._validate import require_in_range, require_int, require_positive, require_real
 
-__all__ = ["SpeedFluctuation", "angle_from_speed", "pulse_signal", "speed_ratio"]
+__all__ = ["SpeedFluctuation", "angle_from_speed", "pulse_signal", "revolution_times",
+           "speed_ratio"]
 
 
 @dataclass(frozen=True)
@@ -112,6 +113,44 @@ def angle_from_speed(ratio: np.ndarray, fs: float, omega_nominal: float,
     ratio = np.asarray(ratio, dtype=float)
     steps = 0.5 * (ratio[1:] + ratio[:-1]) * (omega_nominal / fs)
     return start_angle + np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def revolution_times(angle, fs: float, ratio: float = 1.0) -> np.ndarray:
+    """Times at which a shaft completes each whole turn, from the pinion angle at the samples.
+
+    The exact once-per-revolution references of a simulated record (what an ideal tacho on that
+    shaft gives): the shaft angle is ``ratio`` x the pinion angle (1 for the pinion, z_p / z_g
+    for the gear), each crossing of a multiple of 2 pi interpolated linearly between samples.
+
+    Parameters
+    ----------
+    angle : array_like (n,)
+        Pinion angle at each sample [rad], increasing (``Response.pinion_angle``).
+    fs : float
+        Sampling rate [Hz].
+    ratio : float
+        Shaft angle / pinion angle [-].
+
+    Returns
+    -------
+    ndarray
+        Times [s from the first sample] of every whole turn within the record, for the
+        ``pulses`` of ``geardyn.study.analyze_signal`` or ``signals.tsa(..., tacho=...)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from geardyn.measurement.speed import revolution_times
+    >>> fs = 1000.0
+    >>> angle = 2 * np.pi * 10.0 * np.arange(1000) / fs      # 10 Hz: a turn every 0.1 s
+    >>> np.round(revolution_times(angle, fs, ratio=0.5), 6).tolist()  # a shaft at 5 Hz
+    [0.0, 0.2, 0.4, 0.6, 0.8]
+    """
+    theta = np.asarray(angle, dtype=float) * float(ratio) / (2.0 * math.pi)
+    first = math.ceil(theta[0] - 1e-9)
+    last = math.floor(theta[-1] + 1e-9)
+    turns = np.arange(first, last + 1, dtype=float)
+    return np.interp(turns, theta, np.arange(theta.size) / float(fs))
 
 
 def pulse_signal(angle: np.ndarray, high: float = 5.0, duty: float = 0.1) -> np.ndarray:

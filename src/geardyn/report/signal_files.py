@@ -60,7 +60,7 @@ def write_case_signals(out: Path, cases: Mapping[str, Any]) -> list[Path]:
         }
         quantity = sim.sensor_quantity
         paths.append(write_signal(Path(out) / f"{name}.nc", case.signal, case.fs, case=name,
-                                  name=quantity, units=sim.units,
+                                  name=quantity, units=case.units,
                                   long_name=f"{sim.sensor_location} bearing {quantity}",
                                   attrs=attrs, companions=case.companions,
                                   time_start=case.time_start))
