@@ -278,7 +278,8 @@ def plan_sweep(spec: SweepSpec) -> Plan:
                                "combination": len(tasks), "replicate": replicate,
                                "snr_db": float(snr),
                                "fault_types": "+".join(f["type"] for f in faults) or "none"}
-                        row.update({k: float(chosen[k] if k in chosen else base[k]) for k in columns})
+                        row.update({k: float(chosen[k] if k in chosen else base[k])
+                                    for k in columns})
                         present = {f["type"]: f for f in faults}
                         for kind, names in fault_columns.items():
                             for name in names:

@@ -527,7 +527,7 @@ class SweepSpec:
                 chain.check_rate(self.fs, n)
             except GearDesignError as exc:
                 raise GearDesignError(f"{self.source}: [chain] {exc}") from None
-        for key, value in self.axes.items():
+        for key in self.axes:
             if not key.startswith(("errors.", "chain.")):
                 continue
             for v in self.axis_values(key) or ():
