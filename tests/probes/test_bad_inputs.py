@@ -32,8 +32,20 @@ from geardyn import (
     tooth_compliance,
 )
 from geardyn import signals as sg
+from geardyn.calibration import Parameter, Rig, calibrate, line_features, tsa_mesh_retention
 from geardyn.dynamics.housing import Housing
 from geardyn.faults import check_faults, parse_fault
+from geardyn.measurement import (
+    ColouredNoise,
+    ImpulsiveNoise,
+    MeasurementChain,
+    SensorPath,
+    ShaftLine,
+    SpeedFluctuation,
+    ToneLine,
+    apply_chain,
+)
+from geardyn.measurement.compare import compare
 
 NAN, INF = math.nan, math.inf
 # a fixed limit, so that the size refusals do not depend on this machine's memory
@@ -51,7 +63,11 @@ def ctx():
     t = np.arange(int(0.2 * fs)) / fs
     x = np.sin(2 * np.pi * 690.0 * t) + 0.1 * np.sin(2 * np.pi * 30.0 * t)
     response = simulate(system, 0.01, stiffness=record, settle=0.0)
+    rig_fs = 25600.0
+    rig_t = np.arange(int(rig_fs)) / rig_fs  # a 23/46 rig's mesh line at 766 Hz, 1 s
+    rig_x = np.sin(2 * np.pi * 766.0 * rig_t) + 0.01 * np.sin(2 * np.pi * 733.0 * rig_t)
     return SimpleNamespace(system=system, pair=pair, pinion=pair.pinion, record=record,
+                           rig_fs=rig_fs, rig_t=rig_t, rig_x=rig_x,
                            other_record=mesh_stiffness(other, points_per_mesh=20),
                            gear_fault_record=mesh_stiffness(
                                pair, points_per_mesh=8, revolutions=1,
@@ -272,6 +288,93 @@ API = [
         location="housing"), "damping_ratio"),
     ("default-settle-of-a-frozen-mesh", lambda c: simulate(dataclasses.replace(
         c.system, pinion_speed_rpm=1e-6), 0.01, stiffness=c.record), "settle"),
+    # --- issue 17's surface (gear errors, the measurement chain, calibration, compare) and
+    #     issue 15's integrator, probed on the integrated product
+    ("errors-runout-negative", lambda c: geardyn.GearErrors(pinion_runout=-1e-6),
+     "pinion_runout"),
+    ("errors-runout-nan", lambda c: geardyn.GearErrors(gear_runout=NAN), "gear_runout"),
+    ("errors-phase-text", lambda c: geardyn.GearErrors(gear_runout_phase_deg="90"),
+     "gear_runout_phase_deg"),
+    ("errors-pitch-a-number", lambda c: geardyn.GearErrors(pinion_pitch=1e-6), "pinion_pitch"),
+    ("errors-pitch-5-of-23-teeth", lambda c: geardyn.reference_system(
+        errors=geardyn.GearErrors(pinion_pitch=[1e-6] * 5)), "pinion_pitch"),
+    ("errors-pitch-1-mm", lambda c: geardyn.GearErrors(gear_pitch=[1e-3]), "gear_pitch[0]"),
+    ("errors-as-a-dict", lambda c: geardyn.reference_system(errors={"pinion_runout": 1e-6}),
+     "errors"),
+    ("errors-with-geometric-contact", lambda c: geardyn.reference_system(
+        contact="geometric", errors=geardyn.GearErrors(pinion_runout=1e-6)), "contact"),
+    ("speed-drift-negative", lambda c: SpeedFluctuation(drift_std=-0.1), "drift_std"),
+    ("speed-amplitude-100-percent", lambda c: SpeedFluctuation(periodic_amplitude=1.0),
+     "periodic_amplitude"),
+    ("speed-time-constant-zero", lambda c: SpeedFluctuation(drift_std=1e-3,
+                                                            drift_time_constant=0.0),
+     "drift_time_constant"),
+    ("tone-negative-frequency", lambda c: ToneLine(-5.0), "frequency_hz"),
+    ("tone-level-nan", lambda c: ToneLine(50.0, NAN), "level_db"),
+    ("shaft-line-on-a-wheel", lambda c: ShaftLine("wheel"), "shaft"),
+    ("shaft-line-order-0", lambda c: ShaftLine("pinion", 0.0), "order"),
+    ("noise-band-reversed", lambda c: ColouredNoise(band_hz=(100.0, 10.0)), "band_hz"),
+    ("noise-exponent-text", lambda c: ColouredNoise(exponent="pink"), "exponent"),
+    ("impulses-rate-zero", lambda c: ImpulsiveNoise(rate_hz=0.0), "rate_hz"),
+    ("impulses-critically-damped", lambda c: ImpulsiveNoise(damping_ratio=1.0), "damping_ratio"),
+    ("sensor-sensitivity-zero", lambda c: SensorPath(sensitivity=0.0), "sensitivity"),
+    ("sensor-quality-factor-0.1", lambda c: SensorPath(quality_factor=0.1), "quality_factor"),
+    ("chain-speed-of-wrong-type", lambda c: MeasurementChain(speed=ToneLine()), "speed"),
+    ("chain-tones-a-dict", lambda c: MeasurementChain(tones={"frequency_hz": 50.0}), "tones"),
+    ("scenario-chain-a-dict", lambda c: geardyn.Scenario(chain={"speed": {}}), "chain"),
+    ("scenario-tone-above-nyquist", lambda c: geardyn.Scenario(
+        chain=MeasurementChain(tones=[ToneLine(30000.0)])), "chain.tones[0].frequency_hz"),
+    ("scenario-pink-floor-from-0-hz", lambda c: geardyn.Scenario(
+        chain=MeasurementChain(noise=ColouredNoise(-40.0))), "chain.noise.band_hz[0]"),
+    ("apply-chain-angle-shape", lambda c: apply_chain(MeasurementChain(), c.rig_x, c.rig_fs,
+                                                      c.rig_t[:10], gear_ratio=2.0),
+     "pinion_angle"),
+    ("apply-chain-on-silence", lambda c: apply_chain(MeasurementChain(tones=[ToneLine()]),
+                                                     np.zeros(100), c.rig_fs, np.arange(100.0),
+                                                     gear_ratio=2.0), "signal"),
+    ("apply-chain-seed-negative", lambda c: apply_chain(MeasurementChain(), c.rig_x, c.rig_fs,
+                                                        c.rig_t, gear_ratio=2.0, seed=-1),
+     "seed"),
+    ("speed-ratio-negative", lambda c: simulate(c.system, 0.01, stiffness=c.record,
+                                                speed_ratio=-np.ones(512)), "speed_ratio"),
+    ("speed-ratio-length", lambda c: simulate(c.system, 0.01, stiffness=c.record,
+                                              speed_ratio=np.ones(10)), "speed_ratio"),
+    ("speed-ratio-nan", lambda c: simulate(c.system, 0.01, stiffness=c.record,
+                                           speed_ratio=np.full(512, NAN)), "speed_ratio"),
+    ("integrator-unknown", lambda c: simulate(c.system, 0.01, stiffness=c.record,
+                                              integrator="euler"), "integrator"),
+    ("batch-integrator-unknown", lambda c: simulate_batch([c.system], 0.01, stiffness=c.record,
+                                                          integrator="euler"), "integrator"),
+    ("stiffness-options-model", lambda c: geardyn.scenario.StiffnessOptions(model="bem"),
+     "model"),
+    ("calibration-parameter-unknown", lambda c: Parameter("bearing_stifness", 1e7, 1e9),
+     "bearing_stifness"),
+    ("calibration-bounds-reversed", lambda c: Parameter("mesh_damping_ratio", 0.2, 0.01),
+     "high"),
+    ("calibration-bound-nan", lambda c: Parameter("mesh_damping_ratio", NAN, 0.1), "low"),
+    ("rig-of-text", lambda c: Rig("reference"), "system"),
+    ("rig-sensor-direction-nan", lambda c: Rig(c.system, NAN), "sensor_direction_deg"),
+    ("calibrate-no-parameters", lambda c: calibrate(c.rig_x, Rig(c.system), [], fs=c.rig_fs),
+     "parameters"),
+    ("calibrate-parameter-as-text", lambda c: calibrate(c.rig_x, Rig(c.system),
+                                                        ["mesh_damping_ratio"], fs=c.rig_fs),
+     "parameters"),
+    ("line-features-too-short-for-sidebands", lambda c: line_features(c.rig_x[:100], c.rig_fs,
+                                                                     766.0, (23, 46)), "signal"),
+    ("line-features-teeth-zero", lambda c: line_features(c.rig_x, c.rig_fs, 766.0, (0, 46)),
+     "teeth[0]"),
+    ("line-features-harmonic-0", lambda c: line_features(c.rig_x, c.rig_fs, 766.0, (23, 46),
+                                                         harmonics=(0, 1)), "harmonics[0]"),
+    ("line-features-above-nyquist", lambda c: line_features(c.rig_x, c.rig_fs, 20000.0,
+                                                            (23, 46)), "frequencies"),
+    ("line-features-method-unknown", lambda c: line_features(c.rig_x, c.rig_fs, 766.0, (23, 46),
+                                                             method="fft"), "method"),
+    ("retention-speed-negative", lambda c: tsa_mesh_retention(c.rig_x, c.rig_fs, -33.3, 23),
+     "shaft_frequency_hz"),
+    ("compare-teeth-text", lambda c: compare(c.rig_x, c.rig_x, c.rig_fs, c.rig_fs,
+                                             teeth=("23", 46), nominal_shaft_hz=33.3), "teeth"),
+    ("compare-fs-zero", lambda c: compare(c.rig_x, c.rig_x, 0.0, c.rig_fs, teeth=(23, 46),
+                                          nominal_shaft_hz=33.3), "fs"),
 ]
 
 
@@ -304,7 +407,17 @@ def recordings(tmp_path_factory):
         (folder / name).write_bytes(prefix + (header + "\n" + rows).encode(encoding))
         return str(folder / name)
 
+    rig_fs = 25600.0  # a 23/46 rig's record for calibrate / compare: its 766 Hz mesh line
+    rig_t = np.arange(int(0.5 * rig_fs)) / rig_fs
+    rig_x = np.sin(2 * np.pi * 766.0 * rig_t) + 0.01 * np.sin(2 * np.pi * 733.0 * rig_t)
+    rows = "".join(f"{a!r},{b!r}\n" for a, b in zip(rig_t.tolist(), rig_x.tolist(), strict=True))
+    (folder / "rig.csv").write_text("time,accel\n" + rows)
+    (folder / "rig_short.csv").write_text("time,accel\n" + "".join(rows.splitlines(True)[:200]))
+    (folder / "rig_no_rate.csv").write_text("accel\n" + "".join(f"{b!r}\n"
+                                                                 for b in rig_x.tolist()))
     names = {"ok": table("ok.csv", "time,accel"), "time_time": table("tt.csv", "time,time"),
+             "rig": str(folder / "rig.csv"), "rig_short": str(folder / "rig_short.csv"),
+             "rig_no_rate": str(folder / "rig_no_rate.csv"),
              "latin1": table("latin1.csv", "temps,accél", encoding="latin-1"),
              "utf16": table("u16.csv", "time,accel", encoding="utf-16")}
     (folder / "cut.nc").write_bytes(b"CDF\x01" + bytes(28))  # a NetCDF-3 header cut at 32 B
@@ -334,6 +447,38 @@ def _files(tmp: Path) -> SimpleNamespace:
         '{random = "uniform", low = 5.0, high = 20.0, count = 100000}\n')
     (tmp / "disk.toml").write_text(  # 1e5 samples of an hour at 51.2 kHz: 74 TB of float32
         spec.replace("0.1", "3600.0") + "samples_per_combination = 100000\n")
+    # issue 17's tables: [system.errors], [chain.*], [calibration] (the gear0 rig, spoiled)
+    rig = (Path(__file__).resolve().parents[2] / "examples" / "gear0_rig.toml").read_text()
+    bad_rigs = {
+        "rig": rig,
+        "rig_no_calibration": rig.split("[calibration]")[0],
+        "rig_parameter_typo": rig.replace('"mesh_damping_ratio"', '"mesh_damping_ratoi"'),
+        "rig_bounds_reversed": rig.replace("low = 0.01\nhigh = 0.2", "low = 0.2\nhigh = 0.01"),
+        "rig_log_bound_negative": rig.replace("low = 100.0\nhigh = 3000.0",
+                                              "low = -100.0\nhigh = 3000.0"),
+        "rig_samples_negative": rig.replace("samples = 40", "samples = -3"),
+        "rig_key_typo": rig.replace("samples = 40", "sampels = 40"),
+        "runout_1_mm": "[system.errors]\npinion_runout = 1e-3\n",
+        "pitch_2_of_23": "[system.errors]\npinion_pitch = [1e-6, 2e-6]\n",
+        "errors_key_typo": "[system.errors]\npinion_runot = 1e-6\n",
+        "errors_geometric": '[system]\ncontact = "geometric"\n[system.errors]\n'
+                            "pinion_runout = 1e-6\n",
+        "drift_negative": "[chain.speed]\ndrift_std = -1.0\n",
+        "band_one_edge": "[chain.noise]\nlevel_db = -40.0\nband_hz = [10.0]\n",
+        "pink_from_0_hz": "[chain.noise]\nlevel_db = -40.0\n",
+        "tone_above_nyquist": "[[chain.tones]]\nfrequency_hz = 30000.0\n",
+        "lowpass_order_0": "[chain.sensor]\nlowpass_order = 0\n",
+        "chain_speed_number": "[chain]\nspeed = 3\n",
+        "chain_table_typo": "[chain.sped]\ndrift_std = 1e-3\n",
+        "shaft_line_wheel": '[[chain.shaft_lines]]\nshaft = "wheel"\n',
+        "model_bem": '[stiffness]\nmodel = "bem"\n',
+    }
+    for name, text in bad_rigs.items():
+        (tmp / f"{name}.toml").write_text(text)
+    (tmp / "axis_runout.toml").write_text(spec + "[axes]\nerrors.gear_runout = [1e-6, 1e-3]\n")
+    (tmp / "axis_ring.toml").write_text(spec + "[axes]\nchain.impulses.ring_hz = [1e3, 3e4]\n")
+    (tmp / "base_list.toml").write_text(spec + "[chain.speed]\ndrift_std = [1e-4, 1e-3]\n")
+    (tmp / "axis_tones.toml").write_text(spec + "[axes]\nchain.tones.level_db = [-20.0]\n")
     return SimpleNamespace(**{p.stem: str(p) for p in tmp.iterdir()}, dir=str(tmp))
 
 
@@ -439,6 +584,98 @@ CLI = [
     ("analyze-out-is-a-file", lambda f: ["analyze", f.rec.ok, "--shaft-hz", "30", "--teeth", "23",
                                          "--out", f.a_file], "--out"),
     ("analyze-file-missing", lambda f: ["analyze", f.dir + "/nope.csv"], "nope.csv"),
+    # issue 17's commands and tables, issue 12's --model and cache
+    ("calibrate-rig-without-calibration", lambda f: ["calibrate", f.rec.rig, "--config",
+                                                     f.rig_no_calibration], "[calibration]"),
+    ("calibrate-parameter-typo", lambda f: ["calibrate", f.rec.rig, "--config",
+                                            f.rig_parameter_typo], "calibration.parameters[6]"),
+    ("calibrate-bounds-reversed", lambda f: ["calibrate", f.rec.rig, "--config",
+                                             f.rig_bounds_reversed], "high must be > low"),
+    ("calibrate-log-bound-negative", lambda f: ["calibrate", f.rec.rig, "--config",
+                                                f.rig_log_bound_negative], "low > 0"),
+    ("calibrate-samples-negative", lambda f: ["calibrate", f.rec.rig, "--config",
+                                              f.rig_samples_negative], "calibration.samples"),
+    ("calibrate-key-typo", lambda f: ["calibrate", f.rec.rig, "--config", f.rig_key_typo],
+     "sampels"),
+    ("calibrate-config-missing", lambda f: ["calibrate", f.rec.rig, "--config",
+                                            f.dir + "/nope.toml"], "nope.toml"),
+    ("calibrate-measured-missing", lambda f: ["calibrate", f.dir + "/nope.mat", "--config",
+                                              f.rig], "nope.mat"),
+    ("calibrate-channel-unknown", lambda f: ["calibrate", f.rec.rig, "--config", f.rig,
+                                             "--channel", "Data9"], "Data9"),
+    ("calibrate-fs-nan", lambda f: ["calibrate", f.rec.rig_no_rate, "--config", f.rig, "--fs",
+                                    "nan"], "--fs"),
+    ("calibrate-fs-zero", lambda f: ["calibrate", f.rec.rig_no_rate, "--config", f.rig, "--fs",
+                                     "0"], "--fs"),
+    ("calibrate-no-rate", lambda f: ["calibrate", f.rec.rig_no_rate, "--config", f.rig], "fs"),
+    ("calibrate-record-too-short", lambda f: ["calibrate", f.rec.rig_short, "--config", f.rig],
+     "revolutions"),
+    ("calibrate-out-is-a-file", lambda f: ["calibrate", f.rec.rig, "--config", f.rig, "--out",
+                                           f.a_file], "--out"),
+    ("calibrate-max-evaluations-zero", lambda f: ["calibrate", f.rec.rig, "--config", f.rig,
+                                                  "--max-evaluations", "0"],
+     "--max-evaluations"),
+    ("compare-measured-missing", lambda f: ["compare", f.dir + "/nope.mat", f.rig], "nope.mat"),
+    ("compare-simulated-missing", lambda f: ["compare", f.rec.rig, f.dir + "/nope.nc"],
+     "nope.nc"),
+    ("compare-duration-nan", lambda f: ["compare", f.rec.rig, f.rig, "--duration", "nan"],
+     "--duration"),
+    ("compare-duration-zero", lambda f: ["compare", f.rec.rig, f.rig, "--duration", "0"],
+     "--duration"),
+    ("compare-rpm-nan", lambda f: ["compare", f.rec.rig, f.rig, "--rpm", "nan"], "--rpm"),
+    ("compare-rpm-zero", lambda f: ["compare", f.rec.rig, f.rig, "--rpm", "0"], "--rpm"),
+    ("compare-teeth-zero", lambda f: ["compare", f.rec.rig, f.rig, "--teeth", "0"], "--teeth"),
+    ("compare-signal-without-teeth", lambda f: ["compare", f.rec.rig, f.rec.rig, "--rpm",
+                                                "2000"], "--teeth"),
+    ("compare-bad-rig", lambda f: ["compare", f.rec.rig, f.runout_1_mm], "pinion_runout"),
+    ("compare-out-is-a-file", lambda f: ["compare", f.rec.rig, f.rig, "--out", f.a_file],
+     "--out"),
+    ("compare-channel-unknown", lambda f: ["compare", f.rec.rig, f.rig, "--channel", "Data9"],
+     "Data9"),
+    ("simulate-runout-1-mm", lambda f: ["simulate", f.runout_1_mm, "--out", f.dir],
+     "system.errors"),
+    ("simulate-pitch-2-of-23-teeth", lambda f: ["simulate", f.pitch_2_of_23, "--out", f.dir],
+     "pinion_pitch"),
+    ("simulate-errors-key-typo", lambda f: ["simulate", f.errors_key_typo, "--out", f.dir],
+     "pinion_runot"),
+    ("simulate-errors-geometric", lambda f: ["simulate", f.errors_geometric, "--out", f.dir],
+     "contact"),
+    ("simulate-drift-negative", lambda f: ["simulate", f.drift_negative, "--out", f.dir],
+     "drift_std"),
+    ("simulate-band-one-edge", lambda f: ["simulate", f.band_one_edge, "--out", f.dir],
+     "band_hz"),
+    ("simulate-pink-floor-from-0-hz", lambda f: ["simulate", f.pink_from_0_hz, "--out", f.dir],
+     "chain.noise.band_hz[0]"),
+    ("simulate-tone-above-nyquist", lambda f: ["simulate", f.tone_above_nyquist, "--out", f.dir],
+     "chain.tones[0].frequency_hz"),
+    ("simulate-lowpass-order-0", lambda f: ["simulate", f.lowpass_order_0, "--out", f.dir],
+     "lowpass_order"),
+    ("simulate-chain-speed-a-number", lambda f: ["simulate", f.chain_speed_number, "--out",
+                                                 f.dir], "chain.speed"),
+    ("simulate-chain-table-typo", lambda f: ["simulate", f.chain_table_typo, "--out", f.dir],
+     "chain.sped"),
+    ("simulate-shaft-line-on-a-wheel", lambda f: ["simulate", f.shaft_line_wheel, "--out",
+                                                  f.dir], "shaft"),
+    ("simulate-stiffness-model-bem", lambda f: ["simulate", f.model_bem, "--out", f.dir],
+     "stiffness.model"),
+    ("simulate-model-bem", lambda f: ["simulate", f.ok, "--model", "bem", "--out", f.dir],
+     "--model"),
+    ("tvms-model-bem", lambda f: ["tvms", "--model", "bem", "--out", f.dir], "model"),
+    ("tvms-config-model-bem", lambda f: ["tvms", "--config", f.model_bem, "--out", f.dir],
+     "stiffness.model"),
+    ("demo-model-bem", lambda f: ["demo", "--model", "bem", "--out", f.dir], "model"),
+    ("dataset-runout-axis-1-mm", lambda f: ["dataset", f.axis_runout, "--out", f.dir + "/s"],
+     "axes.errors.gear_runout"),
+    ("dataset-ring-axis-above-nyquist", lambda f: ["dataset", f.axis_ring, "--out",
+                                                   f.dir + "/s"], "chain.impulses.ring_hz"),
+    ("dataset-chain-base-list", lambda f: ["dataset", f.base_list, "--out", f.dir + "/s"],
+     "[axes] chain.speed.drift_std"),
+    ("dataset-chain-tones-axis", lambda f: ["dataset", f.axis_tones, "--out", f.dir + "/s"],
+     "axes.chain.tones.level_db"),
+    ("dataset-pink-floor-from-0-hz", lambda f: ["dataset", f.pink_from_0_hz, "--out",
+                                                f.dir + "/s"], "chain.noise.band_hz[0]"),
+    ("cache-folder-under-a-file", lambda f: ["cache"], "GEARDYN_CACHE_DIR"),
+    ("cache-clear-folder-under-a-file", lambda f: ["cache", "--clear"], "GEARDYN_CACHE_DIR"),
     ("unknown-command", lambda f: ["simulat"], "simulat"),
     ("unknown-option", lambda f: ["tvms", "--revolution", "2"], "--revolution"),
 ]
@@ -450,6 +687,7 @@ def test_the_cli_exits_2_with_one_line_naming_the_option(tmp_path, monkeypatch, 
     from geardyn.cli import main
 
     monkeypatch.setenv("GEARDYN_MAX_MEMORY", LIMIT)
+    monkeypatch.setenv("GEARDYN_CACHE_DIR", str(tmp_path / "a_file"))  # cache-* rows
     monkeypatch.chdir(tmp_path)
     files = _files(tmp_path)
     files.rec = recordings

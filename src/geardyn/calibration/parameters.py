@@ -152,6 +152,17 @@ class Rig:
     system: Any
     sensor_direction_deg: float | None = None
 
+    def __post_init__(self):
+        from geardyn._validate import require_in_range
+        from geardyn.dynamics.model import GearSystem
+
+        if not isinstance(self.system, GearSystem):
+            raise GearDesignError(f"system must be a GearSystem (the rig to calibrate); got "
+                                  f"{type(self.system).__name__} {self.system!r}"[:200])
+        if self.sensor_direction_deg is not None:
+            object.__setattr__(self, "sensor_direction_deg", require_in_range(
+                "sensor_direction_deg", self.sensor_direction_deg, -360.0, 360.0))
+
 
 def get_value(rig: Rig, name: str) -> float:
     """The current value of a parameter on a rig (a support group: its first member)."""

@@ -23,9 +23,13 @@ def cache_command(
 
         geardyn cache --clear
     """
+    from geardyn.cli._paths import output_folder
     from geardyn.stiffness.fe import cache_info, clear_cache
+    from geardyn.stiffness.fe.cache import CACHE_ENV, cache_dir
 
     console = make_console(quiet)
+    # a cache folder that cannot be written would be skipped silently by every FE build
+    output_folder(cache_dir(), f"the FE cache folder (${CACHE_ENV}/fe)", create=False)
     if clear:
         removed = clear_cache()
         console.print(f"removed {removed} cached FE table{'s' if removed != 1 else ''}")

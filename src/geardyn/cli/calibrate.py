@@ -43,7 +43,8 @@ def calibrate(
                    ] = Path("."),
     channel: str | None = typer.Option(None, "--channel", help="Variable or column of the "
                                        "measured file (default: its main signal)."),
-    fs: float | None = typer.Option(None, "--fs", min=0.0, help="Sampling rate [Hz] if the file "
+    # no typer min= on --fs: NaN passes it with a wrong message; checked below
+    fs: float | None = typer.Option(None, "--fs", help="Sampling rate [Hz] if the file "
                                     "does not state it."),
     samples: int | None = typer.Option(None, "--samples", min=0,
                                        help="Override calibration.samples (global start)."),
@@ -76,7 +77,13 @@ def calibrate(
     from geardyn.calibration.settings import fitted_tables, parse_calibration
     from geardyn.config import dump_toml, parse_simulation_config, read_toml
 
+    from geardyn._validate import require_in_range
+    from geardyn.cli._paths import output_folder
+
     console = make_console(quiet)
+    if fs is not None:
+        require_in_range("--fs", fs, 0.0, 1e8, low_open=True)
+    output_folder(out, create=False)  # refused now, not after minutes of fitting
     tables = read_toml(config)
     if "calibration" not in tables:
         raise GearDesignError(f"{config.name}: a [calibration] table with "
@@ -101,7 +108,7 @@ def calibrate(
     result = run_calibration(signal, rig, settings.parameters, fs=rate, location=location,
                              progress=not quiet, **options)
     wall = time.perf_counter() - t0
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out)
     stem = config.stem
     command = "geardyn calibrate " + " ".join(sys.argv[2:] if sys.argv[1:2] == ["calibrate"]
                                               else [str(measured), "--config", str(config),

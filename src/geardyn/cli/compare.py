@@ -41,14 +41,15 @@ def compare(
                                      "from a config)."),
     gear_teeth: int | None = typer.Option(None, "--gear-teeth", min=1,
                                           help="Gear teeth (default: from a config)."),
-    rpm: float | None = typer.Option(None, "--rpm", min=0.0, help="Nominal pinion speed "
+    # no typer min= on the numbers: NaN passes it with a wrong message; checked below
+    rpm: float | None = typer.Option(None, "--rpm", help="Nominal pinion speed "
                                      "[rpm] near which the mesh lines are sought (default: "
                                      "the simulated speed)."),
-    fs: float | None = typer.Option(None, "--fs", min=0.0,
+    fs: float | None = typer.Option(None, "--fs",
                                     help="Sampling rate of MEASURED if its file lacks it [Hz]."),
     channel: str | None = typer.Option(None, "--channel",
                                        help="Variable or column of MEASURED."),
-    duration: float | None = typer.Option(None, "--duration", min=0.0,
+    duration: float | None = typer.Option(None, "--duration",
                                           help="Simulated duration for a config [s]."),
     out: Annotated[Path, typer.Option("--out", "-o", help="Folder to write into.")
                    ] = Path("."),
@@ -68,7 +69,16 @@ def compare(
     from geardyn.cli.calibrate import read_measured
     from geardyn.measurement.compare import compare as run_compare
 
+    from geardyn._validate import require_in_range
+    from geardyn.cli._paths import output_folder
+
     console = make_console(quiet)
+    # every option checked before the (possibly long) simulation of a config
+    for option, value, high in (("--rpm", rpm, 1e6), ("--fs", fs, 1e8),
+                                ("--duration", duration, 3600.0)):
+        if value is not None:
+            require_in_range(option, value, 0.0, high, low_open=True)
+    output_folder(out, create=False)
     x_m, fs_m, _ = read_measured(measured, channel, fs)
     x_s, fs_s, shaft_s, teeth_s = _simulated(simulated, None, None, duration)
     z = (teeth if teeth is not None else (teeth_s or (None, None))[0],
@@ -84,7 +94,7 @@ def compare(
                          nominal_shaft_hz=nominal,
                          simulated_shaft_hz=shaft_s,
                          labels=(f"measured {measured.name}", f"simulated {simulated.name}"))
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out)
     stem = f"{measured.stem}_vs_{simulated.stem}"
     table = result.table()
     table.to_csv(out / f"{stem}.csv")

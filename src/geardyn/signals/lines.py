@@ -160,12 +160,30 @@ def line_features(signal, fs, mesh_frequency_hz: float, teeth: tuple[int, int], 
     >>> round(feats.as_dict()["h1-fp"], 1)          # AM index 0.2: each sideband m/2
     -20.0
     """
-    z_p, z_g = (int(t) for t in teeth)
+    from geardyn._validate import require_int
+
+    if isinstance(teeth, (str, bytes)) or len(teeth) != 2:
+        raise GearDesignError(f"teeth must be (z_p, z_g), two tooth counts; got {teeth!r}")
+    z_p, z_g = (require_int(f"teeth[{i}]", t, 1, None) for i, t in enumerate(teeth))
     f_m = require_positive("mesh_frequency_hz", mesh_frequency_hz)
     f_p, f_g = f_m / z_p, f_m / z_g
     half = min(4.0, 0.4 * f_g) if half_width_hz is None else half_width_hz
-    harmonics = tuple(int(h) for h in harmonics)
-    sideband_harmonics = tuple(int(h) for h in sideband_harmonics)
+    harmonics = tuple(require_int(f"harmonics[{i}]", h, 1, None) for i, h in enumerate(harmonics))
+    sideband_harmonics = tuple(require_int(f"sideband_harmonics[{i}]", h, 1, None)
+                               for i, h in enumerate(sideband_harmonics))
+    if not harmonics:
+        raise GearDesignError("harmonics must name at least one mesh harmonic; got ()")
+    if sideband_harmonics and method == "band":
+        from geardyn.signals.sidebands import BINS_PER_SIDEBAND
+
+        # the shaft sidebands are f_g apart: a shorter record puts them in the carrier's bins
+        # ("exact" reads a simulated record of whole periods, where each line has its own bin)
+        span = as_signal("signal", signal).size / require_fs(fs)
+        if span < BINS_PER_SIDEBAND / f_g * (1.0 - 1e-9):
+            raise GearDesignError(
+                f"signal must span at least {BINS_PER_SIDEBAND} revolutions of the slower shaft "
+                f"({BINS_PER_SIDEBAND / f_g:.4g} s at f_g = {f_g:.4g} Hz) to resolve the shaft "
+                f"sidebands of the mesh lines; got {span:.4g} s")
     offsets = (("-fp", -f_p), ("+fp", f_p), ("-fg", -f_g), ("+fg", f_g))
     freqs = [h * f_m for h in harmonics]
     for h in sideband_harmonics:
