@@ -472,6 +472,8 @@ def _files(tmp: Path) -> SimpleNamespace:
         "chain_table_typo": "[chain.sped]\ndrift_std = 1e-3\n",
         "shaft_line_wheel": '[[chain.shaft_lines]]\nshaft = "wheel"\n',
         "model_bem": '[stiffness]\nmodel = "bem"\n',
+        # a gear-tooth fault: the analysis follows the gear (8.2 Hz), 4 of its revolutions
+        "gear_missing": '[[faults]]\ntype = "missing"\ngear = "gear"\ntooth = 40\n',
     }
     for name, text in bad_rigs.items():
         (tmp / f"{name}.toml").write_text(text)
@@ -658,6 +660,8 @@ CLI = [
                                                   f.dir], "shaft"),
     ("simulate-stiffness-model-bem", lambda f: ["simulate", f.model_bem, "--out", f.dir],
      "stiffness.model"),
+    ("simulate-gear-fault-duration-for-the-pinion", lambda f: [
+        "simulate", f.gear_missing, "--duration", "0.2", "--out", f.dir], "--duration"),
     ("simulate-model-bem", lambda f: ["simulate", f.ok, "--model", "bem", "--out", f.dir],
      "--model"),
     ("tvms-model-bem", lambda f: ["tvms", "--model", "bem", "--out", f.dir], "model"),

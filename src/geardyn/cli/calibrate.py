@@ -72,13 +72,12 @@ def calibrate(
         geardyn calibrate rig.csv --fs 25600 --config my_rig.toml --samples 20 --out fit
     """
     from geardyn import __version__
+    from geardyn._validate import require_in_range
     from geardyn.calibration import Rig, simulated_features
     from geardyn.calibration import calibrate as run_calibration
     from geardyn.calibration.settings import fitted_tables, parse_calibration
-    from geardyn.config import dump_toml, parse_simulation_config, read_toml
-
-    from geardyn._validate import require_in_range
     from geardyn.cli._paths import output_folder
+    from geardyn.config import dump_toml, parse_simulation_config, read_toml
 
     console = make_console(quiet)
     if fs is not None:

@@ -66,11 +66,10 @@ def compare(
 
         geardyn compare rig.csv runs/healthy.nc --fs 25600 --teeth 23 --gear-teeth 46 --rpm 2000
     """
-    from geardyn.cli.calibrate import read_measured
-    from geardyn.measurement.compare import compare as run_compare
-
     from geardyn._validate import require_in_range
     from geardyn.cli._paths import output_folder
+    from geardyn.cli.calibrate import read_measured
+    from geardyn.measurement.compare import compare as run_compare
 
     console = make_console(quiet)
     # every option checked before the (possibly long) simulation of a config

@@ -118,8 +118,9 @@ def simulate(
             )
         # the whole Scenario, so that its checks (a chain part the record cannot hold, a
         # housing sensor without a housing) refuse the config now, not after its simulation
-        system = cfg.scenario().system
-        _require_analysable(cfg, system, "--duration" if duration is not None else None)
+        scenario = cfg.scenario()
+        _require_analysable(cfg, scenario.system, "--duration" if duration is not None else None,
+                            scenario.faults)
         loaded.append((config.stem, cfg))
     from geardyn.cli.demo import progress_bar
 
@@ -138,33 +139,47 @@ def simulate(
         )
 
 
-def _require_analysable(cfg, system, option: str | None) -> None:
+def _require_analysable(cfg, system, option: str | None, faults=()) -> None:
     """Refuse, before simulating, a record too short for the analysis that follows it.
 
-    The analysis starts on the first shaft-revolution boundary after the record's start
-    (``settle``; the default settle is whole revolutions); from there its sidebands need
-    ``BINS_PER_SIDEBAND`` shaft revolutions (bins between neighbouring sidebands) and its TSA 2.
+    The analysis follows the pinion, or the gear when every fault is on the gear
+    (``study.analysis_shaft``). It starts on that shaft's first revolution boundary after the
+    record's start (``settle``; the default settle is whole pinion revolutions, so up to one
+    gear revolution before the gear's); from there its sidebands need ``BINS_PER_SIDEBAND``
+    shaft revolutions (bins between neighbouring sidebands) and its TSA 2.
     """
     import math
 
     from geardyn.signals.sidebands import BINS_PER_SIDEBAND
+    from geardyn.study import analysis_shaft
 
     settings = cfg.simulation
     if system.pinion_torque < 1e-6:  # the response scales with the load: none, no vibration
         raise GearDesignError(
             f"{cfg.source}: operation.pinion_torque must be >= 1e-06 N m for the analysis (an "
             f"unloaded pair does not vibrate: its signal is zero); got {system.pinion_torque!r}")
+    shaft = analysis_shaft(faults)
+    pair = system.pair
     shaft_hz = system.pinion_speed_rpm / 60.0
-    settle = 0.0 if settings.settle is None else settings.settle
-    wait = (math.ceil(settle * shaft_hz - 1e-9) - settle * shaft_hz) / shaft_hz
+    if shaft == "gear":
+        shaft_hz *= pair.pinion.teeth / pair.gear.teeth
+    if settings.settle is None:
+        # whole pinion revolutions: the pinion is on a boundary, the gear within one of its own
+        wait = 0.0 if shaft == "pinion" else 1.0 / shaft_hz
+    else:
+        settle = settings.settle
+        wait = (math.ceil(settle * shaft_hz - 1e-9) - settle * shaft_hz) / shaft_hz
     revolutions = max(2, BINS_PER_SIDEBAND)
     needed = wait + revolutions / shaft_hz
     if settings.duration < needed * (1.0 - 1e-9):
         name = f"{option} (simulation.duration)" if option else f"{cfg.source}: simulation.duration"
+        late = (" (up to one revolution after the settle)" if wait and settings.settle is None
+                else "")
         raise GearDesignError(
-            f"{name} must be >= {needed:.4g} s: the analysis needs {revolutions} shaft "
-            f"revolutions at {shaft_hz:g} Hz (pinion_speed_rpm = {system.pinion_speed_rpm:g}) "
-            f"after the first revolution boundary; got {settings.duration!r}")
+            f"{name} must be >= {needed:.4g} s: the analysis needs {revolutions} {shaft} shaft "
+            f"revolutions at {shaft_hz:.4g} Hz (pinion_speed_rpm = "
+            f"{system.pinion_speed_rpm:g}) after the first revolution boundary{late}; got "
+            f"{settings.duration!r}")
 
 
 def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
