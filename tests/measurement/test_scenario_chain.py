@@ -95,8 +95,8 @@ def test_simulate_analyses_a_fluctuating_speed_along_the_shaft_angle():
     # the mesh order (phase modulation), the angle-following one all of it.
     from scipy.special import j0
 
+    from geardyn.case import run_case
     from geardyn.signals import analyze_signal
-    from geardyn.study import run_case
 
     drifting = run_case("drift", parse_simulation_text(
         "[simulation]\nduration = 1.0\n[chain.speed]\nperiodic_amplitude = 0.01\n"

@@ -150,8 +150,8 @@ def _require_analysable(cfg, system, option: str | None, faults=()) -> None:
     """
     import math
 
+    from geardyn.case import analysis_shaft
     from geardyn.signals.sidebands import BINS_PER_SIDEBAND
-    from geardyn.study import analysis_shaft
 
     settings = cfg.simulation
     if system.pinion_torque < 1e-6:  # the response scales with the load: none, no vibration
