@@ -62,12 +62,42 @@ def test_halving_the_step_of_the_default_model(extended_system, tvms, integrator
     assert np.sqrt(np.mean((coarse.signal() - fine.signal()) ** 2)) / rms < tolerance
 
 
-def test_geometric_model_is_the_same_arithmetic_in_both(system, tables):
-    # the geometric model's friction factors are a C1 table: no events, plain RK4 bit for bit
+def test_geometric_model_is_the_same_rk4_in_both(system, tables):
+    # the geometric model's friction factors are a C1 table: no events, so both are plain RK4;
+    # "events" evaluates the right-hand side split (angle part once per distinct angle, the
+    # compression carried as a scalar), "rk4" whole per stage: the same arithmetic up to the
+    # order of the operations, so they agree to round-off (measured 1e-13 of the peak)
     tvms = tables.rectangular_wave(system.pair, points_per_mesh=16)
     runs = [simulate(system, 0.005, stiffness=tvms, integrator=name) for name in ("events", "rk4")]
-    assert np.array_equal(runs[0].acceleration, runs[1].acceleration)
-    assert np.array_equal(runs[0].mesh_force, runs[1].mesh_force)
+    for name in ("acceleration", "mesh_force"):
+        a, b = getattr(runs[0], name), getattr(runs[1], name)
+        assert np.max(np.abs(a - b)) <= 1e-10 * np.max(np.abs(b)), name
+    assert np.array_equal(runs[0].contact_loss, runs[1].contact_loss)
+
+
+@pytest.mark.parametrize("kind", ["healthy", "missing", "errors"])
+def test_split_right_hand_side_is_the_whole_one(extended_system, tvms, kind, monkeypatch):
+    # integrate_events (split right-hand side, node table) against the same event integrator
+    # on the whole right-hand side per stage (``_integrate_events_generic``: accel_extended,
+    # the code before the split), extended contact, real TVMS, 20 ms after settling; with a
+    # missing tooth (contact loss, impacts) and with gear errors (per-pair gap curves). Same
+    # model and steps, so only round-off separates them (measured <= 1e-11 of the peak)
+    from geardyn.dynamics import _integrate as KI
+
+    system, faults = extended_system, ()
+    if kind == "missing":
+        faults = (geardyn.MissingTooth(gear="pinion", tooth=3),)
+        system = dataclasses.replace(system, backlash=1e-4)
+    elif kind == "errors":
+        system = dataclasses.replace(system, errors=geardyn.GearErrors(
+            pinion_runout=5e-6, gear_runout=3e-6))
+    stiffness = tvms if kind != "missing" else geardyn.mesh_stiffness(system.pair, faults=faults)
+    split = simulate(system, 0.02, stiffness=stiffness, anti_alias=False)
+    monkeypatch.setattr(KI, "integrate_events", KI._integrate_events_generic)
+    whole = simulate(system, 0.02, stiffness=stiffness, anti_alias=False)
+    for name in ("acceleration", "mesh_force"):
+        a, b = getattr(split, name), getattr(whole, name)
+        assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b)), name
 
 
 def test_batch_uses_the_chosen_integrator(extended_system, tvms):

@@ -441,3 +441,234 @@ def rhs(t, q, v, params, table, n_table, a):
         params[P_OMEGA] * t, q[0], q[1], q[2], q[3], q[4], q[5], v[0], v[1], v[2], v[3], v[4],
         v[5], params, table, n_table, 0.0)
     return force, state
+
+
+# --------------------------------------------------------------------------------------------
+# The right-hand side split in two, for ``_integrate.integrate_events``: what depends on the
+# pinion angle only (the pairs on the line and their curves: ``mesh_pairs``, ``friction_weights``)
+# and what depends on the state (``mesh_force``, ``accel_split``). The integrator evaluates the
+# angle part once per distinct angle (RK4's stages 2 and 3 share one, stage 4 is the next step's
+# stage 1) and carries the mesh compression y and its rate as scalars from stage to stage, so
+# that the chain of dependent operations between two stages is a few scalar steps instead of the
+# whole 6-DOF update. The model is that of ``accel`` / ``accel_extended``; only the order of
+# the floating-point operations differs (tests: agreement to round-off).
+# --------------------------------------------------------------------------------------------
+MAX_PAIRS = 4  # pairs per angle node the split right-hand side holds in registers
+OPEN_GAP = 1.0  # [m] the gap of an unused pair slot: never closed
+
+
+@njit(cache=True)
+def most_pairs(params, table):
+    """Largest number of pairs listed at one angle node (1 for the geometric model)."""
+    if params[P_MODE] == MODE_GEOMETRIC:
+        return 1
+    lookup = int(params[P_EXT_LOOKUP])
+    rows = int(params[P_EXT_LOOKUP_ROWS])
+    most = 0
+    for node in range(int(params[P_N_ANGLE]) + 1):
+        most = max(most, int(table[lookup + node * rows, 0]))
+    return most
+
+
+NODE_ROWS = MAX_PAIRS + 1  # rows of ``node_table`` per angle node
+
+
+@njit(cache=True)
+def node_table(params, table):
+    """The extended model's pairs per angle node without indirection, for ``mesh_pairs``.
+
+    Per node of the lookup (``accel_extended``), ``NODE_ROWS`` rows of 8: one per pair slot
+    with its curve row copied (K, e, K', e' at its local node and the next), unused slots open
+    (K = 0, e = ``OPEN_GAP``), then a row with each slot's contact position at the node
+    [m]. Built at the start of a run (the curves may carry the run's gear errors); about
+    0.3 MB per 1000 nodes, read sequentially as the angle advances. The geometric model: an
+    empty table.
+    """
+    if params[P_MODE] == MODE_GEOMETRIC:
+        return np.zeros((0, 8))
+    lookup = int(params[P_EXT_LOOKUP])
+    rows = int(params[P_EXT_LOOKUP_ROWS])
+    n_nodes = int(params[P_N_ANGLE]) + 1
+    s0 = params[P_EXT_S0]
+    step = params[P_EXT_H]
+    out = np.zeros((n_nodes * NODE_ROWS, 8))
+    for node in range(n_nodes):
+        first = lookup + node * rows
+        base = node * NODE_ROWS
+        for slot in range(MAX_PAIRS):
+            out[base + slot, 1] = OPEN_GAP
+            out[base + slot, 5] = OPEN_GAP
+        for slot in range(min(int(table[first, 0]), MAX_PAIRS)):
+            col = 1 + 2 * slot
+            row = int(table[first + col // 8, col % 8])
+            jj = table[first + (col + 1) // 8, (col + 1) % 8]
+            for c in range(8):
+                out[base + slot, c] = table[row, c]
+            out[base + MAX_PAIRS, slot] = s0 + jj * step
+    return out
+
+
+@njit(cache=True, inline="always")
+def _pair_slot(nodes, row, h00, h10, h01, h11):
+    """(K, e) of one slot of ``node_table`` by the cubic Hermite weights of the node."""
+    k_pair = (h00 * nodes[row, 0] + h10 * nodes[row, 2] + h01 * nodes[row, 4]
+              + h11 * nodes[row, 6])
+    gap = h00 * nodes[row, 1] + h10 * nodes[row, 3] + h01 * nodes[row, 5] + h11 * nodes[row, 7]
+    return max(k_pair, 0.0), gap
+
+
+@njit(cache=True, inline="always")
+def mesh_pairs(angle, params, table, n_table, nodes):
+    """The mesh at pinion ``angle`` [rad], independent of the state, as a tuple of scalars.
+
+    Returns (k_back, A, B_p, B_g, K_0, e_0, s_0, ..., K_3, e_3, s_3): per pair that can carry
+    load its stiffness K [N/m], no-load gap e [m] and contact position s [m] (extended model,
+    from ``nodes = node_table(params, table)``, at most ``MAX_PAIRS``: ``most_pairs``; unused
+    slots K = 0, e = OPEN_GAP), the geometric table's k for the back flank (``k_back``); the
+    geometric model has one pair (k, e = 0) and the table's friction factors A, B_p, B_g.
+    """
+    if params[P_MODE] == MODE_GEOMETRIC:
+        i, frac = table_position(n_table, params[P_PERIOD], angle)
+        j = i + 1 if i + 1 < n_table else 0
+        f2 = frac * frac
+        g = 1.0 - frac
+        g2 = g * g
+        h00 = (1.0 + 2.0 * frac) * g2
+        h10 = frac * g2
+        h01 = f2 * (3.0 - 2.0 * frac)
+        h11 = -f2 * g
+        k_mesh = table_value(table, TAB_K, i, j, h00, h10, h01, h11)
+        f_a = table_value(table, TAB_A, i, j, h00, h10, h01, h11)
+        f_p = table_value(table, TAB_BP, i, j, h00, h10, h01, h11)
+        f_g = table_value(table, TAB_BG, i, j, h00, h10, h01, h11)
+        k_0 = k_mesh if k_mesh > 0.0 else 0.0
+        e_0 = 0.0 if k_mesh > 0.0 else OPEN_GAP
+        return (k_mesh, f_a, f_p, f_g, k_0, e_0, 0.0, 0.0, OPEN_GAP, 0.0, 0.0, OPEN_GAP, 0.0,
+                0.0, OPEN_GAP, 0.0)
+    n_angle = params[P_N_ANGLE]
+    u = angle * (n_angle / params[P_PERIOD])
+    u -= math.floor(u / n_angle) * n_angle
+    v = u + params[P_EXT_OFFSET]  # local node index of pair 0
+    base = math.floor(v)
+    frac = v - base
+    f2 = frac * frac
+    g = 1.0 - frac
+    g2 = g * g
+    h00 = (1.0 + 2.0 * frac) * g2
+    h10 = frac * g2
+    h01 = f2 * (3.0 - 2.0 * frac)
+    h11 = -f2 * g
+    row = (int(base) - int(params[P_EXT_OFFSET])) * NODE_ROWS
+    k_0, e_0 = _pair_slot(nodes, row, h00, h10, h01, h11)
+    k_1, e_1 = _pair_slot(nodes, row + 1, h00, h10, h01, h11)
+    k_2, e_2 = _pair_slot(nodes, row + 2, h00, h10, h01, h11)
+    k_3, e_3 = _pair_slot(nodes, row + 3, h00, h10, h01, h11)
+    shift = frac * params[P_EXT_H]
+    at = row + MAX_PAIRS
+    s_0, s_1, s_2, s_3 = (nodes[at, 0] + shift, nodes[at, 1] + shift, nodes[at, 2] + shift,
+                          nodes[at, 3] + shift)
+    k_back = 0.0
+    if params[P_BACKLASH] > 0.0:
+        n_geom = int(params[P_N_GEOM])
+        i, fr = table_position(n_geom, params[P_PERIOD], angle)
+        j = i + 1 if i + 1 < n_geom else 0
+        b2 = fr * fr
+        c = 1.0 - fr
+        c2 = c * c
+        k_back = table_value(table, TAB_K, i, j, (1.0 + 2.0 * fr) * c2, fr * c2,
+                             b2 * (3.0 - 2.0 * fr), -b2 * c)
+    return (k_back, 0.0, 0.0, 0.0, k_0, e_0, s_0, k_1, e_1, s_1, k_2, e_2, s_2, k_3, e_3, s_3)
+
+
+@njit(cache=True, inline="always")
+def _direction(s, slide_shift, pitch):
+    """Sliding direction of a pair at contact position s (``accel_extended``)."""
+    if s + slide_shift > pitch:
+        return 1.0
+    if s + slide_shift < pitch:
+        return -1.0
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def friction_weights(mesh, slide_shift, params):
+    """Per pair of ``mesh_pairs`` the friction weights (lambda, lambda s, lambda (T1T2 - s)),
+    lambda the sliding direction at s + slide_shift; for the geometric model (A, B_p, B_g).
+    Returns the 12 weights of the four slots."""
+    if params[P_MODE] == MODE_GEOMETRIC:
+        return (mesh[1], mesh[2], mesh[3], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    pitch = params[P_PITCH]
+    length = params[P_LOA]
+    l0 = _direction(mesh[6], slide_shift, pitch)
+    l1 = _direction(mesh[9], slide_shift, pitch)
+    l2 = _direction(mesh[12], slide_shift, pitch)
+    l3 = _direction(mesh[15], slide_shift, pitch)
+    return (l0, l0 * mesh[6], l0 * (length - mesh[6]), l1, l1 * mesh[9], l1 * (length - mesh[9]),
+            l2, l2 * mesh[12], l2 * (length - mesh[12]), l3, l3 * mesh[15],
+            l3 * (length - mesh[15]))
+
+
+@njit(cache=True, inline="always")
+def mesh_force(y, dy, mesh, weights, params):
+    """Mesh force and friction factors at compression ``y`` [m] and its rate ``dy`` [m/s].
+
+    Returns (F [N], the friction force, pinion and gear moments per newton of F (f_a [-],
+    f_p, f_g [m]), contact state): the model of ``accel_extended`` (and of ``accel`` for the
+    geometric model's single pair), F = max(sum_i K_i max(0, y - e_i) + c_m y', 0) while a
+    pair is compressed, the back flank otherwise. Branch-free over the four slots.
+    """
+    f0 = mesh[4] * max(y - mesh[5], 0.0)
+    f1 = mesh[7] * max(y - mesh[8], 0.0)
+    f2 = mesh[10] * max(y - mesh[11], 0.0)
+    f3 = mesh[13] * max(y - mesh[14], 0.0)
+    elastic = (f0 + f1) + (f2 + f3)
+    share_a = (f0 * weights[0] + f1 * weights[3]) + (f2 * weights[6] + f3 * weights[9])
+    share_p = (f0 * weights[1] + f1 * weights[4]) + (f2 * weights[7] + f3 * weights[10])
+    share_g = (f0 * weights[2] + f1 * weights[5]) + (f2 * weights[8] + f3 * weights[11])
+    c_mesh = params[P_C_MESH]
+    backlash = params[P_BACKLASH]
+    force = 0.0
+    ratio = 0.0
+    if elastic > 0.0:
+        force = max(elastic + c_mesh * dy, 0.0)
+        ratio = params[P_MU] / elastic
+    elif backlash > 0.0 and y < -backlash and mesh[0] > 0.0:
+        force = min(mesh[0] * (y + backlash) + c_mesh * dy, 0.0)
+    state = CONTACT_LOST
+    if force > 0.0:
+        state = CONTACT_DRIVE
+    elif force < 0.0:
+        state = CONTACT_BACK
+    return force, ratio * share_a, ratio * share_p, ratio * share_g, state
+
+
+@njit(cache=True, inline="always")
+def accel_split(force, f_a, f_p, f_g, x0, x1, x3, x4, w0, w1, w3, w4, params):
+    """Accelerations (6) of ``accel`` from the mesh force and friction factors of ``mesh_force``,
+    and d^2y/dt^2 of the mesh compression (the angular DOF need no state: no bearing acts on
+    them). Returns (a0, ..., a5, y'')."""
+    inv_m_p = params[P_INV_M_P]
+    inv_m_g = params[P_INV_M_G]
+    inv_i_p = params[P_INV_I_P]
+    inv_i_g = params[P_INV_I_G]
+    r_p = params[P_R_P]
+    r_g = params[P_R_G]
+    friction = force * f_a
+    bearing_1 = params[P_C_PY] * w1 + params[P_K_PY] * x1
+    bearing_4 = params[P_C_GY] * w4 + params[P_K_GY] * x4
+    a0 = (friction - params[P_C_PX] * w0 - params[P_K_PX] * x0) * inv_m_p
+    a1 = (-force - bearing_1) * inv_m_p
+    a3 = (-friction - params[P_C_GX] * w3 - params[P_K_GX] * x3) * inv_m_g
+    a4 = (force - bearing_4) * inv_m_g
+    a_p = (params[P_T_P] - force * (r_p + f_p)) * inv_i_p
+    a_g = (-params[P_T_G] + force * (r_g + f_g)) * inv_i_g
+    rigid = params[P_RIGID_P] * a_p + params[P_RIGID_G] * a_g
+    a2 = a_p - rigid * params[P_INV_R_P]
+    a5 = a_g - rigid * params[P_INV_R_G]
+    # y'' = a1 - a4 + r_p a2 - r_g a5 (the rigid rotation cancels), grouped so that the force
+    # enters last: the next stage's y' waits for one multiply-add, not for the six DOF
+    torque = r_p * params[P_T_P] * inv_i_p + r_g * params[P_T_G] * inv_i_g
+    per_force = (-(inv_m_p + inv_m_g) - r_p * (r_p + f_p) * inv_i_p
+                 - r_g * (r_g + f_g) * inv_i_g)
+    ddy = (torque - bearing_1 * inv_m_p + bearing_4 * inv_m_g) + force * per_force
+    return a0, a1, a2, a3, a4, a5, ddy

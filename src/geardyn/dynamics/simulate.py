@@ -17,6 +17,7 @@ The flow of one run:
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -24,7 +25,6 @@ from typing import Any
 
 import numba
 import numpy as np
-import scipy.signal
 
 from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import (
@@ -187,6 +187,15 @@ def _describe(pair) -> str:
 
 def _fir(fs: float, oversample: int) -> np.ndarray:
     """Linear-phase anti-alias FIR at the stored rate: 80 dB, band edges 0.453 fs and 0.547 fs."""
+    return _fir_taps(float(fs), int(oversample)).copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _fir_taps(fs: float, oversample: int) -> np.ndarray:
+    """``_fir`` once per rate (a dataset asks for the same taps at every sample); scipy.signal
+    is imported here, not with the module (seconds of a worker's start-up on a loaded host)."""
+    import scipy.signal
+
     nyquist = 0.5 * oversample * fs
     numtaps, beta = scipy.signal.kaiserord(80.0, 0.094 * fs / nyquist)
     numtaps |= 1  # odd: an integer group delay

@@ -14,7 +14,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import signal as _sps
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import (
@@ -27,6 +26,15 @@ from geardyn._validate import (
 from geardyn.signals._checks import as_signal, freeze, require_below_nyquist, require_fs
 
 __all__ = ["Spectrum", "WINDOWS", "envelope_spectrum", "order_spectrum", "spectrum"]
+
+
+def _signal():
+    """scipy.signal, imported on first use: it is the slowest import of the package (seconds on
+    a loaded host) and a dataset's parent process never needs it."""
+    import scipy.signal
+
+    return scipy.signal
+
 
 # geardyn name -> scipy.signal.get_window name; all periodic ("DFT-even") windows.
 # "flattop" is Heinzel's HFT95 (built below), not scipy's "flattop": HFT95 keeps the amplitude
@@ -224,7 +232,7 @@ def _window(name: str, n: int) -> np.ndarray:
         for k, c in enumerate(_HFT95):
             window = window + c * np.cos(k * phase)
         return window
-    return _sps.get_window(WINDOWS[name], n, fftbins=True)
+    return _signal().get_window(WINDOWS[name], n, fftbins=True)
 
 
 def spectrum(signal: ArrayLike, fs: float, window: str = "hann", *, nfft: int | None = None,
@@ -417,15 +425,15 @@ def envelope_spectrum(signal: ArrayLike, fs: float, band: tuple[float, float],
             f"{x.size}-sample record at fs = {fs:g} Hz); got {band!r}"
         )
     order = require_int("filter_order", filter_order, low=1, high=10)
-    sos = _sps.butter(order, (low, high), btype="bandpass", fs=fs, output="sos")
+    sos = _signal().butter(order, (low, high), btype="bandpass", fs=fs, output="sos")
     padlen = 3 * (2 * sos.shape[0] + 1)  # sosfiltfilt's default edge padding
     if x.size <= padlen:
         raise GearDesignError(
             f"signal must have more than {padlen} samples for a band-pass of filter_order="
             f"{order}; got {x.size}"
         )
-    banded = _sps.sosfiltfilt(sos, x)
-    envelope = np.abs(_sps.hilbert(banded))
+    banded = _signal().sosfiltfilt(sos, x)
+    envelope = np.abs(_signal().hilbert(banded))
     spec = spectrum(envelope - envelope.mean(), fs, window, nfft=nfft, db=db,
                     db_reference=db_reference)
     return Spectrum(spec.frequency_hz, spec.amplitude, fs, window, spec.n_samples, spec.nfft,

@@ -8,7 +8,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.interpolate import PchipInterpolator
-from scipy.signal import lfilter
 
 from geardyn._errors import GearDesignError, GearDesignWarning
 from geardyn._validate import require_int, require_memory, require_positive
@@ -196,6 +195,8 @@ def _spline_coefficients(x: np.ndarray) -> np.ndarray:
     ])
     n0 = min(padded.size, 40)  # mirror-boundary start value, truncated where 0.27^k < 1e-22
     c0 = np.dot(_POLE ** np.arange(n0), padded[:n0])
+    from scipy.signal import lfilter  # on first use: a slow import (see spectrum._signal)
+
     causal, _ = lfilter([1.0], [1.0, -_POLE], padded[1:], zi=[_POLE * c0])
     causal = np.concatenate([[c0], causal])
     last = (_POLE / (_POLE * _POLE - 1.0)) * (causal[-1] + _POLE * causal[-2])
