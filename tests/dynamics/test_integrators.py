@@ -81,7 +81,7 @@ def test_split_right_hand_side_is_the_whole_one(extended_system, tvms, kind, mon
     # on the whole right-hand side per stage (``_integrate_events_generic``: accel_extended,
     # the code before the split), extended contact, real TVMS, 20 ms after settling; with a
     # missing tooth (contact loss, impacts) and with gear errors (per-pair gap curves). Same
-    # model and steps, so only round-off separates them (measured <= 1e-11 of the peak)
+    # model and steps, so only round-off separates them (measured 1.1e-13 of the peak, 4e-14 with the missing tooth)
     from geardyn.dynamics import _integrate as KI
 
     system, faults = extended_system, ()
