@@ -1,8 +1,10 @@
 """Speed of the 6-DOF integrator, as ratios against baselines run in the same process.
 
 1. ``simulate`` for 1 s of 51.2 kHz signal of the reference system with both integrators
-   (``integrator="events"``, the default, and ``"rk4"``), interleaved: ratio to real time, and
-   the budget split of a run (plan, kernel, point samples, filter, housing path).
+   (``integrator="events"``, the default, and ``"rk4"``) and the events integrator on the whole
+   right-hand side per stage (``_integrate_events_generic``: the default before issue 15's
+   split right-hand side, same steps and results to round-off), interleaved: ratio to real
+   time, and the budget split of a run (plan, kernel, point samples, filter, housing path).
 2. Each integrator's error against a step/16 reference, and the same equations (the kernel's
    right-hand side as plain Python, ``rhs.py_func``) under ``scipy.integrate.solve_ivp``
    (DOP853), its cost interpolated (log-log) at exactly that error, timed on a 20 ms window and
@@ -11,6 +13,9 @@
 3. ``simulate_batch`` throughput in signal-seconds per wall-second (each run read as its sensor
    signal: the anti-alias filter runs on first access), all cores vs one, and the same runs
    on a process pool.
+4. Dataset throughput: ``make_dataset`` of 8 samples of 1 s (Zarr store, noise, indicators)
+   on 1 and 2 workers, whole run and steady (after the first result); ``bench_datasets.py``
+   has more (``--sweep80``: issue 15's whole run).
 
 Run: ``.venv/bin/python benchmarks/bench_dynamics.py [--contact geometric]`` (``make bench``
 runs every benchmark); the default contact model is the library's (extended).
@@ -62,11 +67,39 @@ def _error(response, reference, scale):
     return np.sqrt(np.mean((response.acceleration[1] - reference.acceleration[1]) ** 2)) / scale
 
 
+WHOLE = "events-whole"  # the events integrator on the whole right-hand side (before the split)
+
+
+class _whole_rhs:
+    """``integrator="events"`` runs ``_integrate_events_generic`` inside this context."""
+
+    def __enter__(self):
+        from geardyn.dynamics import _integrate as KI
+
+        self.split = KI.integrate_events
+        KI.integrate_events = KI._integrate_events_generic
+
+    def __exit__(self, *exc):
+        from geardyn.dynamics import _integrate as KI
+
+        KI.integrate_events = self.split
+
+
+def _sim(name, *args, **kwargs):
+    """``simulate`` with integrator ``name`` (``WHOLE``: events on the whole right-hand side)."""
+    if name == WHOLE:
+        with _whole_rhs():
+            return simulate(*args, integrator="events", **kwargs)
+    return simulate(*args, integrator=name, **kwargs)
+
+
 def budget(system, tvms, integrator, repeat=5):
     """Best-of times [s] of the parts of one 1 s run read as its sensor signals."""
+    from geardyn.dynamics import _integrate as KI
     from geardyn.dynamics.simulate import _allocate, _finish, _integrator
 
-    kernel = _integrator(integrator)
+    kernel = (KI._integrate_events_generic if integrator == WHOLE
+              else _integrator(integrator))
     t_plan, plan = best_of(repeat, lambda: _plan(system, 1.0, (), 51200.0, None, tvms, None, True,
                                                  None))
 
@@ -93,8 +126,9 @@ def main():
     tvms = geardyn.mesh_stiffness(system.pair)
     fs = 51200.0
     integrators = ("events", "rk4")  # the default first
-    for name in integrators:
-        simulate(system, 0.01, stiffness=tvms, integrator=name)  # load (or compile) the kernels
+    timed = integrators + (WHOLE,)
+    for name in timed:
+        _sim(name, system, 0.01, stiffness=tvms)  # load (or compile) the kernels
 
     # 1. one second of signal, both integrators, interleaved ----------------------------------
     def with_signal(response):  # the filter is lazy: time the sensor signal a user reads
@@ -105,25 +139,27 @@ def main():
         response.displacement, response.velocity, response.acceleration  # noqa: B018
         return response
 
-    t_sim = {name: math.inf for name in integrators}
+    t_sim = {name: math.inf for name in timed}
     t_points = dict(t_sim)
     for _ in range(5):
-        for name in integrators:
-            t, response = best_of(1, lambda n=name: with_signal(simulate(
-                system, 1.0, stiffness=tvms, integrator=n)))
+        for name in timed:
+            t, response = best_of(1, lambda n=name: with_signal(_sim(
+                n, system, 1.0, stiffness=tvms)))
             t_sim[name] = min(t_sim[name], t)
-            t, _ = best_of(1, lambda n=name: with_signal(simulate(
-                system, 1.0, stiffness=tvms, integrator=n, anti_alias=False)))
+            t, _ = best_of(1, lambda n=name: with_signal(_sim(
+                n, system, 1.0, stiffness=tvms, anti_alias=False)))
             t_points[name] = min(t_points[name], t)
-    for name in integrators:
+    for name in timed:
         print(f"[{name}] simulate + signal(), 1 s at 51.2 kHz (settle "
               f"{response.start_time * 1e3:.1f} ms, step {response.time_step * 1e6:.3f} us): "
               f"{t_sim[name] * 1e3:.1f} ms wall = {1.0 / t_sim[name]:.1f}x faster than real time;"
               f" point samples {t_points[name] * 1e3:.1f} ms")
-    print(f"  ratio rk4 / events, simulate + signal: {t_sim['rk4'] / t_sim['events']:.2f}")
+    print(f"  ratio rk4 / events, simulate + signal: {t_sim['rk4'] / t_sim['events']:.2f}; "
+          f"{WHOLE} / events (the split right-hand side's gain): "
+          f"{t_sim[WHOLE] / t_sim['events']:.2f}")
     t_rows, _ = best_of(3, lambda: with_all_rows(simulate(system, 1.0, stiffness=tvms)))
     print(f"  default with all 18 state rows filtered: {t_rows * 1e3:.1f} ms = {1.0 / t_rows:.1f}x")
-    for name in integrators:
+    for name in timed:
         parts = budget(system, tvms, name)
         total = sum(parts.values())
         print(f"  [{name}] budget (best of 5 each): " + ", ".join(
@@ -165,6 +201,10 @@ def main():
               f"{per_second:.1f} s per signal-second (from {window * 1e3:.0f} ms)\n  -> point "
               f"samples (same output as solve_ivp): {per_second / t_points[name]:.0f}x faster; "
               f"with the anti-alias FIR and signal(): {per_second / t_sim[name]:.0f}x faster")
+    per_second = chosen["events"] / window  # the same error: the same steps, to round-off
+    print(f"[{WHOLE}] the same against solve_ivp: point samples "
+          f"{per_second / t_points[WHOLE]:.0f}x, with the FIR and signal() "
+          f"{per_second / t_sim[WHOLE]:.0f}x")
 
     # 3. batch throughput: threads (prange) and processes, each run read as a sensor signal ---
     n_runs, duration = 8, 0.5
@@ -187,6 +227,21 @@ def main():
     print(f"the same runs on {cores} processes (simulate + signal() each): "
           f"{n_runs * duration / t_proc:.1f} signal-seconds per wall-second "
           f"(x{t_one / t_proc:.2f} the 1-thread batch)")
+
+    # 4. dataset throughput on 1 and 2 workers --------------------------------------------------
+    import tempfile
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from bench_datasets import _spec, run
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for workers in (1, 2):
+            summary, _ = run(_spec(8, 1), workers, Path(tmp))
+            print(f"make_dataset, 8 x 1 s, {workers} worker(s) (load average "
+                  f"{os.getloadavg()[0]:.2f}): {summary.throughput:.1f} signal-s/s whole run "
+                  f"({summary.wall_time:.1f} s, first result after "
+                  f"{summary.first_result_time:.1f} s), steady {summary.steady_throughput:.1f}")
 
 
 def _one_run(args):

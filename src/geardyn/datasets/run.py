@@ -151,18 +151,34 @@ def _serial(fn, spec, tasks) -> Generator[list, None, None]:
         yield run_task(fn, spec, task)
 
 
-def _process_pool(fn, spec, tasks, workers: int) -> Generator[list, None, None]:
-    import multiprocessing
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+def _pool_context(start: bool = False):
+    """The worker pool's multiprocessing context; ``start``: start its fork server now.
 
-    # Not fork: it would copy the parent's threads and locks. A fork server, started clean and
-    # with the heavy modules imported once, starts workers in ~1.5 s instead of ~2.5-5 s for
-    # spawn on the 2-core machine; spawn where there is no fork server (Windows).
+    Not fork: it would copy the parent's threads and locks. A fork server, started clean and
+    with the heavy modules imported once, starts workers in ~1.5 s instead of ~2.5-5 s for
+    spawn on the 2-core machine; spawn where there is no fork server (Windows). The server
+    imports geardyn and loads the compiled kernels (``_preload``) in its own process, so
+    ``make_dataset`` starts it before planning the sweep and creating the store: the two
+    start-ups overlap instead of adding up (both are seconds on a loaded 2-core host).
+    """
+    import multiprocessing
+
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
     if context.get_start_method() == "forkserver":
         # _preload also runs the compiled kernels once, so workers fork with them loaded.
         context.set_forkserver_preload(["geardyn.datasets", "geardyn.datasets._preload"])
+        if start:
+            from multiprocessing import forkserver
+
+            forkserver.ensure_running()  # returns at once; the server imports meanwhile
+    return context
+
+
+def _process_pool(fn, spec, tasks, workers: int) -> Generator[list, None, None]:
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    context = _pool_context()
     pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
                                initargs=(os.getpid(),))
     queue, running = iter(tasks), set[Any]()
@@ -321,6 +337,8 @@ def make_dataset(
         raise GearDesignError(f"--scheduler must be 'tcp://HOST:PORT' (or --dask local); "
                               f"got {scheduler!r}")
     fn = task_function or simulate_task
+    if client is None and scheduler is None and (workers or os.cpu_count() or 1) > 1:
+        _pool_context(start=True)  # the workers' start-up runs while this process plans
     plan = plan_sweep(spec)  # builds the base system: a bad base is refused here
     if task_function is None:  # geardyn's own simulation: its faults and limits, before any run
         check_plan(plan)
