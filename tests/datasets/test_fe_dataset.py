@@ -64,3 +64,28 @@ def test_fe_dataset_samples_are_the_fe_scenario(tmp_path):
         scale = np.abs(fe).max()
         np.testing.assert_allclose(stored, fe, rtol=0, atol=1e-5 * scale)  # float32 store
         assert np.abs(pe - fe).max() > 1e-2 * scale
+
+
+def test_the_torque_limit_checked_before_the_run_is_the_fe_models():
+    # check_plan refuses a torque whose static mesh deflection T / (r_b k_mean) exceeds 5 % of
+    # the module (dynamics.simulate.check_load). With model = "fe" the samples run on the FE
+    # record, softer than the PE one: a torque between the two limits must be refused before
+    # the run (it was checked against the PE mean and failed in every sample).
+    from geardyn._errors import GearDesignError
+    from geardyn.datasets.plan import check_plan
+    from geardyn.stiffness.tvms import mesh_stiffness
+
+    from geardyn.config import parse_simulation_config
+
+    # the 23/30 pair of _spec, built as the samples build it
+    system = parse_simulation_config(dict(_spec("fe").base)).build_system()
+    limits = {}
+    for model in ("pe", "fe"):
+        k_mean = mesh_stiffness(system.pair, model=model, points_per_mesh=50).mean
+        limits[model] = 0.05 * system.pair.pinion.module * k_mean * system.pinion_base_radius
+    assert limits["fe"] < 0.99 * limits["pe"]  # the FE pair is softer (measured 953 vs 990 N m)
+    between = 0.5 * (limits["fe"] + limits["pe"])
+    check_plan(plan_sweep(_spec("pe", torques=(between,))))  # within the PE limit
+    with pytest.raises(GearDesignError, match=rf"pinion_torque must be in \[0, "
+                                              rf"{limits['fe']:.4g}\] N m"):
+        check_plan(plan_sweep(_spec("fe", torques=(between,))))

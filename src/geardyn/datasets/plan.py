@@ -325,8 +325,15 @@ def check_plan(plan: Plan) -> None:
     from geardyn.faults import check_faults
     from geardyn.stiffness.tvms import mesh_stiffness
 
+    from geardyn.scenario import StiffnessOptions
+
     spec = plan.spec
-    system = parse_simulation_config(dict(spec.base), source=spec.source).build_system()
+    config = parse_simulation_config(dict(spec.base), source=spec.source)
+    system = config.build_system()
+    # the samples' stiffness model (an FE record is ~18 % softer than the PE one on the
+    # reference pair, so its torque limit is lower), over one healthy revolution
+    record_options = StiffnessOptions(**config.stiffness).as_kwargs()
+    record_options["revolutions"] = 1
     k_mean = None
     seen_faults: set = set()
     seen_operating: set = set()
@@ -348,7 +355,7 @@ def check_plan(plan: Plan) -> None:
             try:
                 run = dataclasses.replace(system, **fields)
                 if k_mean is None:  # the healthy record's mean: faults only lower it
-                    k_mean = mesh_stiffness(system.pair).mean
+                    k_mean = mesh_stiffness(system.pair, **record_options).mean
                 check_load(run, k_mean)
             except GearDesignError as exc:
                 given = ", ".join(f"{k} = {v:g}" for k, v in fields.items())
