@@ -72,10 +72,9 @@ def test_the_torque_limit_checked_before_the_run_is_the_fe_models():
     # record, softer than the PE one: a torque between the two limits must be refused before
     # the run (it was checked against the PE mean and failed in every sample).
     from geardyn._errors import GearDesignError
+    from geardyn.config import parse_simulation_config
     from geardyn.datasets.plan import check_plan
     from geardyn.stiffness.tvms import mesh_stiffness
-
-    from geardyn.config import parse_simulation_config
 
     # the 23/30 pair of _spec, built as the samples build it
     system = parse_simulation_config(dict(_spec("fe").base)).build_system()

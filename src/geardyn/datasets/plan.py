@@ -323,9 +323,8 @@ def check_plan(plan: Plan) -> None:
     from geardyn.config import parse_simulation_config
     from geardyn.dynamics.simulate import check_load
     from geardyn.faults import check_faults
-    from geardyn.stiffness.tvms import mesh_stiffness
-
     from geardyn.scenario import StiffnessOptions
+    from geardyn.stiffness.tvms import mesh_stiffness
 
     spec = plan.spec
     config = parse_simulation_config(dict(spec.base), source=spec.source)
