@@ -66,7 +66,8 @@ def test_geometric_model_is_the_same_rk4_in_both(system, tables):
     # the geometric model's friction factors are a C1 table: no events, so both are plain RK4;
     # "events" evaluates the right-hand side split (angle part once per distinct angle, the
     # compression carried as a scalar), "rk4" whole per stage: the same arithmetic up to the
-    # order of the operations, so they agree to round-off (measured 1e-13 of the peak)
+    # order of the operations (and fused multiply-adds), so they agree to round-off (measured
+    # 6.5e-14 of the peak)
     tvms = tables.rectangular_wave(system.pair, points_per_mesh=16)
     runs = [simulate(system, 0.005, stiffness=tvms, integrator=name) for name in ("events", "rk4")]
     for name in ("acceleration", "mesh_force"):
@@ -80,8 +81,9 @@ def test_split_right_hand_side_is_the_whole_one(extended_system, tvms, kind, mon
     # integrate_events (split right-hand side, node table) against the same event integrator
     # on the whole right-hand side per stage (``_integrate_events_generic``: accel_extended,
     # the code before the split), extended contact, real TVMS, 20 ms after settling; with a
-    # missing tooth (contact loss, impacts) and with gear errors (per-pair gap curves). Same
-    # model and steps, so only round-off separates them (measured 1.1e-13 of the peak, 4e-14 with the missing tooth)
+    # missing tooth (backlash, the re-engagement impacts) and with gear errors (per-pair gap
+    # curves). Same model and steps, so only round-off separates them (measured 1.1e-13 of the
+    # peak, 4.5e-14 with the missing tooth; the split kernel uses fused multiply-adds)
     from geardyn.dynamics import _integrate as KI
 
     system, faults = extended_system, ()

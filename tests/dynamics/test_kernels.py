@@ -39,8 +39,14 @@ def test_compiled_and_python_kernels_agree(short_plan, integrator, monkeypatch):
     status_p, *python = _run(getattr(KI, integrator), short_plan)
     assert list(status_c) == list(status_p) == [0, 0, 0]
     for c, p in zip(compiled, python, strict=True):
-        # same operations in the same order: agreement to a few ulps
-        assert np.allclose(c, p, rtol=1e-12, atol=0.0)
+        if integrator == "integrate":
+            # same operations in the same order: agreement to a few ulps
+            assert np.allclose(c, p, rtol=1e-12, atol=0.0)
+        else:
+            # compiled with fused multiply-adds (fastmath "contract"), Python rounds each
+            # product: round-off apart, measured <= 2e-14 of each output's peak here
+            c, p = np.asarray(c, dtype=float), np.asarray(p, dtype=float)  # the loss flags too
+            assert np.max(np.abs(c - p)) <= 1e-12 * max(np.max(np.abs(p)), 1e-300)
     assert np.abs(compiled[2]).max() > 0.0  # a real run, not a trivial rest state
 
 

@@ -170,3 +170,22 @@ def test_default_settle_of_an_undamped_system_is_capped_with_a_warning(system, t
         r = simulate(free, 0.001, stiffness=tables.constant_stiffness(system.pair))
     # 1 s rounded up to whole pinion revolutions (30 of them at 1800 rpm)
     assert r.start_time == pytest.approx(1.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("fs", [51200.0, 20000.0, 44100.0])
+def test_anti_alias_taps_are_scipys_kaiser_design(fs):
+    # simulate._fir writes Kaiser's design out (no scipy.signal import in a simulation); the
+    # truth is scipy.signal's kaiserord + firwin with the same specification (80 dB, band
+    # edges 0.453 fs and 0.547 fs at the stored rate 2 fs)
+    import scipy.signal
+
+    from geardyn.dynamics.simulate import _fir
+
+    numtaps, beta = scipy.signal.kaiserord(80.0, 0.094 * fs / fs)
+    numtaps |= 1
+    want = scipy.signal.firwin(numtaps, 0.5 * fs, window=("kaiser", beta), fs=2 * fs)
+    want[np.abs(want) < 1e-12 * want.max()] = 0.0
+    got = _fir(fs, 2)
+    assert got.shape == want.shape
+    assert np.array_equal(got == 0.0, want == 0.0)  # the half-band zeros
+    assert np.max(np.abs(got - want)) < 1e-14 * want.max()

@@ -7,6 +7,10 @@ integrator of that time (plain RK4, now ``simulate(..., integrator="rk4")``): th
 are run with that integrator against it. ``tests/data/pipeline_golden.npz`` is the same
 written with today's default integrator ("events", issue 15: it moved the signals by 6e-3
 relative RMS, the RK4 error it removes), against which the default pipeline is checked.
+Rewritten again (2026-12-21) when the events kernel began to use fused multiply-adds (issue
+15): a round-off change, at most 9e-11 of the value it moved (a seed summary entry, 9678.6)
+and 6.8e-12 of a record's peak, with the error against a step/16 reference unchanged to 12
+digits (2.6352e-3); the RK4 file still reproduces (that kernel is unchanged).
 
 Compiled float results differ by ~1e-14 relative
 between CPUs, so values are compared to 1e-11 of each record's peak (HELPERS.md), sums to that

@@ -205,3 +205,17 @@ def test_resampling_error_converges_as_the_fourth_power_of_frequency():
 
     assert error(1000.0) / error(500.0) == pytest.approx(16.0, rel=0.1)
     assert error(500.0) < 1e-7  # and small in absolute terms: (2 pi 500 / FS)^4 / 400
+
+
+def test_prefilter_recursion_is_lfilter():
+    # the spline prefilter's first-order recursion (compiled, so that the TSA does not import
+    # scipy.signal) against scipy.signal.lfilter on the same coefficients and initial state
+    from scipy.signal import lfilter
+
+    from geardyn.signals.tsa import _POLE, _one_pole
+
+    x = np.random.default_rng(3).normal(size=2000)
+    for gain, state in ((1.0, 0.3), (-_POLE, -1.2)):
+        want, _ = lfilter([gain], [1.0, -_POLE], x, zi=[state])
+        assert np.max(np.abs(_one_pole(x, gain, _POLE, state) - want)) <= 1e-15 * np.max(
+            np.abs(want))

@@ -269,7 +269,9 @@ def _integrate_events_generic(q0, v0, t0, dt, n_sub, n_store, params, table, n_t
     return status
 
 
-@njit(cache=True)
+# Fused multiply-adds only (no reassociation, no finite-math assumptions): ~18 % faster, the
+# error against a step/16 reference unchanged to 12 digits (2.6352e-3, docs/dynamics.md)
+@njit(cache=True, fastmath={"contract"})
 def integrate_events(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
                      out_q, out_v, out_a, out_force, out_loss):
     """``integrate`` with the friction reversals as step boundaries (same arguments).

@@ -192,14 +192,24 @@ def _fir(fs: float, oversample: int) -> np.ndarray:
 
 @functools.lru_cache(maxsize=16)
 def _fir_taps(fs: float, oversample: int) -> np.ndarray:
-    """``_fir`` once per rate (a dataset asks for the same taps at every sample); scipy.signal
-    is imported here, not with the module (seconds of a worker's start-up on a loaded host)."""
-    import scipy.signal
+    """``_fir`` once per rate (a dataset asks for the same taps at every sample).
 
+    Kaiser's window design (Kaiser 1974; the formulas of ``scipy.signal.kaiserord`` and
+    ``firwin``, to 1e-15 of the peak tap: tests/dynamics/test_simulate.py): beta = 0.1102 (A -
+    8.7) for A = 80 dB, the length for the transition width, the ideal low-pass at fs/2 times
+    the window, scaled to unit gain at DC. Written out so that a simulation does not import
+    scipy.signal (seconds of a dataset worker's start-up on a loaded host).
+    """
     nyquist = 0.5 * oversample * fs
-    numtaps, beta = scipy.signal.kaiserord(80.0, 0.094 * fs / nyquist)
+    attenuation = 80.0
+    width = 0.094 * fs / nyquist  # transition band over the stored Nyquist frequency
+    beta = 0.1102 * (attenuation - 8.7)
+    numtaps = math.ceil((attenuation - 7.95) / 2.285 / (math.pi * width) + 1.0)
     numtaps |= 1  # odd: an integer group delay
-    taps = scipy.signal.firwin(numtaps, 0.5 * fs, window=("kaiser", beta), fs=oversample * fs)
+    cutoff = 0.5 * fs / nyquist
+    m = np.arange(numtaps) - 0.5 * (numtaps - 1)
+    taps = cutoff * np.sinc(cutoff * m) * np.kaiser(numtaps, beta)
+    taps /= taps.sum()
     # a half-band filter when oversample = 2: every other tap is zero in theory; make it exact
     taps[np.abs(taps) < 1e-12 * taps.max()] = 0.0
     return taps

@@ -6,6 +6,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike
 from scipy.interpolate import PchipInterpolator
 
@@ -180,6 +181,19 @@ _POLE = np.sqrt(3.0) - 2.0
 _PAD = 12  # samples of extrapolated padding: the prefilter's edge transient decays as 0.27^k
 
 
+@njit(cache=True)
+def _one_pole(x, gain, pole, state):
+    """First-order recursion y[n] = gain x[n] + pole y[n - 1], the state pole y[-1] given: the
+    arithmetic of ``scipy.signal.lfilter([gain], [1, -pole], x, zi=[state])`` (its transposed
+    direct form), compiled, so that the TSA does not import scipy.signal."""
+    out = np.empty_like(x)
+    for n in range(x.size):
+        y = gain * x[n] + state
+        out[n] = y
+        state = pole * y
+    return out
+
+
 def _spline_coefficients(x: np.ndarray) -> np.ndarray:
     """B-spline coefficients of x padded with _PAD samples of cubic extrapolation each side.
 
@@ -195,12 +209,10 @@ def _spline_coefficients(x: np.ndarray) -> np.ndarray:
     ])
     n0 = min(padded.size, 40)  # mirror-boundary start value, truncated where 0.27^k < 1e-22
     c0 = np.dot(_POLE ** np.arange(n0), padded[:n0])
-    from scipy.signal import lfilter  # on first use: a slow import (see spectrum._signal)
-
-    causal, _ = lfilter([1.0], [1.0, -_POLE], padded[1:], zi=[_POLE * c0])
+    causal = _one_pole(padded[1:], 1.0, _POLE, _POLE * c0)
     causal = np.concatenate([[c0], causal])
     last = (_POLE / (_POLE * _POLE - 1.0)) * (causal[-1] + _POLE * causal[-2])
-    anticausal, _ = lfilter([-_POLE], [1.0, -_POLE], causal[-2::-1], zi=[_POLE * last])
+    anticausal = _one_pole(np.ascontiguousarray(causal[-2::-1]), -_POLE, _POLE, _POLE * last)
     return 6.0 * np.concatenate([anticausal[::-1], [last]])
 
 
