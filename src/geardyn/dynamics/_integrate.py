@@ -203,6 +203,18 @@ def _stages(h, y, dy, ddy1, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5,
 
 
 @njit(cache=True)
+def _event_grid(params):
+    """What the event integrators know of the friction reversals' grid: (extended model?,
+    angle nodes per radian, contact position per pinion angle [m/rad], nodes per mesh period,
+    angle node of pair 0 at the pitch point -- pair k's is + k points)."""
+    if params[P_MODE] == MODE_GEOMETRIC:
+        return False, 0.0, 0.0, 1.0, 0.0
+    nodes_per_angle = params[P_N_ANGLE] / params[P_PERIOD]
+    u_pitch = (params[P_PITCH] - params[P_EXT_S0]) / params[P_EXT_H] - params[P_EXT_OFFSET]
+    return True, nodes_per_angle, params[P_EXT_H] * nodes_per_angle, params[P_EXT_POINTS], u_pitch
+
+
+@njit(cache=True)
 def _integrate_events_generic(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
                      out_q, out_v, out_a, out_force, out_loss):
     """``integrate_events`` on the whole right-hand side per stage (``rk4_step``, ``accel_any``):
@@ -213,16 +225,7 @@ def _integrate_events_generic(q0, v0, t0, dt, n_sub, n_store, params, table, n_t
     status = np.zeros(3, dtype=np.int64)
     lost = False
     n_steps = (n_store - 1) * n_sub
-    events = params[P_MODE] != MODE_GEOMETRIC
-    nodes_per_angle = 0.0
-    slide = 0.0   # [m per rad] contact position per pinion angle
-    points = 1.0
-    u_pitch = 0.0  # angle node of pair 0 at the pitch point (pair k: + k points)
-    if events:
-        nodes_per_angle = params[P_N_ANGLE] / params[P_PERIOD]
-        slide = params[P_EXT_H] * nodes_per_angle
-        points = params[P_EXT_POINTS]
-        u_pitch = (params[P_PITCH] - params[P_EXT_S0]) / params[P_EXT_H] - params[P_EXT_OFFSET]
+    events, nodes_per_angle, slide, points, u_pitch = _event_grid(params)
     # one sub-step per pass (one right-hand side inlined for stage 1, as in ``integrate``):
     # a grid step, or its part before / after a crossing
     inv_points = 1.0 / points
@@ -295,16 +298,7 @@ def integrate_events(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, spe
     status = np.zeros(3, dtype=np.int64)
     lost = False
     n_steps = (n_store - 1) * n_sub
-    events = params[P_MODE] != MODE_GEOMETRIC
-    nodes_per_angle = 0.0
-    slide = 0.0   # [m per rad] contact position per pinion angle
-    points = 1.0
-    u_pitch = 0.0  # angle node of pair 0 at the pitch point (pair k: + k points)
-    if events:
-        nodes_per_angle = params[P_N_ANGLE] / params[P_PERIOD]
-        slide = params[P_EXT_H] * nodes_per_angle
-        points = params[P_EXT_POINTS]
-        u_pitch = (params[P_PITCH] - params[P_EXT_S0]) / params[P_EXT_H] - params[P_EXT_OFFSET]
+    events, nodes_per_angle, slide, points, u_pitch = _event_grid(params)
     if most_pairs(params, table) > MAX_PAIRS:
         return _integrate_events_generic(q0, v0, t0, dt, n_sub, n_store, params, table, n_table,
                                          speed, out_q, out_v, out_a, out_force, out_loss)
