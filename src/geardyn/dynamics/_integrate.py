@@ -1,4 +1,5 @@
-"""The integrators of the dynamics kernels (``_kernels``) and the DAQ filter, all numba.
+"""The integrators of the dynamics kernels (``_kernels``), all numba (the DAQ filter kernel
+``fir_decimate`` is in ``_filters``, re-exported here).
 
 ``integrate`` (classical RK4) and ``integrate_events`` (RK4 with the friction reversals as step
 boundaries) share one step (``rk4_step``) and one store (``_store``); the array rules are those
@@ -13,6 +14,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from geardyn.dynamics._filters import fir_decimate  # re-exported: the DAQ filter moved there
 from geardyn.dynamics._kernels import (
     CONTACT_LOST,
     MAX_PAIRS,
@@ -386,35 +388,3 @@ def integrate_batch(q0, v0, t0, dt, n_sub, n_store, params, tables, n_table, spe
                                 params[run], tables[run], n_table[run], speed, out_q[run],
                                 out_v[run], out_a[run], out_force[run], out_loss[run])
     return status
-
-
-@njit(cache=True)
-def fir_decimate(x, taps, factor, out):
-    """Symmetric (linear-phase) FIR filter and keep every ``factor``-th sample ("valid" part).
-
-    out[r, j] = sum_k taps[k] x[r, factor j + k] for the odd-length symmetric ``taps``. The
-    input is split into its ``factor`` polyphase components first, so that every tap reads a
-    contiguous run; zero taps are skipped and symmetric pairs share one multiplication (a
-    half-band filter costs about a quarter of a plain convolution).
-    """
-    n_taps = taps.size
-    half = n_taps // 2
-    n_out = out.shape[1]
-    for r in range(x.shape[0]):
-        phases = [x[r, p::factor].copy() for p in range(factor)]
-        centre = phases[half % factor]
-        offset = half // factor
-        for j in range(n_out):
-            out[r, j] = taps[half] * centre[j + offset]
-        for k in range(half):
-            wk = taps[k]
-            if wk == 0.0:
-                continue
-            mirror = n_taps - 1 - k
-            lo = phases[k % factor]
-            hi = phases[mirror % factor]
-            lo_off = k // factor
-            hi_off = mirror // factor
-            for j in range(n_out):
-                out[r, j] += wk * (lo[j + lo_off] + hi[j + hi_off])
-    return out

@@ -26,6 +26,7 @@ formulation of substructuring).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, cast
@@ -299,15 +300,13 @@ def housing_acceleration(bearing_force: ArrayLike, fs: float, housing: Housing,
     if not isinstance(housing, Housing):
         raise GearDesignError(f"housing must be a geardyn Housing; got {type(housing).__name__}")
     n = force.shape[-1]
-    freq = np.fft.rfftfreq(n, 1.0 / fs)
     spectrum = np.fft.rfft(force, axis=-1)
     if gears is None:
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # refused below
-            gain = housing.accelerance(freq)
-            if n % 2 == 0:
-                gain[-1] = gain[-1].real
-            acceleration = np.fft.irfft(spectrum * gain, n=n, axis=-1)
+        with np.errstate(invalid="ignore", over="ignore"):  # refused below
+            spectrum *= _one_way_gain(housing, n, fs)  # in place: one record-sized array less
+            acceleration = np.fft.irfft(spectrum, n=n, axis=-1)
         return _finite(acceleration, housing)
+    freq = np.fft.rfftfreq(n, 1.0 / fs)
     if force.shape != (2, n):
         raise GearDesignError(f"bearing_force must be (2, n), rows x and y, with gears; got "
                               f"shape {force.shape}")
@@ -324,6 +323,19 @@ def housing_acceleration(bearing_force: ArrayLike, fs: float, housing: Housing,
     if n % 2 == 0:
         accel[:, -1] = accel[:, -1].real
     return np.fft.irfft(accel, n=n, axis=-1)
+
+
+@functools.lru_cache(maxsize=8)  # 0.4 MB each at 51200 samples
+def _one_way_gain(housing: Housing, n: int, fs: float) -> np.ndarray:
+    """``housing.accelerance`` at the n-point record's DFT bins (read-only; kept per housing and
+    record length: a dataset asks for the same at every sample). The Nyquist bin (even n) keeps
+    Re(H)."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # refused by _finite
+        gain = housing.accelerance(np.fft.rfftfreq(n, 1.0 / fs))
+    if n % 2 == 0:
+        gain[-1] = gain[-1].real
+    gain.flags.writeable = False
+    return gain
 
 
 def _finite(acceleration: np.ndarray, housing: Housing) -> np.ndarray:

@@ -12,7 +12,8 @@ import numpy as np
 from geardyn._errors import GearDesignError
 from geardyn._schema import DEFAULT_SENSOR_LOCATION, SENSOR_LOCATIONS, SENSOR_QUANTITIES
 from geardyn._validate import require_choice, require_in_range
-from geardyn.dynamics import _integrate as KI
+from geardyn.dynamics._filters import bearing_force_decimate, fir_decimate
+from geardyn.dynamics.housing import housing_acceleration
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
 
 __all__ = ["Response"]
@@ -44,24 +45,38 @@ class _Channels:
             if self._fir is None:
                 out = raw[0]
             else:
-                out = KI.fir_decimate(raw, self._fir, self._step, np.empty((1, self._n_out)))[0]
+                out = fir_decimate(raw, self._fir, self._step, np.empty((1, self._n_out)))[0]
             self._rows[key] = out
         return self._rows[key]
 
-    def decimate(self, raw: np.ndarray) -> np.ndarray:
-        """Filter and decimate any rows formed from the stored record (m, n_stored) -> (m, n_out).
+    def bearing_force(self, system: GearSystem) -> np.ndarray:
+        """The filtered bearing forces (2, n_out) on the housing, x and y [N] (kept).
 
-        The filter is linear, so a linear combination of state rows (the bearing forces) can be
-        formed at the stored rate and filtered once, instead of filtering every row it uses.
+        The filter is linear, so the force k_b u + c_b u' is formed at the stored rate and
+        filtered once per direction, instead of filtering the eight state rows it uses. The
+        same arithmetic as ``housing.bearing_force`` of the stored rows, then ``fir_decimate``.
         """
-        raw = np.ascontiguousarray(raw)
-        if self._fir is None:
-            return raw
-        return KI.fir_decimate(raw, self._fir, self._step, np.empty((raw.shape[0], self._n_out)))
+        if "bearing_force" not in self._rows:
+            self._rows["bearing_force"] = self._bearing_force(system, np.eye(2))
+        return self._rows["bearing_force"]
 
-    def raw(self, quantity: str) -> np.ndarray:
-        """The stored, unfiltered record (6, n_stored) of one quantity."""
-        return self._raw[quantity]
+    def projected_bearing_force(self, system: GearSystem, w_x: float, w_y: float) -> np.ndarray:
+        """The filtered w_x F_x + w_y F_y (n_out,) [N]: one filtered row for a sensor direction,
+        equal to projecting ``bearing_force`` to round-off (filter and projection commute)."""
+        return self._bearing_force(system, np.array([[w_x, w_y]]))[0]
+
+    def _bearing_force(self, system, projection):
+        q, v = self._raw["displacement"], self._raw["velocity"]
+        if self._fir is None:
+            from geardyn.dynamics.housing import bearing_force
+
+            return projection @ bearing_force(system, q, v)
+        # formed while splitting the record into its polyphase components: no (2, n_stored)
+        # temporaries (``_filters.bearing_force_decimate``)
+        return bearing_force_decimate(
+            q, v, np.array(system.bearing_stiffness, dtype=float),
+            np.array(system.bearing_damping, dtype=float), projection, self._fir, self._step,
+            np.empty((projection.shape[0], self._n_out)))
 
     def block(self, quantity: str) -> np.ndarray:
         """All six DOF (6, n_out)."""
@@ -176,10 +191,14 @@ class Response:
             if quantity != "acceleration":
                 raise GearDesignError(f"quantity must be 'acceleration' for location 'housing' "
                                       f"(an accelerometer on the housing); got {quantity!r}")
-            x, y = self.housing_acceleration()
-        else:
-            first = 0 if location == "pinion" else 3
-            x, y = self._channels.row(quantity, first), self._channels.row(quantity, first + 1)
+            # project the force, then one filtered row and one FFT pair (not two): linear
+            # operations commute, the same signal as projecting housing_acceleration()
+            system = self._housed()
+            force = self._channels.projected_bearing_force(system, math.cos(angle),
+                                                           math.sin(angle))
+            return housing_acceleration(force, self.fs, system.housing)
+        first = 0 if location == "pinion" else 3
+        x, y = self._channels.row(quantity, first), self._channels.row(quantity, first + 1)
         return math.cos(angle) * x + math.sin(angle) * y
 
     def housing_acceleration(self) -> np.ndarray:
@@ -195,8 +214,12 @@ class Response:
         ndarray, shape (2, n)
             Housing acceleration in x and y [m/s^2].
         """
-        from geardyn.dynamics.housing import bearing_force, housing_acceleration
+        # k u + c u' at the stored rate, then one filtered row per direction (2 rows, not 12)
+        force = self._channels.bearing_force(self._housed())
+        return housing_acceleration(force, self.fs, self.system.housing)
 
+    def _housed(self) -> GearSystem:
+        """The system, if it has a housing (``system.housing``)."""
         if self.system.housing is None:
             raise GearDesignError(
                 "location 'housing' needs a housing on the system; got system.housing = None. "
@@ -204,11 +227,7 @@ class Response:
                 "mount_frequency_hz=300.0))) and simulate again, or apply "
                 "geardyn.dynamics.housing_acceleration to bearing_force(system, "
                 "response.displacement, response.velocity) of this record")
-        # k u + c u' at the stored rate, then one filtered row per direction (2 rows, not 12)
-        channels = self._channels
-        force = channels.decimate(bearing_force(self.system, channels.raw("displacement"),
-                                                channels.raw("velocity")))
-        return housing_acceleration(force, self.fs, self.system.housing)
+        return self.system
 
     def to_xarray(self):
         """An ``xarray.Dataset`` with dims ("dof", "time"), the nominal pinion angle as a second

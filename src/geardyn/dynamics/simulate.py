@@ -438,17 +438,17 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
     start = plan.n_skip
     q, v, a = q[:, start:], v[:, start:], a[:, start:]
     force, loss = force[start:], loss[start:]
-    step = plan.oversample
+    step, n_out = plan.oversample, plan.n_out
     half = 0 if plan.fir is None else plan.fir.size // 2
-    centre = half + step * np.arange(plan.n_out)
-    force_out = force[centre]
+    # the samples at the filter's centres half + step j (strided slices, not index arrays)
+    force_out = force[half::step][:n_out].copy()
     # lost at some evaluation of the stored samples (centre - step, centre]: OR of `step` flags
     # (a cumulative sum over all stored samples cost ~1 ms per signal-second)
-    loss_out = loss[centre].copy()
+    loss_out = loss[half::step][:n_out].copy()
     for back in range(1, step):
-        earlier = centre - back
-        valid = earlier >= 0
-        loss_out[valid] |= loss[earlier[valid]]
+        first = 0 if half >= back else 1  # the first centre has no sample `back` before it
+        start = half - back + first * step
+        loss_out[first:] |= loss[start::step][:n_out - first]
     return Response(time=np.arange(plan.n_out) / plan.fs, mesh_force=force_out,
                     contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
                     start_time=plan.start_time, time_step=plan.dt,
