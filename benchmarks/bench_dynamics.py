@@ -111,7 +111,7 @@ def budget(system, tvms, integrator, repeat=5):
 
     t_kernel, out = best_of(repeat, run_kernel)
     t_finish, _ = best_of(repeat, lambda: _finish(plan, *out))
-    t_filter, _ = best_of(repeat, lambda: _finish(plan, *out).signal())
+    t_filter, _ = best_of(repeat, lambda: _finish(plan, *out).signal(location="pinion"))
     t_housing, _ = best_of(repeat, lambda: _finish(plan, *out).signal(location="housing"))
     return {"plan": t_plan, "kernel": t_kernel, "point samples": t_finish,
             "filter (2 rows)": t_filter - t_finish, "housing": t_housing - t_finish}

@@ -137,3 +137,15 @@ def test_one_way_gain_is_the_accelerance_at_the_bins_and_read_only():
     assert _one_way_gain(Housing(20.0, mount_frequency_hz=300.0), 1024, 51200.0) is gain
     with pytest.raises(ValueError, match="read-only"):
         gain[0] = 1.0  # the kept array cannot be changed by a caller
+
+
+def test_a_block_is_its_rows_and_owns_its_memory(stored):
+    _, plan, out = stored
+    first, second = _finish(plan, *out), _finish(plan, *out)
+    row = first.signal(0.0, location="pinion")  # keeps acceleration row 0 (and 1)
+    block = first.acceleration  # rows 0, 1 copied in, the others filtered into it
+    assert np.array_equal(block, second.acceleration)  # no row read first: all filtered
+    raw = out[2][:, plan.n_skip:]
+    assert _close(block, _convolve(raw, plan.fir, 2, plan.n_out))
+    block[0] = 0.0  # the caller's array: changing it leaves the response's rows alone
+    assert np.array_equal(first.signal(0.0, location="pinion"), row)

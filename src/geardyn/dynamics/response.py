@@ -25,7 +25,8 @@ class _Channels:
     The DAQ filter costs about as much as the integration when all 18 rows (6 DOF x
     displacement, velocity, acceleration) are filtered, while a dataset sample needs only the
     two rows of one sensor signal. Each row is filtered the first time it is read (the same
-    arithmetic as filtering them all: ``fir_decimate`` treats rows independently), then kept.
+    arithmetic as filtering them all: ``fir_decimate`` treats rows independently), then kept;
+    a whole block (``Response.acceleration``) is filtered into its own array.
     """
 
     QUANTITIES = ("displacement", "velocity", "acceleration")
@@ -79,8 +80,21 @@ class _Channels:
             np.empty((projection.shape[0], self._n_out)))
 
     def block(self, quantity: str) -> np.ndarray:
-        """All six DOF (6, n_out)."""
-        return np.stack([self.row(quantity, d) for d in range(6)])
+        """All six DOF (6, n_out), a new array: the rows kept are copied in, the others are
+        filtered straight into it and not kept (a kept row must not alias the caller's array,
+        and keeping both would double the memory of a record read whole: fresh memory costs
+        about as much as the filter here)."""
+        raw = self._raw[quantity]
+        if self._fir is None:
+            return np.array(raw)
+        out = np.empty((6, self._n_out))
+        for dof in range(6):
+            kept = self._rows.get((quantity, dof))
+            if kept is None:
+                fir_decimate(raw[dof:dof + 1], self._fir, self._step, out[dof:dof + 1])
+            else:
+                out[dof] = kept
+        return out
 
 
 @dataclass(frozen=True)
@@ -240,12 +254,14 @@ class Response:
         import xarray as xr
 
         dof = ("dof", list(DOF_NAMES))
+        # the error first: its four rows are kept and copied into the displacement block
+        transmission_error = self.transmission_error
         data = {
             "displacement": (("dof", "time"), self.displacement),
             "velocity": (("dof", "time"), self.velocity),
             "acceleration": (("dof", "time"), self.acceleration),
             "mesh_force": ("time", self.mesh_force, {"units": "N"}),
-            "transmission_error": ("time", self.transmission_error, {"units": "m"}),
+            "transmission_error": ("time", transmission_error, {"units": "m"}),
             "contact_loss": ("time", self.contact_loss),
         }
         coords = {"time": ("time", self.time, {"units": "s"}), "dof": dof,

@@ -449,7 +449,9 @@ def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
         first = 0 if half >= back else 1  # the first centre has no sample `back` before it
         start = half - back + first * step
         loss_out[first:] |= loss[start::step][:n_out - first]
-    return Response(time=np.arange(plan.n_out) / plan.fs, mesh_force=force_out,
+    sample_time = np.arange(n_out, dtype=float)
+    sample_time /= plan.fs  # in place: np.arange(n_out) / fs without a second record-sized array
+    return Response(time=sample_time, mesh_force=force_out,
                     contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
                     start_time=plan.start_time, time_step=plan.dt,
                     pinion_angle=plan.pinion_angle, _channels=_Channels(plan, q, v, a))
