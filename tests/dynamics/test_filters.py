@@ -22,7 +22,7 @@ from geardyn.dynamics import _filters as F
 from geardyn.dynamics import _integrate as KI
 from geardyn.dynamics.housing import Housing, _one_way_gain, bearing_force
 from geardyn.dynamics.model import reference_system
-from geardyn.dynamics.simulate import _allocate, _finish, _fir, _plan
+from geardyn.dynamics.simulate import _allocate, _finish, _fir, _plan, simulate
 
 TOL = 1e-13  # of the output's peak, from the bound in the module docstring
 
@@ -110,6 +110,14 @@ def test_housing_signal_is_the_projected_housing_acceleration(stored):
         got = response.signal(direction, location="housing")
         # the filter, the FFT and the projection commute: equal to round-off (1e-15 measured)
         assert np.max(np.abs(got - want)) <= TOL * np.max(np.abs(a))
+
+
+def test_housing_signal_without_the_filter_is_the_projected_housing_acceleration():
+    response = simulate(reference_system(), 0.01, anti_alias=False)  # point samples at fs
+    a = response.housing_acceleration()
+    c, s = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
+    got = response.signal(30.0, location="housing")
+    assert np.max(np.abs(got - (c * a[0] + s * a[1]))) <= TOL * np.max(np.abs(a))
 
 
 def test_point_samples_equal_the_index_array_formulation(stored):

@@ -58,7 +58,7 @@ class _Channels:
         same arithmetic as ``housing.bearing_force`` of the stored rows, then ``fir_decimate``.
         """
         if "bearing_force" not in self._rows:
-            self._rows["bearing_force"] = self._bearing_force(system, np.eye(2))
+            self._rows["bearing_force"] = self._bearing_force(system, None)
         return self._rows["bearing_force"]
 
     def projected_bearing_force(self, system: GearSystem, w_x: float, w_y: float) -> np.ndarray:
@@ -67,13 +67,16 @@ class _Channels:
         return self._bearing_force(system, np.array([[w_x, w_y]]))[0]
 
     def _bearing_force(self, system, projection):
+        """Rows ``projection`` (m, 2) of the filtered force (None: both directions, as is)."""
         q, v = self._raw["displacement"], self._raw["velocity"]
         if self._fir is None:
             from geardyn.dynamics.housing import bearing_force
 
-            return projection @ bearing_force(system, q, v)
+            force = bearing_force(system, q, v)
+            return force if projection is None else projection @ force
         # formed while splitting the record into its polyphase components: no (2, n_stored)
-        # temporaries (``_filters.bearing_force_decimate``)
+        # temporaries (``_filters.bearing_force_decimate``); the identity gives F_x, F_y as is
+        projection = np.eye(2) if projection is None else projection
         return bearing_force_decimate(
             q, v, np.array(system.bearing_stiffness, dtype=float),
             np.array(system.bearing_damping, dtype=float), projection, self._fir, self._step,
