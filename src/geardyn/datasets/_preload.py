@@ -14,4 +14,5 @@ with warnings.catch_warnings():
     warnings.simplefilter("ignore")  # the workers report the warnings of real samples
     _response = simulate(reference_system(), 0.04, fs=51200.0)
     indicators(_response.signal(location="pinion"), 51200.0, 30.0, teeth=23)
+    _response.signal()  # the housing sensor (the default): its own kernel, bearing_force_decimate
 del _response
