@@ -33,7 +33,7 @@ from geardyn._schema import SENSOR_LOCATIONS, SENSOR_QUANTITIES
 from geardyn._validate import require_choice, require_finite_array, require_in_range
 from geardyn.dynamics.housing import _finite, bearing_force
 from geardyn.dynamics.model import reference_system
-from geardyn.dynamics.response import Response, _Channels
+from geardyn.dynamics.response import Response
 from geardyn.dynamics.simulate import _allocate, _finish, _integrator, _plan
 
 REPEAT = 30
@@ -182,7 +182,6 @@ def main():
                           force, loss)
     out = (q, v, a, force, loss)
     paths = {"old": old_finish, "new": _finish}
-    assert _Channels is not OldChannels
     print(f"1 s record at 51.2 kHz of the reference system ({plan.n_store} stored samples, FIR "
           f"{plan.fir.size} taps, oversample {plan.oversample}); load average "
           f"{os.getloadavg()[0]:.2f}; best of {REPEAT}, old and new interleaved")
