@@ -1,15 +1,18 @@
-"""Speed of the 6-DOF integrator, as ratios against baselines run in the same process.
+"""Speed of the 6-DOF simulation, as ratios against baselines run in the same process.
 
-1. ``simulate`` for 1 s of 51.2 kHz signal of the reference system with both integrators
-   (``integrator="events"``, the default, and ``"rk4"``) and the events integrator on the whole
-   right-hand side per stage (``_integrate_events_generic``: the default before issue 15's
-   split right-hand side, same steps and results to round-off), interleaved: ratio to real
-   time, and the budget split of a run (plan, kernel, point samples, filter, housing path).
-2. Each integrator's error against a step/16 reference, and the same equations (the kernel's
-   right-hand side as plain Python, ``rhs.py_func``) under ``scipy.integrate.solve_ivp``
-   (DOP853), its cost interpolated (log-log) at exactly that error, timed on a 20 ms window and
-   scaled to 1 s; compared with ``simulate`` returning the same point samples, and with the
-   full DAQ-filtered pipeline.
+1. ``simulate`` + ``signal()`` for 1 s of 51.2 kHz signal of the reference system: the default
+   (``integrator="events"``, ``periodic=True``: two periods after the settle integrated and the
+   record read from them, ``dynamics.steady_state``), the same integrator integrating the whole
+   record (``periodic=False``), and ``integrator="rk4"`` integrating the whole record (the
+   default before issue 15), interleaved: ratio to real time, and the budget split of a run.
+2. Accuracy: each path's error against a reference DAQ (step / 8, the state stored at 8 fs
+   instead of 2 fs) on the sensor signal and the pinion's y acceleration, 0.3 s; each
+   integrator's point-sample error against a step/16 reference, and the same equations (the
+   kernel's right-hand side as plain Python, ``rhs.py_func``) under
+   ``scipy.integrate.solve_ivp`` (DOP853), its cost interpolated (log-log) at exactly the
+   events integrator's error, timed on a 20 ms window and scaled to 1 s. The default's record
+   is at least as accurate as the integrated one (part 2's first lines), so that cost is the
+   baseline of all three ratios.
 3. ``simulate_batch`` throughput in signal-seconds per wall-second (each run read as its sensor
    signal: the anti-alias filter runs on first access), all cores vs one, and the same runs
    on a process pool.
@@ -63,58 +66,61 @@ def python_rhs(plan):
     return f
 
 
+def _relative(x, reference):
+    return np.sqrt(np.mean((x - reference) ** 2)) / np.sqrt(np.mean((reference - reference.mean())
+                                                                    ** 2))
+
+
 def _error(response, reference, scale):
     return np.sqrt(np.mean((response.acceleration[1] - reference.acceleration[1]) ** 2)) / scale
 
 
-WHOLE = "events-whole"  # the events integrator on the whole right-hand side (before the split)
-
-
-class _whole_rhs:
-    """``integrator="events"`` runs ``_integrate_events_generic`` inside this context."""
-
-    def __enter__(self):
-        from geardyn.dynamics import _integrate as KI
-
-        self.split = KI.integrate_events
-        KI.integrate_events = KI._integrate_events_generic
-
-    def __exit__(self, *exc):
-        from geardyn.dynamics import _integrate as KI
-
-        KI.integrate_events = self.split
+PATHS = {  # name: simulate's keywords; the default first
+    "default": {},
+    "events integrated": {"periodic": False},
+    "rk4 integrated": {"integrator": "rk4", "periodic": False},
+}
 
 
 def _sim(name, *args, **kwargs):
-    """``simulate`` with integrator ``name`` (``WHOLE``: events on the whole right-hand side)."""
-    if name == WHOLE:
-        with _whole_rhs():
-            return simulate(*args, integrator="events", **kwargs)
-    return simulate(*args, integrator=name, **kwargs)
+    """``simulate`` along path ``name`` of ``PATHS``."""
+    return simulate(*args, **PATHS[name], **kwargs)
 
 
-def budget(system, tvms, integrator, repeat=5):
-    """Best-of times [s] of the parts of one 1 s run read as its sensor signals."""
-    from geardyn.dynamics import _integrate as KI
-    from geardyn.dynamics.simulate import _allocate, _finish, _integrator
+def budget(system, tvms, name, repeat=5):
+    """Best-of times [s] of the parts of one 1 s run along path ``name``, read as its sensor
+    signal (the point samples, lazy, are timed on their own)."""
+    from geardyn.dynamics.simulate import _allocate, _finish, _integrator, _steady_state
 
-    kernel = (KI._integrate_events_generic if integrator == WHOLE
-              else _integrator(integrator))
+    kwargs = PATHS[name]
+    kernel = _integrator(kwargs.get("integrator", "events"))
     t_plan, plan = best_of(repeat, lambda: _plan(system, 1.0, (), 51200.0, None, tvms, None, True,
                                                  None))
+    if kwargs.get("periodic", True):
+        t_kernel, response = best_of(repeat, lambda: _steady_state(kernel, plan))
+        assert response is not None, "the reference run is periodic"
 
-    def run_kernel():
-        q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
-        kernel(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
-               plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
-        return q, v, a, force, loss
+        def fresh():
+            return _steady_state(kernel, plan)
+        parts = {"plan": t_plan, "settle + 2 periods + check": t_kernel}
+    else:
+        def run_kernel():
+            q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
+            kernel(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
+                   plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
+            return q, v, a, force, loss
 
-    t_kernel, out = best_of(repeat, run_kernel)
-    t_finish, _ = best_of(repeat, lambda: _finish(plan, *out))
-    t_filter, _ = best_of(repeat, lambda: _finish(plan, *out).signal(location="pinion"))
-    t_housing, _ = best_of(repeat, lambda: _finish(plan, *out).signal(location="housing"))
-    return {"plan": t_plan, "kernel": t_kernel, "point samples": t_finish,
-            "filter (2 rows)": t_filter - t_finish, "housing": t_housing - t_finish}
+        t_kernel, out = best_of(repeat, run_kernel)
+
+        def fresh():
+            return _finish(plan, *out)
+        parts = {"plan": t_plan, "kernel": t_kernel}
+    t_fresh, _ = best_of(repeat, fresh)
+    t_signal, _ = best_of(repeat, lambda: fresh().signal())
+    t_points, _ = best_of(repeat, lambda: fresh().mesh_force)
+    parts["sensor signal (filter + housing)"] = t_signal - t_fresh
+    parts["point samples (lazy)"] = t_points - t_fresh
+    return parts
 
 
 def main():
@@ -125,47 +131,55 @@ def main():
     print(f"contact model: {system.contact}; load average {os.getloadavg()[0]:.2f}")
     tvms = geardyn.mesh_stiffness(system.pair)
     fs = 51200.0
-    integrators = ("events", "rk4")  # the default first
-    timed = integrators + (WHOLE,)
-    for name in timed:
-        _sim(name, system, 0.01, stiffness=tvms)  # load (or compile) the kernels
+    for name in PATHS:
+        _sim(name, system, 0.2, stiffness=tvms).signal()  # load (or compile) the kernels
 
-    # 1. one second of signal, both integrators, interleaved ----------------------------------
+    # 1. one second of signal along each path, interleaved ------------------------------------
     def with_signal(response):  # the filter is lazy: time the sensor signal a user reads
-        response.signal(location="pinion")
+        response.signal()
         return response
 
     def with_all_rows(response):  # every state row filtered (what to_xarray needs)
         response.displacement, response.velocity, response.acceleration  # noqa: B018
         return response
 
-    t_sim = {name: math.inf for name in timed}
-    t_points = dict(t_sim)
-    for _ in range(5):
-        for name in timed:
+    t_sim = {name: math.inf for name in PATHS}
+    for _ in range(7):
+        for name in PATHS:
             t, response = best_of(1, lambda n=name: with_signal(_sim(
                 n, system, 1.0, stiffness=tvms)))
             t_sim[name] = min(t_sim[name], t)
-            t, _ = best_of(1, lambda n=name: with_signal(_sim(
-                n, system, 1.0, stiffness=tvms, anti_alias=False)))
-            t_points[name] = min(t_points[name], t)
-    for name in timed:
-        print(f"[{name}] simulate + signal(), 1 s at 51.2 kHz (settle "
-              f"{response.start_time * 1e3:.1f} ms, step {response.time_step * 1e6:.3f} us): "
-              f"{t_sim[name] * 1e3:.1f} ms wall = {1.0 / t_sim[name]:.1f}x faster than real time;"
-              f" point samples {t_points[name] * 1e3:.1f} ms")
-    print(f"  ratio rk4 / events, simulate + signal: {t_sim['rk4'] / t_sim['events']:.2f}; "
-          f"{WHOLE} / events (the split right-hand side's gain): "
-          f"{t_sim[WHOLE] / t_sim['events']:.2f}")
+    for name in PATHS:
+        print(f"[{name}] simulate + signal(), 1 s at 51.2 kHz: {t_sim[name] * 1e3:.1f} ms wall "
+              f"= {1.0 / t_sim[name]:.1f}x faster than real time")
+    for name in list(PATHS)[1:]:
+        print(f"  ratio {name} / default: {t_sim[name] / t_sim['default']:.2f}")
     t_rows, _ = best_of(3, lambda: with_all_rows(simulate(system, 1.0, stiffness=tvms)))
-    print(f"  default with all 18 state rows filtered: {t_rows * 1e3:.1f} ms = {1.0 / t_rows:.1f}x")
-    for name in timed:
+    print(f"  default with all 18 state rows filtered: {t_rows * 1e3:.1f} ms")
+    for name in PATHS:
         parts = budget(system, tvms, name)
         total = sum(parts.values())
         print(f"  [{name}] budget (best of 5 each): " + ", ".join(
             f"{part} {t * 1e3:.1f} ms ({t / total:.0%})" for part, t in parts.items()))
 
     # 2. accuracy, and solve_ivp on the same equations at the same accuracy -------------------
+    import importlib
+
+    simulate_module = importlib.import_module("geardyn.dynamics.simulate")
+    runs = {name: _sim(name, system, 0.3, stiffness=tvms) for name in PATHS}
+    oversample = simulate_module.OVERSAMPLE
+    simulate_module.OVERSAMPLE = 8
+    try:
+        daq = simulate(system, 0.3, stiffness=tvms, periodic=False,
+                       time_step=runs["events integrated"].time_step / 8)
+    finally:
+        simulate_module.OVERSAMPLE = oversample
+    for name, r in runs.items():
+        print(f"[{name}] RMS error against the reference DAQ (step/8, stored at 8 fs), 0.3 s: "
+              f"sensor signal {_relative(r.signal(), daq.signal()):.2e}, pinion y acceleration "
+              f"{_relative(r.acceleration[1], daq.acceleration[1]):.2e}, mesh force "
+              f"{_relative(r.mesh_force, daq.mesh_force):.2e}")
+    integrators = ("events", "rk4")
     window = 0.02  # s, after the settling time, point samples at fs (no filter on either side)
     ours = {name: simulate(system, window, stiffness=tvms, anti_alias=False, integrator=name)
             for name in integrators}
@@ -179,8 +193,8 @@ def main():
     errors = {name: _error(r, fine, scale) for name, r in ours.items()}
     for name in integrators:
         old = _error(ours[name], fine_rk4, scale)
-        print(f"[{name}] error at the default step vs the step/16 reference: {errors[name]:.2e} "
-              f"(RMS of y_p acceleration); vs a step/8 rk4 reference {old:.2e}")
+        print(f"[{name}] point-sample error at the default step vs the step/16 reference: "
+              f"{errors[name]:.2e} (RMS of y_p acceleration); vs a step/8 rk4 reference {old:.2e}")
     plan = _plan(system, window, (), fs, None, tvms, None, False, None)
     f = python_rhs(plan)
     state0 = np.concatenate([ours["rk4"].displacement[:, 0], ours["rk4"].velocity[:, 0]])
@@ -190,21 +204,15 @@ def main():
     for name, kernel in compiled.items():  # an all-Python baseline: no compiled code inside
         setattr(K, name, kernel.py_func)
     try:
-        chosen = {name: _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, errors[name],
-                                                   window) for name in integrators}
+        cost = _solve_ivp_at_our_accuracy(f, t_eval, state0, fine, scale, errors["events"],
+                                          window) / window
     finally:
         for name, kernel in compiled.items():
             setattr(K, name, kernel)
-    for name in integrators:
-        per_second = chosen[name] / window
-        print(f"[{name}] solve_ivp at its accuracy {errors[name]:.2e} (interpolated): "
-              f"{per_second:.1f} s per signal-second (from {window * 1e3:.0f} ms)\n  -> point "
-              f"samples (same output as solve_ivp): {per_second / t_points[name]:.0f}x faster; "
-              f"with the anti-alias FIR and signal(): {per_second / t_sim[name]:.0f}x faster")
-    per_second = chosen["events"] / window  # the same error: the same steps, to round-off
-    print(f"[{WHOLE}] the same against solve_ivp: point samples "
-          f"{per_second / t_points[WHOLE]:.0f}x, with the FIR and signal() "
-          f"{per_second / t_sim[WHOLE]:.0f}x")
+    print(f"solve_ivp DOP853 at the events integrator's accuracy {errors['events']:.2e} "
+          f"(interpolated): {cost:.1f} s per signal-second (from {window * 1e3:.0f} ms)")
+    for name in PATHS:
+        print(f"  [{name}] simulate + signal() is {cost / t_sim[name]:.0f}x faster")
 
     # 3. batch throughput: threads (prange) and processes, each run read as a sensor signal ---
     n_runs, duration = 8, 0.5

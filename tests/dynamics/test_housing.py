@@ -70,16 +70,22 @@ def test_housing_acceleration_of_a_static_force_is_zero_and_tends_to_force_over_
     assert abs(h) * housing.mass == pytest.approx(1.0, abs=3e-4)
 
 
-def test_bearing_force_is_minus_the_gear_bodies_momentum_rate(system, healthy):
+@pytest.mark.parametrize("periodic, tolerance", [(False, 1e-10), (True, 2e-4)])
+def test_bearing_force_is_minus_the_gear_bodies_momentum_rate(system, healthy, periodic,
+                                                              tolerance):
     # Newton on both gear bodies: the mesh force and friction act on them in opposite
-    # directions, so what the bearings pass on is -(m_p u_p'' + m_g u_g''), u = x, y. The
-    # accelerations come from the kernel's right-hand side, the force from k_b u + c_b u'.
-    force = bearing_force(system, healthy.displacement, healthy.velocity)
-    a = healthy.acceleration
+    # directions, so what the bearings pass on is -(m_p u_p'' + m_g u_g''), u = x, y; the
+    # force from k_b u + c_b u'. Integrated throughout, the accelerations are the kernel's
+    # right-hand side: measured 2.5e-16 (x) and 6.6e-15 (y) of the RMS force (63.6 N, 33.6 N),
+    # round-off. The periodic steady state's are the velocity's derivative (steady_state.py):
+    # Newton then holds to the integration error, measured 1.0e-6 (x), 5.0e-5 (y).
+    record = healthy if periodic else simulate(healthy.system, 1.0, periodic=False)
+    assert (record.steady_state_period is not None) == periodic
+    force = bearing_force(system, record.displacement, record.velocity)
+    a = record.acceleration
     momentum = -(system.pinion_mass * a[[0, 1]] + system.gear_mass * a[[3, 4]])
     rms = np.sqrt(np.mean(force**2, axis=1))
-    # measured 2.5e-16 (x) and 6.6e-15 (y) of the RMS force (63.6 N, 33.6 N): round-off
-    assert np.all(np.sqrt(np.mean((force - momentum) ** 2, axis=1)) < 1e-10 * rms)
+    assert np.all(np.sqrt(np.mean((force - momentum) ** 2, axis=1)) < tolerance * rms)
 
 
 def _eight_dof(system, housing, k_mesh):

@@ -49,16 +49,24 @@ def test_events_converge_faster_than_rk4_across_friction_reversals(extended_syst
     assert events[0] < 0.5 * rk4[0]
 
 
-@pytest.mark.parametrize("integrator, tolerance", [("events", 1e-3), ("rk4", 1e-2)])
-def test_halving_the_step_of_the_default_model(extended_system, tvms, integrator, tolerance):
+@pytest.mark.parametrize("integrator, periodic, rms_change, tolerance", [
+    ("events", False, 1e-4, 1e-3), ("rk4", False, 1e-4, 1e-2),
+    ("events", True, 1e-4, 1e-3), ("rk4", True, 3e-4, 1e-2)])
+def test_halving_the_step_of_the_default_model(extended_system, tvms, integrator, periodic,
+                                               rms_change, tolerance):
     # the verification suite's step-halving check on the default (extended) model, 0.1 s, DAQ
-    # signal at 51.2 kHz: the RMS changes by 3.4e-6 (events) / 2.3e-5 (rk4); sample by sample
-    # the signal moves by 1.8e-4 (events) / 6.8e-3 (rk4) of its RMS (rk4: first order)
-    coarse = simulate(extended_system, 0.1, stiffness=tvms, integrator=integrator)
+    # signal at 51.2 kHz. Integrated throughout: the RMS changes by 3.4e-6 (events) / 2.3e-5
+    # (rk4); sample by sample the signal moves by 1.8e-4 (events) / 6.8e-3 (rk4) of its RMS
+    # (rk4: first order at the friction reversals). The periodic steady state's grid has the
+    # same steps in every mesh period, so rk4's first-order error at a reversal has the same
+    # sign at every tooth instead of a random one: its RMS changes by 1.3e-4 (measured)
+    coarse = simulate(extended_system, 0.1, stiffness=tvms, integrator=integrator,
+                      periodic=periodic)
     fine = simulate(extended_system, 0.1, stiffness=tvms, integrator=integrator,
-                    time_step=coarse.time_step / 2)
+                    time_step=coarse.time_step / 2, periodic=periodic)
+    assert (coarse.steady_state_period is not None) == periodic
     rms = np.sqrt(np.mean(fine.signal() ** 2))
-    assert abs(np.sqrt(np.mean(coarse.signal() ** 2)) / rms - 1.0) < 1e-4
+    assert abs(np.sqrt(np.mean(coarse.signal() ** 2)) / rms - 1.0) < rms_change
     assert np.sqrt(np.mean((coarse.signal() - fine.signal()) ** 2)) / rms < tolerance
 
 

@@ -103,7 +103,10 @@ def test_halving_the_step_changes_rms_acceleration_by_less_than_0p1_percent(syst
     tvms = geardyn.mesh_stiffness(system.pair)
     coarse = simulate(system, 0.1, stiffness=tvms)
     fine = simulate(system, 0.1, stiffness=tvms, time_step=coarse.time_step / 2)
-    assert fine.time_step == pytest.approx(coarse.time_step / 2, rel=1e-12)
+    # the periodic steady state's grid has a whole number of steps per period: at most the
+    # step asked for, shorter by less than one step per period (1e-3 here)
+    assert coarse.steady_state_period is not None
+    assert coarse.time_step / 2 * (1 - 1e-3) < fine.time_step <= coarse.time_step / 2
     rms = [np.sqrt(np.mean(r.signal(location="pinion") ** 2)) for r in (coarse, fine)]
     assert abs(rms[0] / rms[1] - 1.0) < 1e-3
 

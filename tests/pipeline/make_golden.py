@@ -2,9 +2,10 @@
 dataset, as the pipeline computed them BEFORE it became one ``geardyn.Scenario`` (commit
 4f4d695 on main; kept as pipeline_golden_rk4.npz, the integrator of then). Rewritten with this
 script when the default integrator became "events" (issue 15), after checking that the RK4 path
-still reproduced the old file, and when its kernel began to use fused multiply-adds (round-off,
-see test_golden.py). The golden tests (test_golden.py) compare today's pipeline with
-these.
+still reproduced the old file, when its kernel began to use fused multiply-adds (round-off,
+see test_golden.py), and when the default record became the periodic steady state (the file
+before is pipeline_golden_integrated.npz, see test_golden.py). The golden tests (test_golden.py)
+compare today's pipeline with these.
 
     .venv/bin/python tests/pipeline/make_golden.py
 

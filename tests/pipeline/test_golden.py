@@ -11,6 +11,13 @@ Rewritten again (2026-12-21) when the events kernel began to use fused multiply-
 15): a round-off change, at most 9e-11 of the value it moved (a seed summary entry, 9678.6)
 and 6.8e-12 of a record's peak, with the error against a step/16 reference unchanged to 12
 digits (2.6352e-3); the RK4 file still reproduces (that kernel is unchanged).
+Rewritten again (2026-12-21) when the default record became the periodic steady state (issue
+15, ``simulate(periodic=True)``): the file before is kept as
+``tests/data/pipeline_golden_integrated.npz`` and the integrated path (``periodic=False``) still
+reproduces it to 1e-14; the default moved the seed cases' signals by at most 5.7e-4 of their
+RMS (the transmission error; the sensor signals less), the crack's sideband energies by
+<= 0.5 %, and the healthy case's shaft-order sidebands down (5.8e-11 -> 3.8e-11,
+8.4e-10 -> 8.3e-11 at h1, h5: numerical zero against the crack's 6.4e-6, 7.8e-5).
 
 Compiled float results differ by ~1e-14 relative
 between CPUs, so values are compared to 1e-11 of each record's peak (HELPERS.md), sums to that
@@ -26,6 +33,7 @@ import pytest
 HERE = Path(__file__).resolve().parent
 GOLDEN = HERE.parent / "data" / "pipeline_golden.npz"
 GOLDEN_RK4 = HERE.parent / "data" / "pipeline_golden_rk4.npz"
+GOLDEN_INTEGRATED = HERE.parent / "data" / "pipeline_golden_integrated.npz"
 RTOL = 1e-11
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
@@ -77,8 +85,20 @@ def test_rk4_path_reproduces_the_pipeline_before_scenario(monkeypatch):
     import sys
 
     simulate_module = sys.modules["geardyn.dynamics.simulate"]
-    # every simulate call of the pipeline (study.run_case -> Scenario -> simulate) with RK4
+    # every simulate call of the pipeline (study.run_case -> Scenario -> simulate) with RK4,
+    # integrated throughout as then
     monkeypatch.setitem(simulate_module.simulate.__kwdefaults__, "integrator", "rk4")
+    monkeypatch.setitem(simulate_module.simulate.__kwdefaults__, "periodic", False)
     maker = _maker()
     with np.load(GOLDEN_RK4) as golden:
+        _compare(maker.study_arrays(), golden)
+
+
+def test_integrated_path_reproduces_the_default_before_the_steady_state(monkeypatch):
+    import sys
+
+    simulate_module = sys.modules["geardyn.dynamics.simulate"]
+    monkeypatch.setitem(simulate_module.simulate.__kwdefaults__, "periodic", False)
+    maker = _maker()
+    with np.load(GOLDEN_INTEGRATED) as golden:
         _compare(maker.study_arrays(), golden)

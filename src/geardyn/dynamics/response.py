@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,6 +16,9 @@ from geardyn._validate import require_choice, require_in_range
 from geardyn.dynamics._filters import bearing_force_decimate, fir_decimate
 from geardyn.dynamics.housing import housing_acceleration
 from geardyn.dynamics.model import DOF_NAMES, DOF_UNITS, GearSystem
+
+if TYPE_CHECKING:
+    from geardyn.dynamics.steady_state import SteadyChannels
 
 __all__ = ["Response"]
 
@@ -31,12 +35,29 @@ class _Channels:
 
     QUANTITIES = ("displacement", "velocity", "acceleration")
 
-    def __init__(self, plan, q, v, a):
+    def __init__(self, plan, q, v, a, force, loss):
         self._raw = dict(zip(self.QUANTITIES, (q, v, a), strict=True))
+        self._force = force
+        self._loss = loss
         self._fir = plan.fir
         self._step = plan.oversample
         self._n_out = plan.n_out
         self._rows: dict = {}
+
+    def point_samples(self) -> tuple[np.ndarray, np.ndarray]:
+        """The mesh force and the contact flag at the output samples, (n_out,) each."""
+        step, n_out = self._step, self._n_out
+        half = 0 if self._fir is None else self._fir.size // 2
+        # the samples at the filter's centres half + step j (strided slices, not index arrays)
+        force = self._force[half::step][:n_out].copy()
+        # lost at some evaluation of the stored samples (centre - step, centre]: OR of `step`
+        # flags (a cumulative sum over all stored samples cost ~1 ms per signal-second)
+        loss = self._loss[half::step][:n_out].copy()
+        for back in range(1, step):
+            first = 0 if half >= back else 1  # the first centre has no sample `back` before it
+            start = half - back + first * step
+            loss[first:] |= self._loss[start::step][:n_out - first]
+        return force, loss
 
     def row(self, quantity: str, dof: int) -> np.ndarray:
         """One DOF's filtered record (n_out,)."""
@@ -112,7 +133,8 @@ class Response:
         Per DOF in the order ``DOF_NAMES`` [m, m/s, m/s^2; rad, rad/s, rad/s^2]; anti-alias
         filtered on first access (``signal`` filters only the two rows it projects).
     mesh_force : ndarray (n,)
-        Normal mesh force F [N], point samples (never filtered, so never tensile).
+        Normal mesh force F [N], point samples (never filtered, so never tensile); taken on
+        first access, with ``contact_loss``.
     transmission_error : ndarray (n,)
         Dynamic transmission error y = y_p - y_g + R_p theta_p - R_g theta_g [m]: the mesh
         compression along the line of action.
@@ -131,6 +153,10 @@ class Response:
         Pinion angle at each sample [rad]: omega_p (start_time + time) at constant speed, the
         integrated shaft angle with a ``speed_ratio`` (0 mod 2 pi at the start when the settle is
         whole turns); the angle the mesh table was read at, so a tacho can be derived from it.
+    steady_state_period : float or None
+        The period P [s] of the periodic steady state the record was read from after two
+        integrated periods agreed (``simulate(periodic=True)``), or None when the whole record
+        was integrated.
 
     Examples
     --------
@@ -145,18 +171,29 @@ class Response:
     """
 
     time: np.ndarray
-    mesh_force: np.ndarray
-    contact_loss: np.ndarray
     fs: float
     system: GearSystem
     faults: tuple
     start_time: float
     time_step: float
     pinion_angle: np.ndarray
-    _channels: _Channels = field(repr=False, compare=False)
+    _channels: _Channels | SteadyChannels = field(repr=False, compare=False)
+    steady_state_period: float | None = None
 
     # The state is filtered on first access (``_Channels``): a caller that reads one sensor
-    # signal pays for two filtered rows, not eighteen.
+    # signal pays for two filtered rows, not eighteen (nor the point samples).
+    @cached_property
+    def _point_samples(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._channels.point_samples()
+
+    @cached_property
+    def mesh_force(self) -> np.ndarray:
+        return self._point_samples[0]
+
+    @cached_property
+    def contact_loss(self) -> np.ndarray:
+        return self._point_samples[1]
+
     @cached_property
     def displacement(self) -> np.ndarray:
         return self._channels.block("displacement")

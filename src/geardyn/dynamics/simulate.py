@@ -13,6 +13,14 @@ The flow of one run:
    stores the state at ``oversample * fs``. As a DAQ would, a linear-phase low-pass FIR (Kaiser,
    80 dB, -6 dB at fs/2, transition 0.453-0.547 fs) is applied before keeping every
    ``oversample``-th sample, so content above fs/2 does not fold into the band below 0.453 fs.
+4. At constant speed the model is periodic with the mesh table's period P, and so is its
+   response once the start-up transient has decayed: the settle and two periods are
+   integrated on a grid with the same steps in every mesh period, and when the second period
+   repeats the first (what is left of the transient below ``PERIODIC_TOLERANCE`` of every
+   DOF's motion) the record is read from it (``steady_state``: the DAQ filter harmonic by
+   harmonic, the point samples from the interpolated state); otherwise, and for records of
+   fewer than ``MIN_PERIODS`` periods after the settle, the whole record is integrated
+   (``periodic=False`` always).
 """
 
 from __future__ import annotations
@@ -40,6 +48,7 @@ from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.mesh_plan import mesh_plan, mesh_table, static_state
 from geardyn.dynamics.model import DOF_NAMES, GearSystem
 from geardyn.dynamics.response import Response, _Channels
+from geardyn.dynamics.steady_state import SteadyChannels, periods_agree
 from geardyn.faults import as_faults, fault_period_revolutions
 
 __all__ = ["Response", "SimulationDivergedError", "check_load", "mesh_table", "simulate",
@@ -51,6 +60,8 @@ OVERSAMPLE = 2          # stored rate / fs when anti-aliasing
 SETTLE_DECAY = math.log(1e3)  # settle until the slowest mode has decayed by 60 dB
 MAX_SETTLE = 1.0        # [s] cap of the default settle
 MAX_STEPS_PER_SAMPLE = 1e6  # integration steps per stored sample
+PERIODIC_TOLERANCE = 1e-4  # transient left after two periods / the DOF's range
+MIN_PERIODS = 3         # record periods after the settle below which tiling saves nothing
 MAX_DEFLECTION_MODULES = 0.05  # static mesh deflection / module accepted (see check_load)
 # q, v, a (6 rows each) and the mesh force as float64, the contact flag as one byte
 _BYTES_PER_STORED_SAMPLE = 19 * 8 + 1
@@ -236,6 +247,8 @@ class _Plan:
     start_time: float
     speed: np.ndarray         # (n_store, 2) shaft-angle nodes (``_kernels.shaft_angle``), or (0, 2)
     pinion_angle: np.ndarray  # (n_out,) pinion angle of the output samples [rad]
+    slowest_decay: float      # decay rate of the slowest linear mode [1/s] (>= 0)
+    step_bound: float         # [s] the steady state's step bound: time_step, else dt
 
 
 def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
@@ -283,8 +296,9 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     n_sub = max(1, math.ceil(steps * (1.0 - 1e-12)))
     dt = store_interval / n_sub
 
+    slowest_decay = max(float(system.decay_rates(k_mean, c_mesh).min()), 0.0)
     if settle is None:
-        settle = _default_settle(system, k_mean, c_mesh)
+        settle = _default_settle(system, slowest_decay)
     settle = require_in_range("settle", settle, 0.0, 3600.0)
     fir = _fir(fs, oversample) if anti_alias else None
     half = 0 if fir is None else fir.size // 2
@@ -318,7 +332,8 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
                                                           start_time)[0]
         params[K.P_SPEED_T0], params[K.P_SPEED_RATE] = t0, 1.0 / store_interval
     return _Plan(system, faults, params, kernel_table, q0, v0, t0, dt, n_sub, n_skip, n_store,
-                 n_out, oversample, fir, fs, start_time, speed, pinion_angle)
+                 n_out, oversample, fir, fs, start_time, speed, pinion_angle, slowest_decay,
+                 dt if time_step is None else target)
 
 
 MAX_SPEED_RATIO = 10.0
@@ -386,14 +401,13 @@ def check_load(system: GearSystem, k_mean: float) -> None:
             f"stiffness {k_mean:.4g} N/m); got {system.pinion_torque!r}")
 
 
-def _default_settle(system: GearSystem, k_mean: float, c_mesh: float) -> float:
-    """60 dB decay of the slowest linear mode, in whole pinion revolutions (at least one).
+def _default_settle(system: GearSystem, slowest: float) -> float:
+    """60 dB decay of the slowest linear mode (decay rate ``slowest`` [1/s]), in whole pinion
+    revolutions (at least one).
 
     An (almost) undamped mode would need forever: the settle is then capped at MAX_SETTLE
     with a warning, since the start-up transient will remain in the record.
     """
-    decay = system.decay_rates(k_mean, c_mesh)
-    slowest = max(float(decay.min()), 0.0)
     t_settle = SETTLE_DECAY / slowest if slowest > SETTLE_DECAY / MAX_SETTLE else MAX_SETTLE
     if t_settle >= MAX_SETTLE:
         warnings.warn(f"the slowest mode of this system decays by 60 dB only after "
@@ -433,28 +447,53 @@ def _allocate(n_runs, n_store):
             np.empty((n_runs, n_store), dtype=np.bool_))
 
 
+def _steady_state(kernel, plan: _Plan) -> Response | None:
+    """The record from the periodic steady state (module notes, step 4), or None to integrate it.
+
+    None when the run is not periodic in time (a speed profile), has no DAQ filter (point
+    samples at fs), holds fewer than ``MIN_PERIODS`` table periods after the settle, diverges
+    (the integration throughout then reports where), or when two periods after the settle do
+    not agree yet.
+    """
+    period = plan.params[K.P_PERIOD] / plan.params[K.P_OMEGA]
+    if (plan.fir is None or plan.speed.shape[0] > 0
+            or plan.n_out / plan.fs < MIN_PERIODS * period):
+        return None
+    # one grid from the start to two periods after the settle, the same whole number of steps
+    # in every mesh period: the settle and the periods on the same steps compare the one
+    # numerical orbit (RK4's error at a friction reversal depends on where the step falls),
+    # and every tooth meshes on the same steps, so that the integration error repeats with
+    # the mesh (as a healthy pair's motion does) instead of once per revolution, where it
+    # would pose as shaft-order sidebands
+    meshes = round(plan.params[K.P_PERIOD] / (2.0 * math.pi) * plan.system.pair.pinion.teeth)
+    steps = meshes * math.ceil(period / meshes / plan.step_bound * (1.0 - 1e-12))
+    step = period / steps
+    lead = math.ceil(plan.start_time / step * (1.0 - 1e-12))
+    n_stored = lead + 2 * steps + 1
+    q, v, a, force, loss = (x[0] for x in _allocate(1, n_stored))
+    status = kernel(plan.q0, plan.v0, plan.start_time - lead * step, step, 1, n_stored,
+                    plan.params, plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
+    # a transient decaying as exp(-sigma t) changes by the fraction 1 - exp(-sigma P) from one
+    # period to the next: with the slowest mode's sigma, the change bounds what is left of it
+    left_per_change = 1.0 - math.exp(-plan.slowest_decay * period)
+    if status[0] != 0 or not periods_agree(q, v, lead, steps,
+                                           PERIODIC_TOLERANCE * left_per_change, plan.params):
+        return None
+    channels = SteadyChannels(q, v, a, loss, lead, steps, step, plan)
+    return Response(time=np.arange(plan.n_out) / plan.fs, fs=plan.fs, system=plan.system,
+                    faults=plan.faults, start_time=plan.start_time, time_step=step,
+                    pinion_angle=plan.pinion_angle,
+                    _channels=channels, steady_state_period=period)
+
+
 def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
-    """Point-sample the mesh force and the contact flag; the filtering of the state is lazy."""
+    """The response of an integrated record: filtering and point sampling are lazy."""
     start = plan.n_skip
-    q, v, a = q[:, start:], v[:, start:], a[:, start:]
-    force, loss = force[start:], loss[start:]
-    step, n_out = plan.oversample, plan.n_out
-    half = 0 if plan.fir is None else plan.fir.size // 2
-    # the samples at the filter's centres half + step j (strided slices, not index arrays)
-    force_out = force[half::step][:n_out].copy()
-    # lost at some evaluation of the stored samples (centre - step, centre]: OR of `step` flags
-    # (a cumulative sum over all stored samples cost ~1 ms per signal-second)
-    loss_out = loss[half::step][:n_out].copy()
-    for back in range(1, step):
-        first = 0 if half >= back else 1  # the first centre has no sample `back` before it
-        start = half - back + first * step
-        loss_out[first:] |= loss[start::step][:n_out - first]
-    sample_time = np.arange(n_out, dtype=float)
-    sample_time /= plan.fs  # in place: np.arange(n_out) / fs without a second record-sized array
-    return Response(time=sample_time, mesh_force=force_out,
-                    contact_loss=loss_out, fs=plan.fs, system=plan.system, faults=plan.faults,
-                    start_time=plan.start_time, time_step=plan.dt,
-                    pinion_angle=plan.pinion_angle, _channels=_Channels(plan, q, v, a))
+    channels = _Channels(plan, q[:, start:], v[:, start:], a[:, start:], force[start:],
+                         loss[start:])
+    return Response(time=np.arange(plan.n_out) / plan.fs, fs=plan.fs, system=plan.system,
+                    faults=plan.faults, start_time=plan.start_time, time_step=plan.dt,
+                    pinion_angle=plan.pinion_angle, _channels=channels)
 
 
 # --------------------------------------------------------------------------------------------
@@ -472,7 +511,7 @@ def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 
              settle: float | None = None, stiffness: Any = None, *,
              time_step: float | None = None, anti_alias: bool = True,
              initial_state: Any = None, speed_ratio: Any = None,
-             integrator: str = "events") -> Response:
+             integrator: str = "events", periodic: bool = True) -> Response:
     r"""Vibration of the gear pair over ``duration`` seconds, sampled at ``fs``.
 
     Parameters
@@ -521,7 +560,15 @@ def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 
         same step in the extended contact model and the same run in the geometric one (whose
         friction factors are smooth); "rk4": plain classical RK4 on the fixed step, the
         previous default, kept as the second path of the verification tests.
-
+    periodic : bool
+        True (default): at constant speed and with the DAQ filter, read the record from the
+        periodic steady state once two periods after the settle agree (what is left of the
+        start-up transient at most ``PERIODIC_TOLERANCE`` = 1e-4 of every DOF's motion; module
+        notes, step 4; docs/dynamics.md), instead of integrating all of it: as accurate as the
+        integration or more (its DAQ does not fold the content between fs and 2 fs) at a tenth
+        of the steps for 1 s at 1800 rpm. A record that is not periodic yet, or has a
+        ``speed_ratio``, or fewer than ``MIN_PERIODS`` periods after the settle, is integrated
+        throughout. ``Response.steady_state_period`` says which. False: always integrate.
     Returns
     -------
     Response
@@ -545,8 +592,12 @@ def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 
     True
     """
     kernel = _integrator(integrator)
+    periodic = require_bool("periodic", periodic)
     plan = _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
                  initial_state, speed_ratio)
+    steady = _steady_state(kernel, plan) if periodic else None
+    if steady is not None:
+        return steady
     q, v, a, force, loss = (x[0] for x in _allocate(1, plan.n_store))
     status = kernel(plan.q0, plan.v0, plan.t0, plan.dt, plan.n_sub, plan.n_store, plan.params,
                     plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
@@ -557,7 +608,7 @@ def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 
 def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 51200.0,
                    settle: float | None = None, stiffness: Any = None, *,
                    anti_alias: bool = True, workers: int | None = None,
-                   integrator: str = "events") -> list[Response]:
+                   integrator: str = "events", periodic: bool = True) -> list[Response]:
     """Run many systems in one call, in parallel threads (numba ``prange``) over all cores.
 
     Parameters
@@ -573,6 +624,9 @@ def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 
         Threads; default all cores (``numba.config.NUMBA_NUM_THREADS``).
     integrator : {"events", "rk4"}
         As in ``simulate``.
+    periodic : bool
+        As in ``simulate``: the records that reach a periodic steady state are read from it
+        (one after the other: a tenth of the steps), the others integrated in the threads.
 
     Returns
     -------
@@ -614,6 +668,23 @@ def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 
             run_stiffness = cache[key]
         plans.append(_plan(system, duration, run_faults, fs, settle, run_stiffness, None,
                            anti_alias, None))
+    kernel = _integrator(integrator)
+    periodic = require_bool("periodic", periodic)
+    if workers is not None:  # checked before any run, whichever way the runs go
+        most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import
+        require_in_range("workers", workers, 1, most)
+    steady = [_steady_state(kernel, p) if periodic else None for p in plans]
+    integrated = [i for i, response in enumerate(steady) if response is None]
+    if integrated:
+        for i, response in zip(integrated, _integrate_batch([plans[i] for i in integrated],
+                                                            workers, kernel), strict=True):
+            steady[i] = response
+    return steady  # type: ignore[return-value]  # every None was replaced
+
+
+def _integrate_batch(plans: list, workers: int | None, kernel) -> list[Response]:
+    """Integrate the plans' records in parallel threads (``integrate_batch``)."""
+    n = len(plans)
     n_store = np.array([p.n_store for p in plans], dtype=np.int64)
     n_table = np.array([p.table.shape[0] for p in plans], dtype=np.int64)
     tables = np.zeros((n, n_table.max(), plans[0].table.shape[1]))
@@ -630,7 +701,7 @@ def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 
             np.array([p.t0 for p in plans]),
             np.array([p.dt for p in plans]), np.array([p.n_sub for p in plans], dtype=np.int64),
             n_store, np.array([p.params for p in plans]), tables, n_table, np.zeros((0, 2)),
-            _integrator(integrator) is KI.integrate_events, q, v, a, force, loss)
+            kernel is KI.integrate_events, q, v, a, force, loss)
     finally:
         numba.set_num_threads(previous)
     out = []
