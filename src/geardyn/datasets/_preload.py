@@ -15,4 +15,7 @@ with warnings.catch_warnings():
     _response = simulate(reference_system(), 0.04, fs=51200.0)
     indicators(_response.signal(location="pinion"), 51200.0, 30.0, teeth=23)
     _response.signal()  # the housing sensor (the default): its own kernel, bearing_force_decimate
-del _response
+    # a record of more than three periods: the periodic steady state's kernels as well
+    _steady = simulate(reference_system(), 0.12, fs=51200.0)
+    _steady.signal(), _steady.mesh_force  # noqa: B018
+del _response, _steady
