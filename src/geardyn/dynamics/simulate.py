@@ -569,6 +569,7 @@ def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 
         of the steps for 1 s at 1800 rpm. A record that is not periodic yet, or has a
         ``speed_ratio``, or fewer than ``MIN_PERIODS`` periods after the settle, is integrated
         throughout. ``Response.steady_state_period`` says which. False: always integrate.
+
     Returns
     -------
     Response
