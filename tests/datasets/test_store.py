@@ -217,3 +217,54 @@ def test_status_is_never_ahead_of_the_data(tmp_path):
     assert np.all(on_disk.status.values[first] == DONE)
     assert np.all(on_disk.status.values[len(first):] == PENDING)
     assert not np.isnan(on_disk.rms.values[first]).any()
+
+
+def _store_files(path):
+    """Every file of a store: zarr.json parsed (without the creation time), chunks as bytes."""
+    import json
+
+    out = {}
+    for f in sorted(path.rglob("*")):
+        if f.is_file() and f.name != ".geardyn-lock":
+            if f.name == "zarr.json":
+                meta = json.loads(f.read_text())
+                meta.get("attributes", {}).pop("created_utc", None)
+                out[str(f.relative_to(path))] = meta
+            else:
+                out[str(f.relative_to(path))] = f.read_bytes()
+    return out
+
+
+NESTED = {  # label columns of every kind: strings, ints, NaN-filled fault fields, nested axes
+    "dataset": {"seed": 3, "duration": 0.02, "fs": 12800.0, "dtype": "float64",
+                "signals": ["acceleration", "transmission_error"], "indicators": []},
+    "axes": {"errors.gear_runout": [0.0, 3e-6], "chain.sensor.sensitivity": [1.0, 0.0102],
+             "snr_db": [20.0, math.inf]},
+    "cases": [{"label": "healthy"}, {"label": "pit", "faults": [{"type": "pit", "tooth": [0, 3]}]},
+              {"label": "missing", "faults": [{"type": "missing", "gear": "gear"}]}],
+}
+
+
+@pytest.mark.parametrize("raw", [SPEC, NESTED], ids=["store_spec", "nested_axes"])
+def test_empty_store_written_without_xarray_is_the_one_xarray_writes(raw, tmp_path):
+    """The empty store is written with zarr alone (``store._write_empty``: xarray, pandas and
+    dask are a second of the start-up); the reference is xarray's ``to_zarr`` of the same
+    Dataset (``store._write_empty_xarray``): every array's JSON (shape, type, chunks, codecs,
+    fill value, dimension names, attributes), the root attributes, the consolidated metadata
+    and every coordinate chunk must be equal, and xarray must read the two identically."""
+    from geardyn.datasets import plan_sweep
+    from geardyn.datasets.store import _write_empty, _write_empty_xarray, _zarr_v3
+
+    if not _zarr_v3():
+        pytest.skip("zarr 2: the store is written by xarray itself")
+    plan = plan_sweep(parse_spec(raw))
+    _write_empty(plan, tmp_path / "direct.zarr")
+    _write_empty_xarray(plan, tmp_path / "xarray.zarr")
+    direct = _store_files(tmp_path / "direct.zarr")
+    reference = _store_files(tmp_path / "xarray.zarr")
+    assert sorted(direct) == sorted(reference)
+    for name in reference:
+        assert direct[name] == reference[name], name
+    a, b = (xr.open_zarr(tmp_path / f"{n}.zarr").load() for n in ("direct", "xarray"))
+    a.attrs.pop("created_utc"), b.attrs.pop("created_utc")
+    xr.testing.assert_identical(a, b)

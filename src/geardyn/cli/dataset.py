@@ -42,6 +42,14 @@ def dataset(
 
         geardyn dataset big.toml --out big.zarr --scheduler tcp://scheduler-host:8786
     """
+    import os
+
+    if scheduler is None and dask is None and (workers or os.cpu_count() or 1) > 1:
+        # the worker pool's fork server imports the physics on another core while this
+        # process imports it too (about a second each), instead of after the planning
+        from geardyn._workers import pool_context
+
+        pool_context(start=True)
     from geardyn.cli._paths import output_folder
     from geardyn.datasets import load_spec, make_dataset
 

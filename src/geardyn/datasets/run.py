@@ -152,27 +152,10 @@ def _serial(fn, spec, tasks) -> Generator[list, None, None]:
 
 
 def _pool_context(start: bool = False):
-    """The worker pool's multiprocessing context; ``start``: start its fork server now.
+    """The worker pool's multiprocessing context (``geardyn._workers.pool_context``)."""
+    from geardyn._workers import pool_context
 
-    Not fork: it would copy the parent's threads and locks. A fork server, started clean and
-    with the heavy modules imported once, starts workers in ~1.5 s instead of ~2.5-5 s for
-    spawn on the 2-core machine; spawn where there is no fork server (Windows). The server
-    imports geardyn and loads the compiled kernels (``_preload``) in its own process, so
-    ``make_dataset`` starts it before planning the sweep and creating the store: the two
-    start-ups overlap instead of adding up (both are seconds on a loaded 2-core host).
-    """
-    import multiprocessing
-
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-    if context.get_start_method() == "forkserver":
-        # _preload also runs the compiled kernels once, so workers fork with them loaded.
-        context.set_forkserver_preload(["geardyn.datasets", "geardyn.datasets._preload"])
-        if start:
-            from multiprocessing import forkserver
-
-            forkserver.ensure_running()  # returns at once; the server imports meanwhile
-    return context
+    return pool_context(start)
 
 
 def _process_pool(fn, spec, tasks, workers: int) -> Generator[list, None, None]:

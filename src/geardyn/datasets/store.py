@@ -69,34 +69,12 @@ def _signal_units(spec: SweepSpec, name: str) -> str:
     return units if sensitivity == 1.0 else f"{sensitivity:g} x {units}"
 
 
-def _template(plan: Plan):
-    import dask.array as da
-    import xarray as xr
-
+def _attributes(plan: Plan) -> dict[str, Any]:
+    """The store's own attributes (its spec, base system, version and conventions)."""
     from geardyn import __version__
 
-    spec, n, nt = plan.spec, plan.n_samples, n_time(plan.spec)
-    dtype = np.dtype(spec.dtype)
-    data: dict[str, tuple] = {}
-    # Dask placeholders: with compute=False nothing but metadata and coordinates is written, and
-    # unwritten chunks read as the fill value (NaN, status 0 = pending, error "").
-    for name in spec.signals:
-        data[name] = (("sample", "time"), da.full((n, nt), np.nan, dtype=dtype, chunks=(1, nt)),
-                      {"units": _signal_units(spec, name)})
-    for name in spec.indicators:
-        data[name] = ("sample", da.full(n, np.nan, chunks=SCALAR_CHUNK), {"long_name": name})
-    data["status"] = ("sample", da.zeros(n, dtype=np.int8, chunks=SCALAR_CHUNK),
-                      {"flag_values": [PENDING, DONE, FAILED],
-                       "flag_meanings": "pending done failed"})
-    data["error"] = ("sample", np.full(n, "", dtype=f"<U{ERROR_WIDTH}"),  # "" = no error
-                     {"long_name": f"failure message of a failed sample (first {ERROR_WIDTH} "
-                                   "characters)"})
-    coords: dict[str, Any] = {"sample": np.arange(n),
-                              "time": ("time", np.arange(nt) / spec.fs, {"units": "s"})}
-    for name, column in plan.coords.items():
-        coords[name] = ("sample", column, {"units": _UNITS[name]} if name in _UNITS else {})
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(
+    spec = plan.spec
+    return dict(
         title=spec.name,
         spec_toml=spec.to_toml(),
         spec_hash=spec.hash,
@@ -108,10 +86,116 @@ def _template(plan: Plan):
         conventions="status: 0 pending, 1 done, 2 failed; samples of one combination share the "
                     "noise-free simulation and differ only in noise (group splits by combination)",
     )
-    encoding: dict[str, dict[str, Any]] = {name: {"chunks": (1, nt)} for name in spec.signals}
-    encoding.update({name: {"chunks": (SCALAR_CHUNK,)} for name in
-                     (*spec.indicators, "status", "error")})
+
+
+def _variables(plan: Plan) -> list[tuple[str, tuple[str, ...], str, tuple[int, ...], dict]]:
+    """The data variables, unwritten: (name, dims, dtype, chunks, attributes) each."""
+    spec, nt = plan.spec, n_time(plan.spec)
+    out = [(name, ("sample", "time"), spec.dtype, (1, nt), {"units": _signal_units(spec, name)})
+           for name in spec.signals]
+    out += [(name, ("sample",), "float64", (SCALAR_CHUNK,), {"long_name": name})
+            for name in spec.indicators]
+    out.append(("status", ("sample",), "int8", (SCALAR_CHUNK,),
+                {"flag_values": [PENDING, DONE, FAILED], "flag_meanings": "pending done failed"}))
+    out.append(("error", ("sample",), f"<U{ERROR_WIDTH}", (SCALAR_CHUNK,),
+                {"long_name": f"failure message of a failed sample (first {ERROR_WIDTH} "
+                              "characters)"}))  # "" = no error
+    return out
+
+
+def _coordinates(plan: Plan) -> list[tuple[str, tuple[str, ...], np.ndarray, dict]]:
+    """The coordinates, with their values: (name, dims, values, attributes) each."""
+    spec, n = plan.spec, plan.n_samples
+    out = [("sample", ("sample",), np.arange(n), {}),
+           ("time", ("time",), np.arange(n_time(spec)) / spec.fs, {"units": "s"})]
+    out += [(name, ("sample",), column, {"units": _UNITS[name]} if name in _UNITS else {})
+            for name, column in plan.coords.items()]
+    return out
+
+
+def _template(plan: Plan):
+    """The empty store as an xarray Dataset and its encoding (the way of writing it that
+    ``_write_empty`` reproduces without xarray; tests/datasets/test_store.py compares them)."""
+    import dask.array as da
+    import xarray as xr
+
+    n = plan.n_samples
+    data: dict[str, tuple] = {}
+    # Dask placeholders: with compute=False nothing but metadata and coordinates is written, and
+    # unwritten chunks read as the fill value (NaN, status 0 = pending, error "").
+    for name, dims, dtype, chunks, attrs in _variables(plan):
+        if name == "error":
+            data[name] = (dims, np.full(n, "", dtype=dtype), attrs)
+        elif name == "status":
+            data[name] = (dims, da.zeros(n, dtype=np.int8, chunks=chunks), attrs)
+        else:
+            shape = (n,) + chunks[1:]
+            data[name] = (dims, da.full(shape, np.nan, dtype=dtype, chunks=chunks), attrs)
+    coords = {name: (dims, values, attrs) for name, dims, values, attrs in _coordinates(plan)}
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(_attributes(plan))
+    encoding = {name: {"chunks": chunks} for name, _, _, chunks, _ in _variables(plan)}
     return ds, encoding
+
+
+def _write_empty_xarray(plan: Plan, path: Path) -> None:
+    """The empty store written by xarray (dask placeholders, ``compute=False``)."""
+    ds, encoding = _template(plan)
+    with _quiet_zarr():
+        ds.to_zarr(str(path), mode="w-", compute=False, encoding=encoding, consolidated=True)
+
+
+def _zarr_v3() -> bool:
+    import zarr
+
+    return int(zarr.__version__.split(".")[0]) >= 3 and zarr.config.get(
+        "default_zarr_format") == 3
+
+
+def _write_empty(plan: Plan, path: Path) -> None:
+    """The empty store, written with zarr alone: the same metadata and chunks as
+    :func:`_write_empty_xarray` writes (the array JSON, attributes and coordinate chunks are
+    compared byte for byte in tests/datasets/test_store.py), without importing xarray, pandas
+    and dask (about 1 s of the start-up of a dataset on this 2-core machine, 0.2 s instead).
+
+    The xarray conventions written: ``dimension_names``; the data variables' ``coordinates``
+    attribute (the label columns, sorted); the ``_FillValue`` attribute of float arrays (NaN as
+    base64 little-endian float64) beside zarr's own fill value (NaN, 0, "").
+    """
+    import base64
+
+    import zarr
+
+    if not _zarr_v3():  # zarr 2 or a v2 default: xarray knows that format's conventions
+        _write_empty_xarray(plan, path)
+        return
+    nan = base64.b64encode(np.array(np.nan, dtype="<f8").tobytes()).decode()
+    labels = " ".join(sorted(plan.coords))
+
+    def create(name, dims, dtype, shape, chunks, attrs, values=None):
+        dtype = np.dtype(dtype)
+        attrs = dict(attrs)
+        fill: Any = 0
+        if dtype.kind == "f":
+            fill = np.nan
+            attrs["_FillValue"] = nan
+        elif dtype.kind == "U":
+            fill = ""
+        array = group.create_array(name, shape=shape, dtype=dtype, chunks=chunks,
+                                   fill_value=fill, attributes=attrs, dimension_names=dims)
+        if values is not None:
+            array[...] = values
+
+    with _quiet_zarr():
+        group = zarr.open_group(str(path), mode="w-", zarr_format=3)
+        n = plan.n_samples
+        for name, dims, dtype, chunks, attrs in _variables(plan):
+            shape = (n,) + chunks[1:]
+            create(name, dims, dtype, shape, chunks, {**attrs, "coordinates": labels})
+        for name, dims, values, attrs in _coordinates(plan):
+            create(name, dims, values.dtype, values.shape, "auto", attrs, values)
+        group.attrs.update(_attributes(plan))
+        zarr.consolidate_metadata(str(path))
 
 
 class _quiet_zarr(warnings.catch_warnings):
@@ -167,9 +251,7 @@ def create_or_resume(plan: Plan, path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.creating-{os.getpid()}")
     shutil.rmtree(tmp, ignore_errors=True)
-    ds, encoding = _template(plan)
-    with _quiet_zarr():
-        ds.to_zarr(str(tmp), mode="w-", compute=False, encoding=encoding, consolidated=True)
+    _write_empty(plan, tmp)
     try:
         os.rename(tmp, path)
     except OSError:  # another run created it meanwhile: check that one instead
@@ -321,6 +403,9 @@ class StoreWriter:
         self.status = np.asarray(self.group["status"][:])
         self.error = np.asarray(self.group["error"][:])
         self.indicators = {k: np.asarray(self.group[k][:]) for k in spec.indicators}
+        # the arrays opened once: a group lookup reads and parses the array's JSON again
+        self.arrays = {name: self.group[name] for name in
+                       (*spec.signals, *spec.indicators, "error", "status")}
         self.flush_interval = flush_interval
         self._dirty: set[int] = set()
         self._last_flush = time.monotonic()
@@ -331,7 +416,7 @@ class StoreWriter:
         for r in results:
             if not r.error:
                 for name in self.spec.signals:
-                    self.group[name][r.index, :] = r.signals[name]
+                    self.arrays[name][r.index, :] = r.signals[name]
         for r in results:
             for name in self.spec.indicators:
                 self.indicators[name][r.index] = (np.nan if r.error
@@ -351,6 +436,6 @@ class StoreWriter:
                 source = self.indicators[name]
             for b in blocks:
                 sl = slice(b * SCALAR_CHUNK, (b + 1) * SCALAR_CHUNK)
-                self.group[name][sl] = source[sl]
+                self.arrays[name][sl] = source[sl]
         self._dirty.clear()
         self._last_flush = time.monotonic()
