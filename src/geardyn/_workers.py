@@ -40,9 +40,8 @@ def pool_context(start: bool = False):
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
     if context.get_start_method() == "forkserver":
-        main = sys.modules.get("__main__")
-        from_cli = getattr(main, "main", None) is not None and getattr(
-            main.main, "__module__", "").startswith("geardyn.cli")
+        entry = getattr(sys.modules.get("__main__"), "main", None)
+        from_cli = str(getattr(entry, "__module__", "")).startswith("geardyn.cli")
         context.set_forkserver_preload([*WORKER_MODULES, *(("geardyn.cli",) if from_cli else ())])
         if start:
             from multiprocessing import forkserver

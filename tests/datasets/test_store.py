@@ -268,3 +268,34 @@ def test_empty_store_written_without_xarray_is_the_one_xarray_writes(raw, tmp_pa
     a, b = (xr.open_zarr(tmp_path / f"{n}.zarr").load() for n in ("direct", "xarray"))
     a.attrs.pop("created_utc"), b.attrs.pop("created_utc")
     xr.testing.assert_identical(a, b)
+
+
+def test_pool_started_before_the_store_is_stopped_when_the_store_cannot_be_made(
+        tmp_path, monkeypatch):
+    """For a new store the worker pool starts before the store is created (run._ProcessPool,
+    the workers compute meanwhile); if creating the store fails, the error reaches the caller
+    and every worker of that pool is stopped, none left running."""
+    from geardyn.datasets import run, store
+
+    stopped = []
+    stop = run._ProcessPool.stop
+
+    def recording_stop(self):
+        self.starter.join()  # the first submissions (which start the workers) are made
+        processes = list((getattr(self.pool, "_processes", None) or {}).values())
+        stop(self)
+        stopped.append(processes)
+
+    def failing_create(plan, path):
+        raise OSError("disk gone")
+
+    monkeypatch.setattr(run._ProcessPool, "stop", recording_stop)
+    monkeypatch.setattr(run, "create_or_resume", failing_create)
+    with pytest.raises(OSError, match="disk gone"):
+        make_dataset(spec(), tmp_path / "never.zarr", workers=2, task_function=fakes.fake_task,
+                     progress=False)
+    assert len(stopped) == 1 and stopped[0]  # the pool had started its workers
+    assert not any(p.is_alive() for p in stopped[0])
+    monkeypatch.undo()
+    assert store.create_or_resume is run.create_or_resume
+    assert not (tmp_path / "never.zarr").exists()

@@ -110,6 +110,18 @@ def _one_line_warnings():
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI and return the exit code (0 success, 2 bad input, 1 failure, 130 interrupt)."""
+    code = _main(argv)
+    if argv is None:  # the process's own command line (the ``geardyn`` script): it ends now
+        # Python's last collections at exit walk every object the command loaded (numba,
+        # scipy: 0.3-0.7 s on the 2-core host after a dataset or a simulation); frozen, they
+        # are skipped. Nothing is left to finalise: the commands close their files and stores.
+        import gc
+
+        gc.freeze()
+    return code
+
+
+def _main(argv: list[str] | None) -> int:
     _STATE["quiet"] = False
     usage = (click.UsageError, _vendored.UsageError)
     click_error = (click.ClickException, _vendored.ClickException)

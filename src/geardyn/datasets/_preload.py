@@ -3,8 +3,13 @@
 numba loads each kernel from its on-disk cache on first call (~0.5 s for the integrator). Doing
 that here, in the fork server, means every worker forked from it starts with the machine code
 already in memory. The server is single-threaded at this point, so forking it is safe.
+
+Then ``gc.freeze()``: what is loaded so far (numba, scipy, the models) moves to the collector's
+permanent generation, so neither a worker's collections nor the server's exit walk it again,
+and a collection does not touch (copy) the pages a worker shares with the server.
 """
 
+import gc
 import warnings
 
 from geardyn.dynamics import reference_system, simulate
@@ -19,3 +24,4 @@ with warnings.catch_warnings():
     _steady = simulate(reference_system(), 0.12, fs=51200.0)
     _steady.signal(), _steady.mesh_force  # noqa: B018
 del _response, _steady
+gc.freeze()

@@ -158,28 +158,71 @@ def _pool_context(start: bool = False):
     return pool_context(start)
 
 
-def _process_pool(fn, spec, tasks, workers: int) -> Generator[list, None, None]:
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+#: Results a new store's pool may compute ahead while the store is being created (bytes).
+AHEAD_BYTES = 64e6
 
-    context = _pool_context()
-    pool = ProcessPoolExecutor(workers, mp_context=context, initializer=_worker_init,
-                               initargs=(os.getpid(),))
-    queue, running = iter(tasks), set[Any]()
-    try:
-        while True:
-            while len(running) < 2 * workers:  # a short queue bounds the results held in memory
-                task = next(queue, None)
-                if task is None:
-                    break
-                running.add(pool.submit(run_task, fn, spec, task))
-            if not running:
+
+class _ProcessPool:
+    """Local worker processes running the tasks, started by the constructor.
+
+    Submitting blocks until the fork server has imported the physics (the workers are forked
+    from it), so a thread submits the first ``ahead`` tasks: for a new store the pool starts
+    before the store is created and the workers compute while this process writes it. Then
+    :meth:`results` keeps ``2 * workers`` tasks in flight (a short queue bounds the results held
+    in memory) and yields each list of results as it finishes.
+    """
+
+    def __init__(self, fn, spec, tasks, workers: int, ahead: int = 0):
+        from concurrent.futures import ProcessPoolExecutor
+
+        self.fn, self.spec, self.workers = fn, spec, workers
+        self.queue = iter(tasks)
+        self.running: set[Any] = set()
+        self.pool = ProcessPoolExecutor(workers, mp_context=_pool_context(),
+                                        initializer=_worker_init, initargs=(os.getpid(),))
+        self.failure: BaseException | None = None
+        self.starter = threading.Thread(target=self._start, args=(max(ahead, 2 * workers),),
+                                        daemon=True, name="geardyn-pool-start")
+        self.starter.start()
+
+    def _start(self, ahead: int) -> None:
+        try:
+            self._fill(ahead)
+        except BaseException as exc:  # noqa: BLE001 - raised again by results()
+            self.failure = exc
+
+    def _fill(self, limit: int) -> None:
+        while len(self.running) < limit:
+            task = next(self.queue, None)
+            if task is None:
                 break
-            finished, running = wait(running, return_when=FIRST_COMPLETED)
-            for future in finished:
-                yield future.result()
-    except BaseException:  # Ctrl-C, or GeneratorExit when the caller stops early
-        # Stop the running simulations now instead of waiting for them (concurrent.futures has
-        # no public way to do this); their samples stay pending and are rerun on resume.
+            self.running.add(self.pool.submit(run_task, self.fn, self.spec, task))
+
+    def results(self) -> Generator[list, None, None]:
+        """Each task's results as it finishes; the pool is stopped if the caller stops early."""
+        from concurrent.futures import FIRST_COMPLETED, wait
+
+        try:
+            self.starter.join()
+            if self.failure is not None:
+                raise self.failure
+            while True:
+                self._fill(2 * self.workers)
+                if not self.running:
+                    break
+                finished, self.running = wait(self.running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    yield future.result()
+        except BaseException:  # Ctrl-C, or GeneratorExit when the caller stops early
+            self.stop()
+            raise
+        self.pool.shutdown(wait=True)
+
+    def stop(self) -> None:
+        """Stop the running simulations now instead of waiting for them (concurrent.futures
+        has no public way to do this); their samples stay pending and are rerun on resume."""
+        self.starter.join()
+        pool = self.pool
         processes = list((getattr(pool, "_processes", None) or {}).values())
         result_queue = getattr(pool, "_result_queue", None)
         pool.shutdown(wait=False, cancel_futures=True)
@@ -194,8 +237,23 @@ def _process_pool(fn, spec, tasks, workers: int) -> Generator[list, None, None]:
         # broken pool.
         if result_queue is not None:
             result_queue._writer.close()
-        raise
-    pool.shutdown(wait=True)
+
+
+def _local_workers(workers: int | None, tasks: int) -> int:
+    """Worker processes of a local run: 1 (this process) or more (a pool)."""
+    return 1 if tasks <= 1 else min(workers or os.cpu_count() or 1, tasks)
+
+
+def _ahead(spec, tasks: list[Task], workers: int) -> int:
+    """Tasks submitted at once to a new store's pool: the results of ``AHEAD_BYTES``, between
+    2 and 8 per worker."""
+    import numpy as np
+
+    from geardyn.datasets.store import n_time
+
+    samples = max((len(task.samples) for task in tasks), default=1)
+    per_task = n_time(spec) * len(spec.signals) * np.dtype(spec.dtype).itemsize * samples
+    return int(min(8 * workers, max(2 * workers, AHEAD_BYTES // max(per_task, 1))))
 
 
 def _dask(fn, spec, tasks, client) -> Generator[list, None, None]:
@@ -326,10 +384,23 @@ def make_dataset(
     if task_function is None:  # geardyn's own simulation: its faults and limits, before any run
         check_plan(plan)
     _require_disk(plan, Path(out))
-    path = create_or_resume(plan, out)
-    with StoreLock(path):
-        return _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console,
-                    start)
+    pool = None
+    if client is None and scheduler is None and not Path(out).exists():
+        # A new store: every task is pending, so the workers can start now and compute while
+        # this process creates the store (the writer skips a sample found done meanwhile).
+        tasks = _designs_first(spec, list(plan.tasks))
+        n = _local_workers(workers, len(tasks))
+        if n > 1:
+            pool = _ProcessPool(fn, spec, tasks, n, ahead=_ahead(spec, tasks, n))
+    try:
+        path = create_or_resume(plan, out)
+        with StoreLock(path):
+            return _run(plan, path, fn, workers, scheduler, client, retry_failed, progress,
+                        console, start, pool)
+    except BaseException:
+        if pool is not None:
+            pool.stop()  # a no-op when the results loop has stopped it already
+        raise
 
 
 def _require_disk(plan: Plan, out: Path) -> None:
@@ -358,11 +429,15 @@ def _require_disk(plan: Plan, out: Path) -> None:
             f"axes' counts or duration, or write elsewhere; got --out {str(out)!r}")
 
 
-def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console, start):
-    """The body of :func:`make_dataset`, run while holding the store's lock."""
+def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, console, start,
+         pool=None):
+    """The body of :func:`make_dataset`, run while holding the store's lock; ``pool``: a
+    :class:`_ProcessPool` already running every task (a new store)."""
     spec = plan.spec
     writer = StoreWriter(path, spec)
     tasks = _designs_first(spec, _pending_tasks(plan, writer.status, retry_failed))
+    if pool is not None:
+        tasks = _designs_first(spec, list(plan.tasks))  # what the pool runs
     total, pending = plan.n_samples, sum(len(t.samples) for t in tasks)
 
     own_cluster = own_client = None
@@ -376,12 +451,14 @@ def _run(plan, path, fn, workers, scheduler, client, retry_failed, progress, con
             own_client = client = Client(own_cluster)
         else:
             own_client = client = Client(scheduler)
-    if client is not None:
+    if pool is not None:
+        results = pool.results()
+    elif client is not None:
         results = _dask(fn, spec, tasks, client)
-    elif (workers or os.cpu_count() or 1) == 1 or len(tasks) <= 1:
+    elif _local_workers(workers, len(tasks)) == 1:
         results = _serial(fn, spec, tasks)
     else:
-        results = _process_pool(fn, spec, tasks, min(workers or os.cpu_count() or 1, len(tasks)))
+        results = _ProcessPool(fn, spec, tasks, _local_workers(workers, len(tasks))).results()
 
     computed = simulations = 0
     first = float("nan")

@@ -88,11 +88,15 @@ def _attributes(plan: Plan) -> dict[str, Any]:
     )
 
 
-def _variables(plan: Plan) -> list[tuple[str, tuple[str, ...], str, tuple[int, ...], dict]]:
+_Variable = tuple[str, tuple[str, ...], str, tuple[int, ...], dict[str, Any]]
+
+
+def _variables(plan: Plan) -> list[_Variable]:
     """The data variables, unwritten: (name, dims, dtype, chunks, attributes) each."""
     spec, nt = plan.spec, n_time(plan.spec)
-    out = [(name, ("sample", "time"), spec.dtype, (1, nt), {"units": _signal_units(spec, name)})
-           for name in spec.signals]
+    out: list[_Variable] = [
+        (name, ("sample", "time"), spec.dtype, (1, nt), {"units": _signal_units(spec, name)})
+        for name in spec.signals]
     out += [(name, ("sample",), "float64", (SCALAR_CHUNK,), {"long_name": name})
             for name in spec.indicators]
     out.append(("status", ("sample",), "int8", (SCALAR_CHUNK,),
@@ -103,11 +107,15 @@ def _variables(plan: Plan) -> list[tuple[str, tuple[str, ...], str, tuple[int, .
     return out
 
 
-def _coordinates(plan: Plan) -> list[tuple[str, tuple[str, ...], np.ndarray, dict]]:
+_Coordinate = tuple[str, tuple[str, ...], np.ndarray, dict[str, Any]]
+
+
+def _coordinates(plan: Plan) -> list[_Coordinate]:
     """The coordinates, with their values: (name, dims, values, attributes) each."""
     spec, n = plan.spec, plan.n_samples
-    out = [("sample", ("sample",), np.arange(n), {}),
-           ("time", ("time",), np.arange(n_time(spec)) / spec.fs, {"units": "s"})]
+    out: list[_Coordinate] = [
+        ("sample", ("sample",), np.arange(n), {}),
+        ("time", ("time",), np.arange(n_time(spec)) / spec.fs, {"units": "s"})]
     out += [(name, ("sample",), column, {"units": _UNITS[name]} if name in _UNITS else {})
             for name, column in plan.coords.items()]
     return out
