@@ -85,21 +85,145 @@ SWEEP80 = {  # issue 15: 10 speeds x 4 torques, healthy and a 1 mm crack, 1 s ea
 }
 
 
-def sweep80() -> None:
-    """A whole ``make_dataset`` run of issue 15's sweep on 2 workers, start-up included."""
+_SWEEP80_NOW = """
+import sys
+from geardyn.cli import main
+sys.exit(main())
+"""
+
+# The previous way (the code before issue 15's start-up work), kept callable for the ratio: the
+# CLI's imports, then the fork server started only by make_dataset (after the parent imported
+# the physics), the empty store written by xarray (store._write_empty_xarray: xarray, pandas and
+# dask imported by the parent) and only then the worker pool (make_dataset on an existing store
+# starts it after opening the store, as every run did before).
+_SWEEP80_PREVIOUS = """
+import sys, warnings
+import geardyn.cli
+from geardyn.datasets import load_spec, make_dataset, plan_sweep
+from geardyn.datasets.store import _write_empty_xarray
+warnings.simplefilter("ignore")
+spec = load_spec(sys.argv[1])
+_write_empty_xarray(plan_sweep(spec), __import__("pathlib").Path(sys.argv[2]))
+make_dataset(spec, sys.argv[2], workers=2, progress=False)
+"""
+
+
+def _fresh(code: str, *args: str) -> float:
+    """Wall seconds of ``python -c code args`` (a new process, as a user runs a command)."""
+    import subprocess
+    import sys
+
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", code, *args], check=True)
+    return time.perf_counter() - start
+
+
+def _sweep80_split(spec) -> None:
+    """Where a whole run's time goes, measured piece by piece (imports in new processes)."""
     import os
+
+    import numpy as np
+
+    from geardyn.datasets import plan_sweep, run_task, simulate_task
+    from geardyn.datasets.sample import task_scenario
+    from geardyn.datasets.store import StoreWriter, _write_empty
+    from geardyn.scenario import measure, scenario_stiffness, simulate_response
+    from geardyn.signals import indicators
+
+    bare = _fresh("pass")
+    print(f"  python start-up {bare:.2f} s; + import geardyn.cli "
+          f"{_fresh('import geardyn.cli') - bare:.2f} s; + import geardyn.datasets (numba, "
+          f"scipy, the models) {_fresh('import geardyn.datasets') - bare:.2f} s; + load the "
+          f"compiled kernels too (datasets._preload, what the fork server does) "
+          f"{_fresh('import geardyn.datasets._preload') - bare:.2f} s (each a new process)")
+    plan = plan_sweep(spec)
+    with tempfile.TemporaryDirectory() as tmpdir:
+        tmp = Path(tmpdir)
+        made = {}
+        for how in ("_write_empty", "_write_empty_xarray"):
+            code = (f"import sys, time; import geardyn.datasets as D, zarr; from "
+                    f"geardyn.datasets.store import {how}; p = D.plan_sweep(D.parse_spec("
+                    f"{SWEEP80!r})); t = time.perf_counter(); {how}(p, "
+                    f"__import__('pathlib').Path(sys.argv[1])); "
+                    f"print(time.perf_counter() - t)")
+            import subprocess
+            import sys
+
+            out = subprocess.run([sys.executable, "-c", code, str(tmp / f"{how}.zarr")],
+                                 check=True, capture_output=True, text=True).stdout
+            made[how] = float(out.split()[-1])
+        print(f"  empty store (after geardyn and zarr are imported): "
+              f"{made['_write_empty']:.2f} s with zarr alone, {made['_write_empty_xarray']:.2f} "
+              f"s the previous way (xarray to_zarr, with the import of xarray, pandas, dask)")
+        _write_empty(plan, tmp / "direct.zarr")
+        writer = StoreWriter(tmp / "direct.zarr", spec, flush_interval=1e9)
+        tasks = [plan.tasks[i] for i in (0, 1, 2, 3, 40, 41, 42, 43)]
+        run_task(simulate_task, spec, tasks[0])  # compiled kernels loaded
+        split = {"scenario": 0.0, "simulate": 0.0, "signal": 0.0, "indicators": 0.0}
+        written = 0.0
+        for task in tasks:
+            t0 = time.process_time()
+            scenario = task_scenario(spec, task)
+            stiffness = scenario_stiffness(scenario)
+            t1 = time.process_time()
+            response = simulate_response(scenario, stiffness)
+            t2 = time.process_time()
+            x = measure(response, scenario.sensor)[:scenario.n_samples].astype(np.float32)
+            t3 = time.process_time()
+            indicators(x, spec.fs, scenario.system.pinion_speed_rpm / 60.0, teeth=23)
+            t4 = time.process_time()
+            for key, value in zip(split, (t1 - t0, t2 - t1, t3 - t2, t4 - t3), strict=True):
+                split[key] += value / len(tasks)
+            results = run_task(simulate_task, spec, task)
+            start = time.perf_counter()
+            writer.write(results)
+            written += (time.perf_counter() - start) / len(tasks)
+        start = time.perf_counter()
+        writer.flush()
+        flush = time.perf_counter() - start
+    print("  per sample, CPU of one core in this process: " + ", ".join(
+        f"{k} {1e3 * v:.1f} ms" for k, v in split.items()) + f"; in the parent: store write "
+        f"{1e3 * written:.1f} ms, scalar flush (once a second) {1e3 * flush:.0f} ms; "
+        f"load average {os.getloadavg()[0]:.2f}")
+
+
+def sweep80(repeats: int = 2) -> None:
+    """Issue 15's sweep as whole ``geardyn dataset`` commands on 2 workers (new processes,
+    start-up and exit included) against the previous way, alternated; then one in-process
+    ``make_dataset`` run (first result, steady rate) and the split of the time."""
+    import os
+    import statistics
 
     from geardyn.datasets import make_dataset, parse_spec
 
+    spec = parse_spec(SWEEP80)
+    runs = []
     with tempfile.TemporaryDirectory() as tmpdir:
+        spec_file = Path(tmpdir) / "sweep80.toml"
+        spec_file.write_text(spec.to_toml())
+        for i in range(repeats):
+            now = _fresh(_SWEEP80_NOW, "dataset", str(spec_file), "--out",
+                         str(Path(tmpdir) / f"now{i}.zarr"), "-j", "2", "-q")
+            previous = _fresh(_SWEEP80_PREVIOUS, str(spec_file),
+                              str(Path(tmpdir) / f"previous{i}.zarr"))
+            runs.append((now, previous, os.getloadavg()[0]))
+        now = statistics.median(r[0] for r in runs)
+        previous = statistics.median(r[1] for r in runs)
+        print(f"sweep80, whole command (80 samples of 1 s, 2 workers): {now:.1f} s = "
+              f"{80 / now:.1f} signal-s/s now, {previous:.1f} s = {80 / previous:.1f} "
+              f"signal-s/s the previous way; previous / now x"
+              f"{statistics.median(r[1] / r[0] for r in runs):.2f} (medians of {repeats} "
+              f"pairs, load averages {', '.join(f'{r[2]:.2f}' for r in runs)}; target 100)")
         start = time.perf_counter()
-        summary = make_dataset(parse_spec(SWEEP80), Path(tmpdir) / "sweep80.zarr", workers=2,
+        summary = make_dataset(spec, Path(tmpdir) / "in-process.zarr", workers=2,
                                progress=False)
         wall = time.perf_counter() - start
-    print(f"sweep80 (load average {os.getloadavg()[0]:.2f}): {summary.samples} samples of 1 s, "
-          f"{wall:.1f} s wall = {summary.samples / wall:.1f} signal-s/s (target 100); first "
-          f"result after {summary.first_result_time:.1f} s, steady "
-          f"{summary.steady_throughput:.1f} signal-s/s")
+    print(f"sweep80 make_dataset in this process (load average {os.getloadavg()[0]:.2f}): "
+          f"{wall:.1f} s = {80 / wall:.1f} signal-s/s; first result after "
+          f"{summary.first_result_time:.2f} s, steady {summary.steady_throughput:.1f} "
+          f"signal-s/s")
+    print("where the time goes:")
+    _sweep80_split(spec)
 
 
 def main() -> None:
@@ -108,11 +232,13 @@ def main() -> None:
     parser.add_argument("--realistic", action="store_true",
                         help="run examples/datasets/realistic.toml fully (minutes)")
     parser.add_argument("--sweep80", action="store_true",
-                        help="issue 15's whole run: 80 samples of 1 s over 40 operating points")
+                        help="issue 15's whole run: 80 samples of 1 s over 40 operating points, "
+                             "against the previous way, and its time split")
+    parser.add_argument("--repeats", type=int, default=2, help="--sweep80 run pairs")
     args = parser.parse_args()
     warnings.simplefilter("ignore")  # fit-range notes of the reference rig, once per worker
     if args.sweep80:
-        sweep80()
+        sweep80(args.repeats)
         return
     n = args.simulations
     with tempfile.TemporaryDirectory() as tmpdir:
