@@ -212,3 +212,16 @@ def test_the_daq_filter_passes_a_sinusoid_by_its_frequency_response():
         got = channels.row("displacement", 0)
         # 6-point Lagrange on the 16 fs grid: 2e-7 of the amplitude at 800 x 30 Hz = 24 kHz
         assert np.max(np.abs(got - expected)) < 1e-6, m
+
+
+def test_a_transient_left_after_two_periods_costs_one_period_more():
+    # 2700 rpm: the default settle is one revolution (22.2 ms) for a 60 dB decay of 21.6 ms,
+    # and two periods after it still differ by 2.3 x the tolerance; the third agrees with the
+    # second to 1e-3 of it. The record then matches the integrated one as closely as at other
+    # speeds (measured 1.8e-4 of the signal's RMS, the two integrations' own difference)
+    system = geardyn.reference_system(pinion_speed_rpm=2700.0)
+    tvms = geardyn.mesh_stiffness(system.pair)
+    periodic = simulate(system, 0.3, stiffness=tvms)
+    integrated = simulate(system, 0.3, stiffness=tvms, periodic=False)
+    assert periodic.steady_state_period == pytest.approx(60.0 / 2700.0, rel=1e-12)
+    assert _rms_error(periodic.signal(), integrated.signal()) < 5e-4

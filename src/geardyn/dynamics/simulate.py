@@ -452,8 +452,8 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
 
     None when the run is not periodic in time (a speed profile), has no DAQ filter (point
     samples at fs), holds fewer than ``MIN_PERIODS`` table periods after the settle, diverges
-    (the integration throughout then reports where), or when two periods after the settle do
-    not agree yet.
+    (the integration throughout then reports where), or when no two periods after the settle
+    agree before the periods integrated outnumber the record's.
     """
     period = plan.params[K.P_PERIOD] / plan.params[K.P_OMEGA]
     if (plan.fir is None or plan.speed.shape[0] > 0
@@ -470,16 +470,35 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
     step = period / steps
     lead = math.ceil(plan.start_time / step * (1.0 - 1e-12))
     n_stored = lead + 2 * steps + 1
+    args = (plan.params, plan.table, plan.table.shape[0], plan.speed)
     q, v, a, force, loss = (x[0] for x in _allocate(1, n_stored))
-    status = kernel(plan.q0, plan.v0, plan.start_time - lead * step, step, 1, n_stored,
-                    plan.params, plan.table, plan.table.shape[0], plan.speed, q, v, a, force, loss)
+    t_column0 = plan.start_time - lead * step  # time of the stored arrays' first column
+    status = kernel(plan.q0, plan.v0, t_column0, step, 1, n_stored, *args, q, v, a, force, loss)
     # a transient decaying as exp(-sigma t) changes by the fraction 1 - exp(-sigma P) from one
     # period to the next: with the slowest mode's sigma, the change bounds what is left of it
-    left_per_change = 1.0 - math.exp(-plan.slowest_decay * period)
-    if status[0] != 0 or not periods_agree(q, v, lead, steps,
-                                           PERIODIC_TOLERANCE * left_per_change, plan.params):
+    tolerance = PERIODIC_TOLERANCE * (1.0 - math.exp(-plan.slowest_decay * period))
+    first = lead
+    # one more period at a time while the transient is still there (a settle of barely 60 dB,
+    # a DOF whose start-up motion is large against its steady one), as long as the periods
+    # integrated stay fewer than the record's: beyond, integrating the record costs the same
+    periods = 2
+    while status[0] == 0 and not periods_agree(q, v, first, steps, tolerance, plan.params):
+        periods += 1
+        if periods > plan.n_out / plan.fs / period:
+            return None
+        end = first + 2 * steps
+        more = [x[0] for x in _allocate(1, steps + 1)]
+        status = kernel(q[:, end].copy(), v[:, end].copy(), t_column0 + end * step, step, 1,
+                        steps + 1, *args, *more)
+        # the last period and the new one (the new one's first column is the last's end):
+        # shifted by whole periods, so the second still starts at the record's phase
+        q, v, a, force, loss = (np.concatenate([old[..., first + steps:end], new], axis=-1)
+                                for old, new in zip((q, v, a, force, loss), more, strict=True))
+        t_column0 += (first + steps) * step
+        first = 0
+    if status[0] != 0:
         return None
-    channels = SteadyChannels(q, v, a, loss, lead, steps, step, plan)
+    channels = SteadyChannels(q, v, a, loss, first, steps, step, plan)
     return Response(time=np.arange(plan.n_out) / plan.fs, fs=plan.fs, system=plan.system,
                     faults=plan.faults, start_time=plan.start_time, time_step=step,
                     pinion_angle=plan.pinion_angle,
