@@ -225,3 +225,15 @@ def test_a_transient_left_after_two_periods_costs_one_period_more():
     integrated = simulate(system, 0.3, stiffness=tvms, periodic=False)
     assert periodic.steady_state_period == pytest.approx(60.0 / 2700.0, rel=1e-12)
     assert _rms_error(periodic.signal(), integrated.signal()) < 5e-4
+
+
+def test_the_mean_mesh_force_carries_the_torque():
+    # Newton on the pinion over whole periods of a periodic motion: without friction
+    # I_p theta_p'' = T_p - F R_p averages to zero (the rigid rotation carries no net
+    # acceleration with balanced torques), so mean(F) = T_p / R_bp. The record's 30 periods:
+    # measured 7.0e-7 (integrated: 2.7e-7)
+    system = dataclasses.replace(geardyn.reference_system(), friction_coefficient=0.0)
+    response = simulate(system, 1.0)
+    assert response.steady_state_period is not None
+    load = system.pinion_torque / system.pinion_base_radius
+    assert abs(np.mean(response.mesh_force) / load - 1.0) < 5e-6
