@@ -171,20 +171,22 @@ def _lagrange_weights(position, n_grid):
     """Per output sample the first grid node and the 6 Lagrange weights of a periodic grid.
 
     ``position`` (n,) in grid steps, in [0, n_grid); nodes i - 2 .. i + 3 around i = floor.
+    Weight a is prod_{b != a} (t - b + 2) / (a - b): the products of the other factors from
+    the left and from the right, over the constant denominators (-120, 24, -12, 12, -24, 120).
     """
     n = position.size
     first = np.empty(n, dtype=np.int64)
     weights = np.empty((n, 6))
+    denominator = (-120.0, 24.0, -12.0, 12.0, -24.0, 120.0)
     for j in range(n):
         i = int(position[j])
         t = position[j] - i
         first[j] = i - 2 + n_grid  # kept non-negative for the modulo
+        d0, d1, d2, d3, d4, d5 = t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0
+        left = (1.0, d0, d0 * d1, d0 * d1 * d2, d0 * d1 * d2 * d3, d0 * d1 * d2 * d3 * d4)
+        right = (d1 * d2 * d3 * d4 * d5, d2 * d3 * d4 * d5, d3 * d4 * d5, d4 * d5, d5, 1.0)
         for a in range(6):
-            w = 1.0
-            for b in range(6):
-                if b != a:
-                    w *= (t - (b - 2)) / (a - b)
-            weights[j, a] = w
+            weights[j, a] = left[a] * right[a] / denominator[a]
     return first, weights
 
 
