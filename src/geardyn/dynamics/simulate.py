@@ -456,7 +456,7 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
     agree before the periods integrated outnumber the record's.
     """
     period = plan.params[K.P_PERIOD] / plan.params[K.P_OMEGA]
-    if (plan.fir is None or plan.speed.shape[0] > 0
+    if (plan.fir is None or plan.speed.shape[0] > 0 or period * plan.fs < 2.0
             or plan.n_out / plan.fs < MIN_PERIODS * period):
         return None
     # one grid from the start to two periods after the settle, the same whole number of steps

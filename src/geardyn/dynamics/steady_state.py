@@ -167,41 +167,36 @@ def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time,
 
 
 @njit(cache=True)
-def _lagrange_weights(position, n_grid):
-    """Per output sample the first grid node and the 6 Lagrange weights of a periodic grid.
+def _read_periodic(fine, per_sample, out):
+    """``out[r, j]``: the 6-point Lagrange interpolant of the periodic row ``fine[r]`` at grid
+    position j ``per_sample`` (mod the row's length), nodes i - 2 .. i + 3 around its floor i.
 
-    ``position`` (n,) in grid steps, in [0, n_grid); nodes i - 2 .. i + 3 around i = floor.
     Weight a is prod_{b != a} (t - b + 2) / (a - b): the products of the other factors from
-    the left and from the right, over the constant denominators (-120, 24, -12, 12, -24, 120).
+    the left and from the right over the constant denominators (-120, 24, -12, 12, -24, 120).
+    ``per_sample`` must be below the row's length. The weights are recomputed per row rather than stored: a record-sized weight array costs
+    more in fresh memory than the arithmetic.
     """
-    n = position.size
-    first = np.empty(n, dtype=np.int64)
-    weights = np.empty((n, 6))
-    denominator = (-120.0, 24.0, -12.0, 12.0, -24.0, 120.0)
-    for j in range(n):
-        i = int(position[j])
-        t = position[j] - i
-        first[j] = i - 2 + n_grid  # kept non-negative for the modulo
-        d0, d1, d2, d3, d4, d5 = t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0
-        left = (1.0, d0, d0 * d1, d0 * d1 * d2, d0 * d1 * d2 * d3, d0 * d1 * d2 * d3 * d4)
-        right = (d1 * d2 * d3 * d4 * d5, d2 * d3 * d4 * d5, d3 * d4 * d5, d4 * d5, d5, 1.0)
-        for a in range(6):
-            weights[j, a] = left[a] * right[a] / denominator[a]
-    return first, weights
-
-
-@njit(cache=True)
-def _read_periodic(fine, first, weights, out):
-    """``out[r, j]``: the Lagrange interpolant of the periodic row ``fine[r]`` at sample j
-    (nodes and weights from ``_lagrange_weights``)."""
     n_grid = fine.shape[1]
+    weight = (-1.0 / 120.0, 1.0 / 24.0, -1.0 / 12.0, 1.0 / 12.0, -1.0 / 24.0, 1.0 / 120.0)
+    row = np.empty(n_grid + 5)  # the period with 2 nodes before and 3 after: no modulo
     for r in range(fine.shape[0]):
-        row = fine[r]
-        for j in range(first.size):
-            i = first[j]
+        row[2:n_grid + 2] = fine[r]
+        row[:2] = fine[r, n_grid - 2:]
+        row[n_grid + 2:] = fine[r, :3]
+        wrapped = 0.0  # whole periods before sample j, in grid steps
+        for j in range(out.shape[1]):
+            u = j * per_sample - wrapped
+            if u >= n_grid:  # per_sample < n_grid: at most one more period per sample
+                wrapped += n_grid
+                u -= n_grid
+            i = min(int(u), n_grid - 1)
+            t = u - i
+            d0, d1, d2, d3, d4, d5 = t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0
+            left = (1.0, d0, d0 * d1, d0 * d1 * d2, d0 * d1 * d2 * d3, d0 * d1 * d2 * d3 * d4)
+            right = (d1 * d2 * d3 * d4 * d5, d2 * d3 * d4 * d5, d3 * d4 * d5, d4 * d5, d5, 1.0)
             total = 0.0
             for a in range(6):
-                total += weights[j, a] * row[(i + a) % n_grid]
+                total += left[a] * right[a] * weight[a] * row[i + a]
             out[r, j] = total
     return out
 
@@ -238,10 +233,7 @@ class SteadyChannels:
         keep = np.flatnonzero(fir)
         self._response = np.cos(np.outer(harmonics * phase, lags[keep])) @ fir[keep]
         self._n_fine = FINE * steps
-        t = np.arange(n_out) / fs
-        position = (t - np.floor(t / period) * period) * (self._n_fine / period)
-        self._first, self._weights = _lagrange_weights(np.minimum(position, self._n_fine - 1e-9),
-                                                       self._n_fine)
+        self._per_sample = self._n_fine / (period * fs)  # grid steps per output sample
         self._steps = steps
         self._step = step
         self._n_out = n_out
@@ -292,7 +284,7 @@ class SteadyChannels:
         """Rows at the output samples from their harmonics (m, harmonics) over the period."""
         spectrum = spectrum * self._response
         fine = np.fft.irfft(spectrum, n=self._n_fine, axis=-1) * (self._n_fine / self._steps)
-        return _read_periodic(np.ascontiguousarray(fine), self._first, self._weights,
+        return _read_periodic(np.ascontiguousarray(fine), self._per_sample,
                               np.empty((spectrum.shape[0], self._n_out)))
 
     def raw(self, quantity: str) -> np.ndarray:
