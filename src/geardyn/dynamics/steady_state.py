@@ -173,8 +173,8 @@ def _read_periodic(fine, per_sample, out):
 
     Weight a is prod_{b != a} (t - b + 2) / (a - b): the products of the other factors from
     the left and from the right over the constant denominators (-120, 24, -12, 12, -24, 120).
-    ``per_sample`` must be below the row's length. The weights are recomputed per row rather than stored: a record-sized weight array costs
-    more in fresh memory than the arithmetic.
+    ``per_sample`` must be below the row's length. The weights are recomputed per row rather
+    than stored: a record-sized weight array costs more in fresh memory than the arithmetic.
     """
     n_grid = fine.shape[1]
     weight = (-1.0 / 120.0, 1.0 / 24.0, -1.0 / 12.0, 1.0 / 12.0, -1.0 / 24.0, 1.0 / 120.0)
