@@ -17,7 +17,10 @@ Rewritten again (2026-12-21) when the default record became the periodic steady 
 reproduces it to 1e-14; the default moved the seed cases' signals by at most 5.7e-4 of their
 RMS (the transmission error; the sensor signals less), the crack's sideband energies by
 <= 0.5 %, and the healthy case's shaft-order sidebands down (5.8e-11 -> 3.8e-11,
-8.4e-10 -> 8.3e-11 at h1, h5: numerical zero against the crack's 6.4e-6, 7.8e-5).
+8.4e-10 -> 8.3e-11 at h1, h5: numerical zero against the crack's 6.4e-6, 7.8e-5). And once
+more for a round-off change of its read-out (the Lagrange weights' order of operations): 8.4e-13
+of a signal's peak, 2.9e-11 of the healthy summary's largest entry (M8A of a noise-free healthy
+record, which measures numerical noise).
 
 Compiled float results differ by ~1e-14 relative
 between CPUs, so values are compared to 1e-11 of each record's peak (HELPERS.md), sums to that
