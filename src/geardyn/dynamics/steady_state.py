@@ -38,7 +38,6 @@ from geardyn.dynamics._kernels import (
     P_R_G,
     P_R_P,
     accel_any,
-    friction_weights,
     mesh_force,
     mesh_pairs,
     most_pairs,
@@ -128,7 +127,6 @@ def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time,
     there or at an evaluation of a step in the sampling interval before it (as ``simulate``'s
     point samples).
     """
-    period = steps * step
     use_split = most_pairs(params, table) <= MAX_PAIRS
     nodes = node_table(params, table) if use_split else np.zeros((0, 8))
     r_p = params[P_R_P]
@@ -136,9 +134,16 @@ def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time,
     omega = params[P_OMEGA]
     force_out = np.empty(n_out)
     loss_out = np.empty(n_out, dtype=np.bool_)
+    per_sample = 1.0 / (fs * step)  # steps per output sample (< steps: period >= 2 / fs)
+    wrapped = 0.0  # whole periods before sample n, in steps
+    no_friction = (0.0,) * 12  # the force does not depend on the friction weights
     for n in range(n_out):
         t = n / fs
-        u = first + steps + (t - math.floor(t / period) * period) / step  # second period
+        phase = n * per_sample - wrapped
+        if phase >= steps:
+            wrapped += steps
+            phase -= steps
+        u = first + steps + phase  # in the second period
         k = min(int(u), first + 2 * steps - 1)
         value, slope = _quintic(u - k)
         x1, w1 = _interpolate(value, slope, bq, bv, ba, 1, k, step)
@@ -150,7 +155,7 @@ def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time,
             mesh = mesh_pairs(angle, params, table, n_table, nodes)
             force, _, _, _, state = mesh_force(
                 x1 - x4 + r_p * x2 - r_g * x5, w1 - w4 + r_p * w2 - r_g * w5, mesh,
-                friction_weights(mesh, 0.0, params), params)
+                no_friction, params)
         else:
             x0, w0 = _interpolate(value, slope, bq, bv, ba, 0, k, step)
             x3, w3 = _interpolate(value, slope, bq, bv, ba, 3, k, step)
@@ -159,7 +164,7 @@ def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time,
                 0.0)
         lost = state == CONTACT_LOST
         # the steps' flags cover their evaluations since the step before
-        for i in range(int(math.floor(u - 1.0 / (fs * step))) + 1, k + 2):
+        for i in range(int(math.floor(u - per_sample)) + 1, k + 2):
             lost = lost or bloss[i]
         force_out[n] = force
         loss_out[n] = lost
