@@ -44,7 +44,24 @@ def pool_context(start: bool = False):
         from_cli = str(getattr(entry, "__module__", "")).startswith("geardyn.cli")
         context.set_forkserver_preload([*WORKER_MODULES, *(("geardyn.cli",) if from_cli else ())])
         if start:
-            from multiprocessing import forkserver
-
-            forkserver.ensure_running()
+            _start_fork_server()
     return context
+
+
+def _start_fork_server() -> None:
+    """Start the fork server with SIGINT ignored: it ignores Ctrl-C only once its imports are
+    done, and a Ctrl-C of the run during them (the first second or two) would print the
+    server's KeyboardInterrupt traceback after the run had stopped. An ignored signal stays
+    ignored across exec, and Python keeps it so."""
+    import signal
+    import threading
+    from multiprocessing import forkserver
+
+    if threading.current_thread() is not threading.main_thread():
+        forkserver.ensure_running()  # signal handlers can be set in the main thread only
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        forkserver.ensure_running()
+    finally:
+        signal.signal(signal.SIGINT, previous)
