@@ -88,8 +88,9 @@ def _sim(name, *args, **kwargs):
 
 
 def budget(system, tvms, name, repeat=5):
-    """Best-of times [s] of the parts of one 1 s run along path ``name``, read as its sensor
-    signal (the point samples, lazy, are timed on their own)."""
+    """Best-of times [s] of the parts of one 1 s run along path ``name``: plan, integration
+    (for the default: settle, periods, check and the channels' set-up), the sensor signal
+    (filter + housing; recomputed on every call) and the point samples (lazy)."""
     from geardyn.dynamics.simulate import _allocate, _finish, _integrator, _steady_state
 
     kwargs = PATHS[name]
@@ -99,9 +100,6 @@ def budget(system, tvms, name, repeat=5):
     if kwargs.get("periodic", True):
         t_kernel, response = best_of(repeat, lambda: _steady_state(kernel, plan))
         assert response is not None, "the reference run is periodic"
-
-        def fresh():
-            return _steady_state(kernel, plan)
         parts = {"plan": t_plan, "settle + 2 periods + check": t_kernel}
     else:
         def run_kernel():
@@ -111,15 +109,10 @@ def budget(system, tvms, name, repeat=5):
             return q, v, a, force, loss
 
         t_kernel, out = best_of(repeat, run_kernel)
-
-        def fresh():
-            return _finish(plan, *out)
+        response = _finish(plan, *out)
         parts = {"plan": t_plan, "kernel": t_kernel}
-    t_fresh, _ = best_of(repeat, fresh)
-    t_signal, _ = best_of(repeat, lambda: fresh().signal())
-    t_points, _ = best_of(repeat, lambda: fresh().mesh_force)
-    parts["sensor signal (filter + housing)"] = t_signal - t_fresh
-    parts["point samples (lazy)"] = t_points - t_fresh
+    parts["sensor signal (filter + housing)"] = best_of(repeat, response.signal)[0]
+    parts["point samples (lazy)"] = best_of(repeat, response._channels.point_samples)[0]
     return parts
 
 
