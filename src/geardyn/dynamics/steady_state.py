@@ -1,10 +1,10 @@
-r"""The periodic steady state of a run: one period integrated, the record derived from it.
+r"""The periodic steady state of a run: periods integrated, the record derived from one.
 
 At constant speed the 6-DOF model is periodic in time with the mesh table's period P (the
 record's revolutions at the nominal speed), so once the start-up transient has decayed its
-response repeats every P. ``simulate(periodic=True)`` integrates two periods after the settle on
-a grid of ``steps`` steps per period, accepts them when the second repeats the first
-(``periods_agree``), and derives the whole record from the second period:
+response repeats every P. ``simulate(periodic=True)`` integrates the settle and two periods on
+a grid with the same whole number of steps in every mesh period, adds periods while the last
+two differ (``periods_agree``), and derives the whole record from the last one:
 
 - a DAQ-filtered row (``SteadyChannels``): its samples over the period are a periodic sequence,
   so the DAQ's FIR acts on each harmonic m / P as its frequency response H(m / P) (zero-phase,
@@ -12,16 +12,17 @@ a grid of ``steps`` steps per period, accepts them when the second repeats the f
   the steps (16 fs) by zero-padding its spectrum, and read at the output times
   t_n = n / fs mod P by 6-point Lagrange interpolation: the filtered signal has no content above
   0.547 fs (80 dB down), so the interpolation error is below 3e-7 of a line at fs / 2 (error
-  constant 4.9e-3 (2 pi f h)^6, h the grid step) and 1e-11 at 5 kHz.
-  This is the same DAQ as ``simulate``'s stored rate + FIR + decimation, without storing the
-  record at 2 fs: the stored samples fall at another phase in every period.
+  constant 4.9e-3 (2 pi f h)^6, h the grid step) and 1e-11 at 5 kHz. This is the DAQ of the
+  integrated path (state stored at 2 fs, FIR, decimation) without its folding of the content
+  between fs and 2 fs; the accelerations are the velocity's derivative harmonic by harmonic
+  (``SteadyChannels``).
 - the mesh force and the contact flag (point samples, ``steady_samples``): the right-hand side's
   mesh part at the state interpolated to t_n by the quintic Hermite interpolant of the
   displacement through (q, v, a) at the two steps around its phase (errors O(h^6) in q, O(h^5) in
   v where the motion is smooth).
 
-Both give the record the integration would give once the transient has gone: the check bounds
-what is left of it (``simulate.PERIODIC_TOLERANCE``).
+Both give the record the integration gives once the transient has gone: the check bounds what
+is left of it (``simulate.PERIODIC_TOLERANCE``); docs/dynamics.md has the accuracy measured.
 """
 
 from __future__ import annotations
@@ -209,16 +210,18 @@ def _read_periodic(fine, per_sample, out):
 class SteadyChannels:
     """The state rows of a periodic steady state at the output samples, filtered on demand.
 
-    The same interface as ``response._Channels`` (``row``, ``block``, ``raw``, ``decimate``,
-    ``point_samples``), from the stored steps ``q``, ``v``, ``a``, ``loss`` of a run whose two
-    periods start at column ``first`` (``simulate._steady_state``, for the ``plan``).
+    The interface of ``response._Channels`` (``row``, ``block``, ``bearing_force``,
+    ``projected_bearing_force``, ``point_samples``), from the stored steps ``q``, ``v``, ``a``,
+    ``loss`` of a run whose last two periods start at column ``first``
+    (``simulate._steady_state``, for the ``plan``); ``raw`` is the last period on its own grid
+    (6, steps) and ``decimate`` turns rows on that grid into DAQ-filtered rows at the output
+    samples (module notes).
+
     The acceleration rows are the velocity's derivative, harmonic by harmonic: the stored
     accelerations are the right-hand side at the integrated state, whose error the stiff mesh
     spring multiplies by (2 pi 13 kHz)^2, and on a grid that repeats with the mesh that error
-    repeats too, landing on the mesh harmonics (5 % of the bearing's small first harmonic on
-    the reference rig, against 1e-5 for i omega V = -omega^2 Q);
-    ``raw`` is the second integrated period on its own grid (6, steps) and ``decimate`` turns
-    rows on that grid into DAQ-filtered rows at the output samples (module notes).
+    repeats too and lands on the mesh harmonics (5 % of the pinion bearing's small first
+    harmonic on the reference rig, against 1e-5 for i omega V).
     """
 
     QUANTITIES = ("displacement", "velocity", "acceleration")
