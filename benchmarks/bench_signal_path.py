@@ -99,6 +99,10 @@ class OldChannels:
     def block(self, quantity):
         return np.stack([self.row(quantity, d) for d in range(6)])
 
+    def point_samples(self):
+        # the old response held them as fields, sampled by old_finish (Response reads them here)
+        return self.points
+
 
 def old_housing_acceleration(force, fs, housing):
     """The one-way branch of ``housing.housing_acceleration`` (input checks included)."""
@@ -148,11 +152,12 @@ def old_finish(plan, q, v, a, force, loss):
         earlier = centre - back
         valid = earlier >= 0
         loss_out[valid] |= loss[earlier[valid]]
-    return OldResponse(time=np.arange(plan.n_out) / plan.fs, mesh_force=force_out,
-                       contact_loss=loss_out, fs=plan.fs, system=plan.system,
+    channels = OldChannels(plan, q, v, a)
+    channels.points = (force_out, loss_out)
+    return OldResponse(time=np.arange(plan.n_out) / plan.fs, fs=plan.fs, system=plan.system,
                        faults=plan.faults, start_time=plan.start_time, time_step=plan.dt,
                        pinion_angle=plan.pinion_angle,
-                       _channels=OldChannels(plan, q, v, a))  # type: ignore[arg-type]
+                       _channels=channels)  # type: ignore[arg-type]
 
 
 # --- the benchmark --------------------------------------------------------------------------
