@@ -122,10 +122,14 @@ def test_a_crack_keeps_its_signature_to_half_a_percent():
     assert values[0].rms == pytest.approx(values[1].rms, rel=1e-3)
 
 
-@pytest.mark.parametrize("case", ["speed_ratio", "point samples", "short", "undamped"])
+@pytest.mark.parametrize("case", ["speed_ratio", "point samples", "short", "undamped",
+                                  "start-up transient"])
 def test_runs_that_are_not_periodic_are_integrated_throughout(case):
+    # "start-up transient": no settle, so the record starts with the run-up from rest, which
+    # the caller asked to see; its first two periods differ by 8 % of the signal, and
+    # the record must keep it rather than be replaced by the steady state of later periods
     system = geardyn.reference_system()
-    kwargs: dict = {"settle": 0.0} if case == "undamped" else {}
+    kwargs: dict = {"settle": 0.0} if case in ("undamped", "start-up transient") else {}
     duration = 0.2
     if case == "speed_ratio":
         kwargs["speed_ratio"] = 1.0 + 0.01 * np.sin(np.arange(10240) / 51200.0 * 2 * math.pi * 5)

@@ -249,6 +249,7 @@ class _Plan:
     pinion_angle: np.ndarray  # (n_out,) pinion angle of the output samples [rad]
     slowest_decay: float      # decay rate of the slowest linear mode [1/s] (>= 0)
     step_bound: float         # [s] the steady state's step bound: time_step, else dt
+    settle_given: bool        # the settle was the caller's (its record keeps what it holds)
 
 
 def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias,
@@ -297,6 +298,7 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
     dt = store_interval / n_sub
 
     slowest_decay = max(float(system.decay_rates(k_mean, c_mesh).min()), 0.0)
+    settle_given = settle is not None
     if settle is None:
         settle = _default_settle(system, slowest_decay)
     settle = require_in_range("settle", settle, 0.0, 3600.0)
@@ -333,7 +335,7 @@ def _plan(system, duration, faults, fs, settle, stiffness, time_step, anti_alias
         params[K.P_SPEED_T0], params[K.P_SPEED_RATE] = t0, 1.0 / store_interval
     return _Plan(system, faults, params, kernel_table, q0, v0, t0, dt, n_sub, n_skip, n_store,
                  n_out, oversample, fir, fs, start_time, speed, pinion_angle, slowest_decay,
-                 dt if time_step is None else target)
+                 dt if time_step is None else target, settle_given)
 
 
 MAX_SPEED_RATIO = 10.0
@@ -452,8 +454,9 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
 
     None when the run is not periodic in time (a speed profile), has no DAQ filter (point
     samples at fs), holds fewer than ``MIN_PERIODS`` table periods after the settle, diverges
-    (the integration throughout then reports where), or when no two periods after the settle
-    agree before the periods integrated outnumber the record's.
+    (the integration throughout then reports where), or when its first two periods after a
+    settle given by the caller, or any two before the periods integrated outnumber the
+    record's after the default settle, do not agree.
     """
     period = plan.params[K.P_PERIOD] / plan.params[K.P_OMEGA]
     if (plan.fir is None or plan.speed.shape[0] > 0 or period * plan.fs < 2.0
@@ -478,13 +481,18 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
     # period to the next: with the slowest mode's sigma, the change bounds what is left of it
     tolerance = PERIODIC_TOLERANCE * (1.0 - math.exp(-plan.slowest_decay * period))
     first = lead
-    # one more period at a time while the transient is still there (a settle of barely 60 dB,
-    # a DOF whose start-up motion is large against its steady one), as long as the periods
-    # integrated stay fewer than the record's: beyond, integrating the record costs the same
+    # Passing, the test bounds the transient left at the start of the first period compared,
+    # so two periods right after the settle agreeing make the whole record the steady state.
+    # With the default settle (60 dB of the slowest mode, in whole revolutions) one more period
+    # at a time while the transient is still there (a settle of barely 60 dB, a DOF whose
+    # start-up motion is large against its steady one), as long as the periods integrated stay
+    # fewer than the record's; the first periods then differ from an integrated record by what
+    # the settle left, which it accepts. A settle the caller gave keeps what it holds: a
+    # start-up transient it lets into the record is integrated, not replaced.
     periods = 2
     while status[0] == 0 and not periods_agree(q, v, first, steps, tolerance, plan.params):
         periods += 1
-        if periods > plan.n_out / plan.fs / period:
+        if plan.settle_given or periods > plan.n_out / plan.fs / period:
             return None
         end = first + 2 * steps
         more = [x[0] for x in _allocate(1, steps + 1)]
@@ -587,7 +595,9 @@ def simulate(system: GearSystem, duration: float, faults: Any = (), fs: float = 
         integration or more (its DAQ does not fold the content between fs and 2 fs) at a tenth
         of the steps for 1 s at 1800 rpm. A record that is not periodic yet, or has a
         ``speed_ratio``, or fewer than ``MIN_PERIODS`` periods after the settle, is integrated
-        throughout. ``Response.steady_state_period`` says which. False: always integrate.
+        throughout; so is one whose ``settle`` lets a start-up transient into the record (its
+        first two periods differ). ``Response.steady_state_period`` says which. False: always
+        integrate.
 
     Returns
     -------
