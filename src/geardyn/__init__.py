@@ -9,6 +9,12 @@ from __future__ import annotations
 
 from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from geardyn._kernel_cache import refresh as _refresh_kernel_cache
+
+# before any kernel is compiled or loaded: drop numba's cache if a kernel source changed
+_refresh_kernel_cache(Path(__file__).resolve().parent)
 
 try:
     __version__ = version("geardyn")
