@@ -87,6 +87,16 @@ def test_the_steady_state_is_as_accurate_as_the_integration_or_more(runs, name, 
 def test_contact_flags_agree_with_the_integration(runs):
     periodic, integrated, _ = runs
     assert not periodic.contact_loss.any() and not integrated.contact_loss.any()
+    # a missing pinion tooth at 2 N m: the teeth separate in its gap, a periodic orbit with
+    # contact loss; the fraction of samples flagged, measured 3.89 % against 3.54 % integrated
+    # (the integrator does not locate the impacts: its own error is 22 % of the acceleration)
+    system = geardyn.reference_system(pinion_torque=2.0)
+    missing = (geardyn.MissingTooth(gear="pinion", tooth=0),)
+    tvms = geardyn.mesh_stiffness(system.pair, faults=missing)
+    loss = [simulate(system, 0.3, stiffness=tvms, periodic=periodic).contact_loss.mean()
+            for periodic in (True, False)]
+    assert loss[1] > 0.02
+    assert loss[0] == pytest.approx(loss[1], rel=0.2)
 
 
 def test_acceleration_lines_are_omega_squared_times_the_displacement_lines():
@@ -105,8 +115,9 @@ def test_acceleration_lines_are_omega_squared_times_the_displacement_lines():
 
 
 def test_a_crack_keeps_its_signature_to_half_a_percent():
-    # the seed crack's sideband energy and FM4 (TSA of the sensor signal), periodic against
-    # integrated: measured 0.5 % and 0.03 %, the integrator's own error level
+    # the seed crack's FM4 (TSA of the sensor signal) and RMS, periodic against integrated:
+    # measured 0.03 %, below the integrator's own error level (its sideband energies move by
+    # <= 0.5 %: tests/pipeline/test_golden.py's notes)
     from geardyn.signals.indicators import indicators
 
     system = geardyn.reference_system()
