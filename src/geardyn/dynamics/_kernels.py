@@ -89,6 +89,16 @@ def table_position(n_table, period, angle):
 
 
 @njit(cache=True, inline="always")
+def hermite_basis(frac):
+    """Cubic Hermite basis (h00, h10, h01, h11) at ``frac`` in [0, 1] of the unit interval:
+    the weights of the values and slopes at its two ends."""
+    f2 = frac * frac
+    g = 1.0 - frac
+    g2 = g * g
+    return (1.0 + 2.0 * frac) * g2, frac * g2, f2 * (3.0 - 2.0 * frac), -f2 * g
+
+
+@njit(cache=True, inline="always")
 def table_value(table, row, i, j, h00, h10, h01, h11):
     """Cubic Hermite value of one table quantity between angles i and j from the basis weights."""
     return (h00 * table[i, row] + h10 * table[i, TAB_SLOPE + row]
@@ -214,14 +224,7 @@ def accel(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params, table, 
     r_g = params[P_R_G]
     i, frac = table_position(n_table, params[P_PERIOD], angle)
     j = i + 1 if i + 1 < n_table else 0
-    # cubic Hermite basis on the unit interval
-    f2 = frac * frac
-    g = 1.0 - frac
-    g2 = g * g
-    h00 = (1.0 + 2.0 * frac) * g2
-    h10 = frac * g2
-    h01 = f2 * (3.0 - 2.0 * frac)
-    h11 = -f2 * g
+    h00, h10, h01, h11 = hermite_basis(frac)
     k_mesh = table_value(table, TAB_K, i, j, h00, h10, h01, h11)
     y = x1 - x4 + r_p * x2 - r_g * x5
     dy = w1 - w4 + r_p * w2 - r_g * w5
@@ -307,13 +310,7 @@ def accel_extended(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params
     v = u + params[P_EXT_OFFSET]  # local node index of pair 0
     base = math.floor(v)
     frac = v - base
-    f2 = frac * frac
-    g = 1.0 - frac
-    g2 = g * g
-    h00 = (1.0 + 2.0 * frac) * g2
-    h10 = frac * g2
-    h01 = f2 * (3.0 - 2.0 * frac)
-    h11 = -f2 * g
+    h00, h10, h01, h11 = hermite_basis(frac)
     s0 = params[P_EXT_S0]
     step = params[P_EXT_H]
     length = params[P_LOA]
@@ -365,11 +362,8 @@ def accel_extended(angle, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, params
         n_geom = int(params[P_N_GEOM])
         i, fr = table_position(n_geom, params[P_PERIOD], angle)
         j = i + 1 if i + 1 < n_geom else 0
-        b2 = fr * fr
-        c = 1.0 - fr
-        c2 = c * c
-        k_mesh = table_value(table, TAB_K, i, j, (1.0 + 2.0 * fr) * c2, fr * c2,
-                             b2 * (3.0 - 2.0 * fr), -b2 * c)
+        b00, b10, b01, b11 = hermite_basis(fr)
+        k_mesh = table_value(table, TAB_K, i, j, b00, b10, b01, b11)
         if k_mesh > 0.0:
             force = min(k_mesh * (y + backlash) + c_mesh * dy, 0.0)
             if force < 0.0:
@@ -425,12 +419,9 @@ def shaft_angle(t, params, speed):
         j = last
     elif j < 0:
         j = 0
-    frac = u - j
-    f2 = frac * frac
-    g = 1.0 - frac
-    g2 = g * g
-    return ((1.0 + 2.0 * frac) * g2 * speed[j, 0] + frac * g2 * speed[j, 1]
-            + f2 * (3.0 - 2.0 * frac) * speed[j + 1, 0] - f2 * g * speed[j + 1, 1])
+    h00, h10, h01, h11 = hermite_basis(u - j)
+    return (h00 * speed[j, 0] + h10 * speed[j, 1] + h01 * speed[j + 1, 0]
+            + h11 * speed[j + 1, 1])
 
 
 @njit(cache=True)
@@ -530,13 +521,7 @@ def mesh_pairs(angle, params, table, n_table, nodes):
     if params[P_MODE] == MODE_GEOMETRIC:
         i, frac = table_position(n_table, params[P_PERIOD], angle)
         j = i + 1 if i + 1 < n_table else 0
-        f2 = frac * frac
-        g = 1.0 - frac
-        g2 = g * g
-        h00 = (1.0 + 2.0 * frac) * g2
-        h10 = frac * g2
-        h01 = f2 * (3.0 - 2.0 * frac)
-        h11 = -f2 * g
+        h00, h10, h01, h11 = hermite_basis(frac)
         k_mesh = table_value(table, TAB_K, i, j, h00, h10, h01, h11)
         f_a = table_value(table, TAB_A, i, j, h00, h10, h01, h11)
         f_p = table_value(table, TAB_BP, i, j, h00, h10, h01, h11)
@@ -551,13 +536,7 @@ def mesh_pairs(angle, params, table, n_table, nodes):
     v = u + params[P_EXT_OFFSET]  # local node index of pair 0
     base = math.floor(v)
     frac = v - base
-    f2 = frac * frac
-    g = 1.0 - frac
-    g2 = g * g
-    h00 = (1.0 + 2.0 * frac) * g2
-    h10 = frac * g2
-    h01 = f2 * (3.0 - 2.0 * frac)
-    h11 = -f2 * g
+    h00, h10, h01, h11 = hermite_basis(frac)
     row = (int(base) - int(params[P_EXT_OFFSET])) * NODE_ROWS
     k_0, e_0 = _pair_slot(nodes, row, h00, h10, h01, h11)
     k_1, e_1 = _pair_slot(nodes, row + 1, h00, h10, h01, h11)
@@ -572,11 +551,8 @@ def mesh_pairs(angle, params, table, n_table, nodes):
         n_geom = int(params[P_N_GEOM])
         i, fr = table_position(n_geom, params[P_PERIOD], angle)
         j = i + 1 if i + 1 < n_geom else 0
-        b2 = fr * fr
-        c = 1.0 - fr
-        c2 = c * c
-        k_back = table_value(table, TAB_K, i, j, (1.0 + 2.0 * fr) * c2, fr * c2,
-                             b2 * (3.0 - 2.0 * fr), -b2 * c)
+        b00, b10, b01, b11 = hermite_basis(fr)
+        k_back = table_value(table, TAB_K, i, j, b00, b10, b01, b11)
     return (k_back, 0.0, 0.0, 0.0, k_0, e_0, s_0, k_1, e_1, s_1, k_2, e_2, s_2, k_3, e_3, s_3)
 
 
