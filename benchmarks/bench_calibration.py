@@ -51,10 +51,9 @@ def main():
     ours()
     t_ours, t_base = best_ms(ours), best_ms(baseline)
     rig = Rig(system)
-    simulated_features(rig, FS, stiffness=record)
+    simulated_features(rig, FS)  # the scenario's stiffness record, cached from here on
     t_eval = best_ms(lambda: simulated_features(
-        Rig(dataclasses.replace(system, errors=errors[next(count) % 40])), FS,
-        stiffness=record))
+        Rig(dataclasses.replace(system, errors=errors[next(count) % 40])), FS))
     print(f"extended-contact table with new errors: {t_ours:.2f} ms vs rebuilt {t_base:.2f} ms"
           f" ({t_base / t_ours:.1f}x)")
     print(f"one calibration evaluation (simulate + 8 lines): {t_eval:.1f} ms")

@@ -154,3 +154,63 @@ def test_simulated_features_are_exact_lines_of_whole_periods(rig_23_46):
     assert feats.amplitudes[0] == pytest.approx(spectrum[46], rel=1e-9)
     again = line_features(x, FS, rig.system.mesh_frequency_hz, (23, 46), method="exact")
     np.testing.assert_array_equal(again.values_db, feats.values_db)
+
+
+def test_simulated_features_run_the_scenario_with_its_sensor_path_only(rig_23_46):
+    """The rig's scenario is the one pipeline: its chain's sensor path scales the lines, its
+    speed drift and tone are not the model's lines and stay out.
+
+    Reference: the mounted-resonance response of a second-order accelerometer,
+    |H(f)| = 1 / |1 - r^2 + i r / Q| with r = f / f_r (gain Q at f_r), times the sensitivity,
+    on the plain record's line at f_m (whole periods: the exact DFT is that line alone).
+    """
+    from geardyn.measurement import SensorPath
+
+    rig = Rig(rig_23_46(errors=geardyn.GearErrors(pinion_runout=2e-6)))
+    path = SensorPath(sensitivity=0.0102, resonance_hz=1200.0, quality_factor=5.0)
+    base = geardyn.Scenario(system=rig.system, chain=MeasurementChain(
+        speed=SpeedFluctuation(drift_std=2e-3), tones=[ToneLine(171.6, -10.0)], sensor=path))
+    plain_feats, plain = simulated_features(rig, FS)
+    feats, x = simulated_features(rig, FS, scenario=base)
+    f_m = rig.system.mesh_frequency_hz  # 766.7 Hz: r = 0.64, |H| = 1.66
+    r = f_m / 1200.0
+    gain = 0.0102 / abs(1.0 - r * r + 1j * r / 5.0)
+    assert feats.amplitudes[0] / plain_feats.amplitudes[0] == pytest.approx(gain, rel=1e-9)
+    # no drift: the record is the plain one through the path, sample for sample
+    spectrum_ratio = np.fft.rfft(x)[46] / np.fft.rfft(plain)[46]
+    assert abs(spectrum_ratio) == pytest.approx(gain, rel=1e-9)
+    # h2 at 1533 Hz sits above the resonance (r = 1.28): its level re h1 moves by the path's
+    # gain ratio, as the measured record's would
+    r2 = 2.0 * f_m / 1200.0
+    shift = 20.0 * math.log10(abs(1.0 - r * r + 1j * r / 5.0)
+                              / abs(1.0 - r2 * r2 + 1j * r2 / 5.0))
+    h2 = feats.names.index("h2")
+    moved = (feats.values_db[h2] - feats.values_db[0]) - (
+        plain_feats.values_db[h2] - plain_feats.values_db[0])
+    assert moved == pytest.approx(shift, abs=1e-6)
+
+
+def test_simulated_features_apply_the_scenarios_faults_and_quantity(rig_23_46):
+    """A crack in the rig's config is simulated, not dropped: the pinion sidebands rise (the
+    seed's finding); the scenario's quantity applies (velocity: each line's level is the
+    acceleration's over 2 pi f, so h2 re h1 drops by 20 log10 2 = 6.02 dB)."""
+    rig = Rig(rig_23_46())
+    crack = geardyn.Scenario(system=rig.system, faults=(geardyn.RootCrack(
+        gear="pinion", tooth=0, depth=0.6e-3),))
+    healthy, _ = simulated_features(rig, FS)
+    cracked, _ = simulated_features(rig, FS, scenario=crack)
+    sb = healthy.names.index("h1-fp")
+    assert cracked.values_db[sb] > healthy.values_db[sb] + 10.0
+    at_pinion = geardyn.Scenario(system=rig.system, sensor=geardyn.Sensor(location="pinion"))
+    accel, _ = simulated_features(rig, FS, scenario=at_pinion)
+    velocity, _ = simulated_features(rig, FS, scenario=at_pinion.replace(
+        sensor=geardyn.Sensor(location="pinion", quantity="velocity")))
+    h2 = accel.names.index("h2")
+    drop = (accel.values_db[h2] - accel.values_db[0]) - (
+        velocity.values_db[h2] - velocity.values_db[0])
+    assert drop == pytest.approx(20.0 * math.log10(2.0), abs=0.05)
+
+
+def test_simulated_features_refuse_a_scenario_of_another_kind(rig_23_46):
+    with pytest.raises(GearDesignError, match="scenario must be a geardyn.Scenario"):
+        simulated_features(Rig(rig_23_46()), FS, scenario={"model": "fe"})

@@ -19,6 +19,7 @@ do not narrow (std above a quarter of its range), or a near-null singular direct
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -36,29 +37,31 @@ UNDETERMINED_STD = 0.25   # std in units of the search range above which a param
 NULL_RATIO = 1e-3         # singular value ratio below which a direction is not seen at all
 
 
-def _period_duration(system) -> float:
-    errors = system.errors
-    revolutions = 1 if errors is None or errors.is_zero else errors.period_revolutions(
-        system.pair)
-    return revolutions / system.pinion_rotation_hz
-
-
-def simulated_features(rig: Rig, fs: float, *, location: str = "housing",
-                       harmonics=(1, 2, 3, 4), sideband_harmonics=(1,), stiffness=None,
+def simulated_features(rig: Rig, fs: float, *, location: str | None = None,
+                       harmonics=(1, 2, 3, 4), sideband_harmonics=(1,), scenario=None,
                        revolutions: int | None = None) -> tuple[LineFeatures, np.ndarray]:
     """Line features of the rig's simulated sensor signal over one period of its lines.
+
+    The signal comes from ``geardyn.Scenario.run``, the one pipeline: ``scenario`` (default
+    ``geardyn.Scenario()``) with the rig's system and sensor direction, ``location``, ``fs``
+    and a duration of whole periods put in. Its stiffness options (``model="fe"``), faults,
+    sensor quantity and the sensor path of its measurement chain (sensitivity, mounted
+    resonance, anti-alias filter: they scale the lines) apply. Its noise and the chain's other
+    parts are left out: the speed fluctuation, tones, shaft lines, impacts and coloured noise
+    are not the model's lines, and the measured side's band estimator already reads its lines
+    through them.
 
     Parameters
     ----------
     rig : Rig
     fs : float
         Sampling rate [Hz].
-    location : str
-        Sensor location (``Response.signal``).
+    location : str, optional
+        Sensor location (``Sensor.location``); None: the scenario's (default ``"housing"``).
     harmonics, sideband_harmonics
         As in :func:`line_features`.
-    stiffness : MeshStiffness, optional
-        The pair's record, reused across runs.
+    scenario : Scenario, optional
+        The rest of the simulation (the rig's config: ``SimulationConfig.scenario()``).
     revolutions : int, optional
         Pinion revolutions simulated; default the hunting period z_g / gcd(z_p, z_g) (a whole
         gear revolution, so that both shafts' sidebands fall on the record's DFT bins).
@@ -76,7 +79,7 @@ def simulated_features(rig: Rig, fs: float, *, location: str = "housing",
     >>> feats, x = simulated_features(rig, 51200.0)   # doctest: +SKIP
     >>> feats.as_dict()["h1-fp"]                       # doctest: +SKIP
     """
-    from geardyn.dynamics.simulate import simulate
+    from geardyn.scenario import Scenario
 
     system = rig.system
     pair = system.pair
@@ -84,12 +87,32 @@ def simulated_features(rig: Rig, fs: float, *, location: str = "housing",
     if revolutions is None:
         # the gear's sidebands need a whole gear revolution: the hunting period
         revolutions = z_g // math.gcd(z_p, z_g)
-    duration = revolutions / system.pinion_rotation_hz
-    response = simulate(system, duration, fs=fs, stiffness=stiffness)
-    x = response.signal(rig.sensor_direction_deg, location=location)
+    base = Scenario() if scenario is None else scenario
+    x = _calibration_scenario(rig, fs, location, revolutions / system.pinion_rotation_hz,
+                              base).run().signal
     feats = line_features(x, fs, system.mesh_frequency_hz, (z_p, z_g), harmonics=harmonics,
                           sideband_harmonics=sideband_harmonics, method="exact")
     return feats, x
+
+
+def _calibration_scenario(rig: Rig, fs: float, location: str | None, duration: float,
+                          base: Any) -> Any:
+    """``base`` with the rig, sensor location, sampling and duration put in, no noise, and of
+    its chain the sensor path only (see :func:`simulated_features`)."""
+    from geardyn.measurement.chain import MeasurementChain
+    from geardyn.scenario import Noise, Scenario
+
+    if not isinstance(base, Scenario):
+        raise GearDesignError(f"scenario must be a geardyn.Scenario (the rig's config: "
+                              f"SimulationConfig.scenario()) or None; got "
+                              f"{type(base).__name__}")
+    sensor = dataclasses.replace(base.sensor, direction_deg=rig.sensor_direction_deg,
+                                 **({} if location is None else {"location": location}))
+    chain = None
+    if base.chain is not None and base.chain.sensor is not None:
+        chain = MeasurementChain(sensor=base.chain.sensor)
+    return base.replace(system=rig.system, sensor=sensor, fs=fs, duration=duration,
+                        noise=Noise(None, base.noise.seed), chain=chain)
 
 
 @dataclass(frozen=True)
@@ -225,10 +248,10 @@ def _progress(total: int, enabled: bool):
 
 
 def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
-              location: str = "housing", harmonics=(1, 2, 3, 4), sideband_harmonics=(1,),
+              location: str | None = None, harmonics=(1, 2, 3, 4), sideband_harmonics=(1,),
               weights: dict | None = None, samples: int = 40, starts: int = 2,
               max_evaluations: int = 80, generations: int = 15, sigma_db: float = 1.0,
-              seed: int = 0, progress: bool = True) -> CalibrationResult:
+              seed: int = 0, progress: bool = True, scenario=None) -> CalibrationResult:
     """Fit ``parameters`` of ``rig`` so that its simulated features meet the measured ones.
 
     Parameters
@@ -242,8 +265,8 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
         What to fit, with bounds.
     fs : float, optional
         Sampling rate of the measured signal, and of the simulations [Hz].
-    location : str
-        Sensor location of the simulation (``Response.signal``).
+    location : str, optional
+        Sensor location of the simulation (``Sensor.location``); None: the scenario's.
     harmonics, sideband_harmonics
         Features (``line_features``); they must match ``measured`` if features are given.
     weights : dict, optional
@@ -263,6 +286,10 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
         Seed of the Latin hypercube.
     progress : bool
         A progress bar (tqdm) on stderr.
+    scenario : Scenario, optional
+        The rest of every simulation (:func:`simulated_features`): the rig's config as
+        ``SimulationConfig.scenario()``, so that its stiffness model, faults, sensor quantity
+        and sensor path apply; default ``geardyn.Scenario()``.
 
     Returns
     -------
@@ -322,11 +349,10 @@ def calibrate(measured: Any, rig: Rig, parameters, *, fs: float | None = None,
             raise GearDesignError(f"{p.name}: the rig's value {v!r} lies outside the bounds "
                                   f"[{p.low!r}, {p.high!r}]")
     u0 = np.array([p.to_unit(v) for p, v in zip(parameters, initial, strict=True)])
-    from geardyn.stiffness.tvms import mesh_stiffness
-
-    stiffness = mesh_stiffness(pair)  # the perfect pair's record, reused for every run
+    # the scenario's stiffness record is computed once: Scenario caches it per pair, faults
+    # and options, none of which a calibration parameter changes
     options = {"location": location, "harmonics": harmonics,
-               "sideband_harmonics": sideband_harmonics, "stiffness": stiffness}
+               "sideband_harmonics": sideband_harmonics, "scenario": scenario}
     count = [0]
     bar = _progress(samples * (1 + generations) + (starts + 1) * max_evaluations, progress)
 

@@ -89,7 +89,7 @@ def calibrate(
                               f"[[calibration.parameters]] is required")
     settings = parse_calibration(tables["calibration"], config.name)
     rig_tables = {k: v for k, v in tables.items() if k != "calibration"}
-    built = parse_simulation_config(rig_tables, source=config.name).build()
+    base = parse_simulation_config(rig_tables, source=config.name).scenario()
     signal, rate, name = read_measured(measured, channel, fs)
     options = settings.options()
     if samples is not None:
@@ -98,13 +98,14 @@ def calibrate(
         options["max_evaluations"] = max_evaluations
     if generations is not None:
         options["generations"] = generations
-    location = built.settings.sensor_location
-    rig = Rig(built.system, built.settings.sensor_direction_deg)
+    # the config's scenario is the rest of every simulation: its stiffness model, faults,
+    # sensor quantity and sensor path apply (calibration.simulated_features)
+    rig = Rig(base.system, base.sensor.direction_deg)
     console.print(f"calibrating {config.name} on {measured.name} ({signal.size} samples at "
                   f"{rate:g} Hz): {len(settings.parameters)} parameters, "
                   f"{options['samples']} start points", markup=False)
     t0 = time.perf_counter()
-    result = run_calibration(signal, rig, settings.parameters, fs=rate, location=location,
+    result = run_calibration(signal, rig, settings.parameters, fs=rate, scenario=base,
                              progress=not quiet, **options)
     wall = time.perf_counter() - t0
     output_folder(out)
@@ -142,10 +143,10 @@ def calibrate(
         from geardyn.plots.calibration import plot_calibration
 
         harmonics, sidebands = options["harmonics"], options["sideband_harmonics"]
-        before = simulated_features(rig, rate, location=location, harmonics=harmonics,
-                                    sideband_harmonics=sidebands)[1]
-        after = simulated_features(result.rig, rate, location=location, harmonics=harmonics,
-                                   sideband_harmonics=sidebands)[1]
+        before = simulated_features(rig, rate, harmonics=harmonics,
+                                    sideband_harmonics=sidebands, scenario=base)[1]
+        after = simulated_features(result.rig, rate, harmonics=harmonics,
+                                   sideband_harmonics=sidebands, scenario=base)[1]
         source = " ".join(line.lstrip("# ").strip() for line in _header(config)[:3])
         fig = plot_calibration(result, signal, rate, before, after,
                                title=f"{config.name} on {measured.name}: before and after",
