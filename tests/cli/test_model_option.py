@@ -73,3 +73,30 @@ def test_tvms_and_simulate_with_model_fe_use_the_fe_record(tmp_path, capsys):
     expected = parsed.scenario().run().signal
     np.testing.assert_allclose(signal, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
     assert capsys.readouterr().out == ""
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
+def test_simulate_figure_compares_an_fe_fault_with_the_fe_healthy_pair(tmp_path):
+    # the grey healthy curve of `geardyn simulate`'s stiffness figure is the case's own model:
+    # the FE record of the pair without the crack, computed here by mesh_stiffness directly;
+    # the PE record it was before differs from it pointwise by up to 12 % (see above)
+    from geardyn import mesh_stiffness
+    from geardyn.case import run_case
+    from geardyn.cli.simulate import healthy_stiffness
+    from geardyn.config import parse_simulation_config
+
+    config = parse_simulation_config(__import__("tomllib").loads(SMALL_PAIR_FE), source="t")
+    case = run_case("crack", config)
+    healthy = healthy_stiffness(case)
+    expected = mesh_stiffness(case.system.pair, model="fe", points_per_mesh=50)
+    assert healthy.model == "fe" and healthy.faults == ()
+    np.testing.assert_allclose(healthy.total, expected.total, rtol=1e-12)
+    # beyond the cracked tooth's pairs and their neighbours (whose FE compliance the crack
+    # changes through the rim: measured 1.2e-3 two mesh periods on, 1.4e-4 three) the crack
+    # case and its healthy curve are the same FE solves
+    z = case.system.pair.pinion.teeth
+    far = slice(4 * 50, (z - 3) * 50)
+    np.testing.assert_allclose(case.stiffness.total[far], healthy.total[far], rtol=1e-12)
+    assert healthy_stiffness(run_case("healthy", parse_simulation_config(
+        {"simulation": {"duration": 0.15}}, source="t"))) is None

@@ -197,8 +197,19 @@ def _write_outputs(case, out: Path, *, csv: bool, plots: bool) -> list[Path]:
     return written
 
 
+def healthy_stiffness(case):
+    """The grey curve of a faulted case's stiffness figure: its pair without the faults, by the
+    case's own stiffness model and options (an FE case against a PE curve would show the
+    models' difference as if the fault made it); None for a healthy case."""
+    from geardyn.scenario import Scenario, StiffnessOptions, scenario_stiffness
+
+    if not case.faults:
+        return None
+    return scenario_stiffness(Scenario(system=case.system,
+                                       stiffness=StiffnessOptions(**case.config.stiffness)))
+
+
 def _write_figures(case, out: Path) -> list[Path]:
-    from geardyn import mesh_stiffness
     from geardyn.plots import (
         figure_spectra,
         figure_tsa,
@@ -212,9 +223,8 @@ def _write_figures(case, out: Path) -> list[Path]:
 
     name = case.name
     cases = {name: case}
-    healthy = mesh_stiffness(case.system.pair, revolutions=1) if case.faults else None
     figs = [
-        ("Mesh stiffness", figure_tvms(cases, healthy=healthy), "tvms"),
+        ("Mesh stiffness", figure_tvms(cases, healthy=healthy_stiffness(case)), "tvms"),
         ("Waveform", figure_waveforms(cases), "waveform"),
         ("Spectrum", figure_spectra(cases), "spectrum"),
         ("Zoom around 2 f_m", figure_zoom(cases), "zoom_2fm"),
