@@ -145,8 +145,13 @@ def demo(
         bar.advance(task)
     from rich.markup import escape
 
-    for note in study.warnings:
-        console.print(f"[yellow]note[/]: {escape(note)}")
+    seen: set[str] = set()  # the warnings of every model's study, once each
+    for m, st in studies.items():
+        for message in st.warnings:
+            if message not in seen:
+                seen.add(message)
+                where = f" ({m.upper()} study)" if len(studies) > 1 else ""
+                console.print(f"[yellow]warning[/]{where}: {escape(message)}")
     for m, st in studies.items():
         if len(studies) > 1:
             console.print(f"[bold]stiffness model {m.upper()}[/]")
