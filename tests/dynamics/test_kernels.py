@@ -61,6 +61,40 @@ def test_static_state_is_an_equilibrium_of_the_right_hand_side(short_plan):
     assert np.max(np.abs(a)) < 1e-9 * scale
 
 
+@pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
+@pytest.mark.parametrize("overrides, fault", [
+    ({"pinion_torque": 40.0}, None),
+    ({"pinion_torque": 2.0, "backlash": 1e-4}, "missing"),
+    ({}, "crack"),
+    ({"pinion_speed_rpm": 3900.0, "friction_coefficient": 0.1}, None),
+    ({"errors": "runout"}, None),
+])
+def test_newton_static_state_is_an_equilibrium_with_faults_friction_and_errors(overrides,
+                                                                                fault):
+    # pair_table.static_state_extended (Newton on the piecewise-linear residual): the
+    # accelerations vanish against the F / m_p scale, and the constraint phi^T M q = 0 holds
+    # (phi = (1 / r_p, 1 / r_g) on the rotations: the rigid rotation no mesh force strains)
+    import geardyn
+
+    if overrides.get("errors") == "runout":
+        overrides = {"errors": geardyn.GearErrors(pinion_runout=5e-6)}
+    faults = {None: (), "missing": (geardyn.MissingTooth(gear="pinion", tooth=0),),
+              "crack": (geardyn.RootCrack(gear="pinion", tooth=0, depth=2e-3),)}[fault]
+    system = geardyn.reference_system(**overrides)
+    plan = _plan(system, 0.01, faults, 51200.0, None, None, None, True, None)
+    a = np.empty(6)
+    force, state = K.rhs(0.0, plan.q0, np.zeros(6), plan.params, plan.table,
+                         plan.table.shape[0], a)
+    assert state == K.CONTACT_DRIVE and force > 0.0
+    assert np.max(np.abs(a)) < 1e-9 * force / plan.params[K.P_M_P]
+    mass = np.array([system.pinion_mass, system.pinion_mass, system.pinion_inertia,
+                     system.gear_mass, system.gear_mass, system.gear_inertia])
+    phi = np.array([0.0, 0.0, 1.0 / system.pinion_base_radius, 0.0, 0.0,
+                    1.0 / system.gear_base_radius])
+    rotation = abs(phi @ (mass * plan.q0))
+    assert rotation < 1e-12 * np.max(np.abs(phi * mass * plan.q0))
+
+
 @pytest.mark.parametrize("kernel", [K.table_position, K.table_position.py_func])
 def test_table_position_is_periodic_and_linear(kernel):
     n, period = 8, 2 * math.pi

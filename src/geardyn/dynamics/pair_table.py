@@ -228,17 +228,21 @@ def _extension_limits(pair: Any, gap_limit: float) -> tuple[float, float]:
     return extension_limits(pair, gap_limit)
 
 
+STATIC_ITERATIONS = 20  # Newton steps at most (two or three suffice: the residual is piecewise linear)
+
+
 def static_state_extended(system: Any, params: np.ndarray, table: np.ndarray,
                           q_start: np.ndarray) -> np.ndarray:
     """Static deflection (6,) at t = 0 of the extended model, from a nearby start.
 
     The mesh force sum_i K_i max(0, y - e_i) is piecewise linear in q, so the geometric static
-    state (``mesh_plan._static_state_geometric``) is refined by least squares on the kernel's own
-    right-hand side at rest: the six generalised forces M a (torques over the base radii, in N)
-    and the rigid-mode constraint phi^T M q = 0 (scaled by k_m / m_e to newtons).
+    state (``mesh_plan._static_state_geometric``) is refined by Newton's method on the kernel's
+    own right-hand side at rest: the six generalised forces M a (torques over the base radii, in
+    N) and the rigid-mode constraint phi^T M q = 0 (scaled by k_m / m_e to newtons), solved in
+    the least-squares sense. Between the kinks of the pairs' contact the residual is linear, so
+    a forward-difference Jacobian is exact there and the iteration ends in two or three steps,
+    once the loaded pairs are the same from one step to the next.
     """
-    import scipy.optimize
-
     mass = np.array([system.pinion_mass, system.pinion_mass, system.pinion_inertia,
                      system.gear_mass, system.gear_mass, system.gear_inertia])
     r_p, r_g = system.pinion_base_radius, system.gear_base_radius
@@ -249,12 +253,29 @@ def static_state_extended(system: Any, params: np.ndarray, table: np.ndarray,
     a = np.empty(6)
     rest = np.zeros(6)
     n_rows = table.shape[0]
+    out = np.empty(7)
 
     def residual(q):
         K.rhs(0.0, q, rest, params, table, n_rows, a)
-        return np.concatenate([a * scale, [weight * (phi @ (mass * q))]])
+        out[:6] = a * scale
+        out[6] = weight * (phi @ (mass * q))
+        return out.copy()
 
-    x_scale = np.abs(q_start) + 1e-9
-    solution = scipy.optimize.least_squares(residual, q_start, x_scale=x_scale, method="lm",
-                                            xtol=1e-15, ftol=1e-15, gtol=1e-15)
-    return solution.x
+    q = np.array(q_start, dtype=float)
+    delta = 1e-6 * (np.abs(q) + 1e-9)  # forward-difference steps, well inside a linear piece
+    r = residual(q)
+    jacobian = np.empty((7, 6))
+    for _ in range(STATIC_ITERATIONS):
+        for j in range(6):
+            shifted = q.copy()
+            shifted[j] += delta[j]
+            jacobian[:, j] = (residual(shifted) - r) / delta[j]
+        step = np.linalg.lstsq(jacobian, -r, rcond=None)[0]
+        trial = q + step
+        r_trial = residual(trial)
+        if not np.linalg.norm(r_trial) < np.linalg.norm(r):
+            break  # at the solution to round-off (or a kink the step crossed: the best kept)
+        q, r = trial, r_trial
+        if np.all(np.abs(step) <= 1e-15 * (np.abs(q) + 1e-30)):
+            break
+    return q
