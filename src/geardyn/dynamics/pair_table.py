@@ -228,7 +228,7 @@ def _extension_limits(pair: Any, gap_limit: float) -> tuple[float, float]:
     return extension_limits(pair, gap_limit)
 
 
-STATIC_ITERATIONS = 20  # Newton steps at most (two or three suffice: the residual is piecewise linear)
+STATIC_ITERATIONS = 20  # Newton steps at most (two or three suffice: piecewise-linear residual)
 
 
 def static_state_extended(system: Any, params: np.ndarray, table: np.ndarray,
