@@ -11,6 +11,7 @@ Prints, all measured in this process on this machine:
    extrapolated from (4), or measured with ``--realistic`` (runs the whole example).
 
     python benchmarks/bench_datasets.py [--simulations 48] [--realistic]
+    python benchmarks/bench_datasets.py --sweep80 [--repeats 2] [--sweep800]
 
 Wall times include worker start-up, as a user sees them. The target of issue 8 is 20
 signal-seconds per wall-second on 2 cores.
@@ -226,6 +227,27 @@ def sweep80(repeats: int = 2) -> None:
     _sweep80_split(spec)
 
 
+def sweep800() -> None:
+    """The same sweep ten times denser (20 speeds x 20 torques x 2 cases = 800 samples of 1 s) as
+    one whole ``geardyn dataset`` command on 2 workers: the start-up the 80-sample run cannot
+    amortise is the same, so this is the throughput of a study of that size."""
+    import os
+
+    from geardyn.datasets import parse_spec
+
+    dense = {**SWEEP80, "dataset": {**SWEEP80["dataset"], "name": "sweep800"},
+             "axes": {"pinion_speed_rpm": [1200.0 + 2700.0 * i / 19 for i in range(20)],
+                      "pinion_torque": [10.0 + 30.0 * i / 19 for i in range(20)]}}
+    spec = parse_spec(dense)
+    with tempfile.TemporaryDirectory() as tmpdir:
+        spec_file = Path(tmpdir) / "sweep800.toml"
+        spec_file.write_text(spec.to_toml())
+        wall = _fresh(_SWEEP80_NOW, "dataset", str(spec_file), "--out",
+                      str(Path(tmpdir) / "dense.zarr"), "-j", "2", "-q")
+    print(f"sweep800, whole command (800 samples of 1 s, 2 workers): {wall:.1f} s = "
+          f"{800 / wall:.1f} signal-s/s (load average {os.getloadavg()[0]:.2f})")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--simulations", type=int, default=48)
@@ -235,10 +257,15 @@ def main() -> None:
                         help="issue 15's whole run: 80 samples of 1 s over 40 operating points, "
                              "against the previous way, and its time split")
     parser.add_argument("--repeats", type=int, default=2, help="--sweep80 run pairs")
+    parser.add_argument("--sweep800", action="store_true",
+                        help="the same sweep ten times denser as one whole command")
     args = parser.parse_args()
     warnings.simplefilter("ignore")  # fit-range notes of the reference rig, once per worker
-    if args.sweep80:
-        sweep80(args.repeats)
+    if args.sweep80 or args.sweep800:
+        if args.sweep80:
+            sweep80(args.repeats)
+        if args.sweep800:
+            sweep800()
         return
     n = args.simulations
     with tempfile.TemporaryDirectory() as tmpdir:
