@@ -207,15 +207,73 @@ def test_resampling_error_converges_as_the_fourth_power_of_frequency():
     assert error(500.0) < 1e-7  # and small in absolute terms: (2 pi 500 / FS)^4 / 400
 
 
-def test_prefilter_recursion_is_lfilter():
-    # the spline prefilter's first-order recursion (compiled, so that the TSA does not import
-    # scipy.signal) against scipy.signal.lfilter on the same coefficients and initial state
+def test_prefilter_is_two_lfilter_passes():
+    # the spline prefilter (compiled, so that the TSA does not import scipy.signal) against
+    # scipy.signal.lfilter: the causal pass from c0, the anticausal pass from the mirror
+    # boundary's end value (Unser 1999), times 6
     from scipy.signal import lfilter
 
-    from geardyn.signals.tsa import _POLE, _one_pole
+    from geardyn.signals.tsa import _POLE, _prefilter
 
     x = np.random.default_rng(3).normal(size=2000)
-    for gain, state in ((1.0, 0.3), (-_POLE, -1.2)):
-        want, _ = lfilter([gain], [1.0, -_POLE], x, zi=[state])
-        assert np.max(np.abs(_one_pole(x, gain, _POLE, state) - want)) <= 1e-15 * np.max(
-            np.abs(want))
+    c0 = 0.7
+    causal, _ = lfilter([1.0], [1.0, -_POLE], x[1:], zi=[_POLE * c0])
+    causal = np.r_[c0, causal]
+    last = _POLE / (_POLE**2 - 1.0) * (causal[-1] + _POLE * causal[-2])
+    anticausal, _ = lfilter([-_POLE], [1.0, -_POLE], causal[-2::-1], zi=[_POLE * last])
+    want = 6.0 * np.r_[anticausal[::-1], last]
+    assert np.max(np.abs(_prefilter(x, c0) - want)) <= 1e-15 * np.max(np.abs(want))
+
+
+def test_spline_interpolates_its_samples():
+    # a B-spline interpolant passes through the data: at the integer positions the 4-tap
+    # sum returns the samples (to rounding), at half-way it is the cubic's value
+    from geardyn.signals.tsa import _spline_coefficients, _spline_evaluate
+
+    x = np.random.default_rng(4).normal(size=3000)
+    y = _spline_evaluate(_spline_coefficients(x), np.arange(x.size, dtype=float))
+    assert np.max(np.abs(y - x)) <= 1e-13 * np.max(np.abs(x))
+    cubic = np.polynomial.Polynomial([0.3, -1.0, 0.2, 0.05])  # reproduced exactly
+    samples = cubic(np.arange(200.0))
+    mid = np.arange(199.0) + 0.5
+    got = _spline_evaluate(_spline_coefficients(samples), mid)
+    assert np.max(np.abs(got - cubic(mid))) <= 1e-9 * np.max(np.abs(samples))
+
+
+def test_end_cubics_are_polyfit():
+    # one lstsq on polyfit's scaled matrix, both ends at once: polyfit's coefficients
+    from geardyn.signals.tsa import _end_cubics
+
+    rng = np.random.default_rng(5)
+    for scale in (1e-6, 1.0, 3e5):
+        x = (scale * rng.normal(size=50)).astype(np.float32).astype(float)
+        head, tail = _end_cubics(x)
+        fit = np.polynomial.polynomial.polyfit
+        assert np.array_equal(head, fit(np.arange(4.0), x[:4], 3))
+        assert np.array_equal(tail, fit(np.arange(4.0), x[-4:], 3))
+
+
+def test_averaging_kernel_is_the_b_spline_sum_written_out():
+    # the compiled average over revolutions against the cubic B-spline basis written out
+    # with numpy (beta3 at the four neighbours, Unser 1999), and the constant-speed path
+    # (times formed in the kernel) against the same times passed in, as the tacho path does
+    from geardyn.signals.tsa import _PAD, _spline_average, _spline_coefficients
+
+    def beta3(u):
+        u = np.abs(u)
+        return np.where(u < 1, 2 / 3 - u**2 + u**3 / 2, np.where(u < 2, (2 - u) ** 3 / 6, 0.0))
+
+    x = np.random.default_rng(6).normal(size=6000)
+    c = _spline_coefficients(x)
+    revolutions, n_points, f_shaft = 4, 1403, 37.0  # 1383.8 samples per rev
+    turns = (np.arange(revolutions)[:, None] + np.arange(n_points) / n_points).ravel()
+    times = turns / f_shaft
+    position = times * FS + _PAD
+    base = np.floor(position).astype(int)
+    want = sum(c[base + k] * beta3(position - (base + k)) for k in (-1, 0, 1, 2))
+    want = want.reshape(revolutions, n_points).mean(axis=0)
+    top = x.size - 1.0
+    constant = _spline_average(c, np.empty(0), revolutions, n_points, f_shaft, FS, 0, top)
+    given = _spline_average(c, times, revolutions, n_points, 1.0, FS, 0, top)
+    assert np.max(np.abs(constant - want)) <= 1e-14 * np.max(np.abs(want))
+    assert np.array_equal(constant, given)

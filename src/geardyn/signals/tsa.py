@@ -181,16 +181,54 @@ _POLE = np.sqrt(3.0) - 2.0
 _PAD = 12  # samples of extrapolated padding: the prefilter's edge transient decays as 0.27^k
 
 
+def _cubic_fit_matrix() -> tuple[np.ndarray, np.ndarray, float]:
+    """The least-squares problem ``numpy.polynomial.polynomial.polyfit(arange(4.), y, 3)``
+    solves, formed once: its column-scaled Vandermonde matrix, the scales and its rcond."""
+    vandermonde = np.polynomial.polynomial.polyvander(np.arange(4.0), 3)
+    scale = np.sqrt(np.square(vandermonde.T).sum(1))
+    return vandermonde / scale, scale, 4 * np.finfo(float).eps
+
+
+_FIT_MATRIX, _FIT_SCALE, _FIT_RCOND = _cubic_fit_matrix()
+
+
+def _end_cubics(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Power-series coefficients of the cubics through x[:4] and x[-4:] (at 0, 1, 2, 3).
+
+    polyfit's own arithmetic (one lstsq on the same scaled matrix, both ends as two columns:
+    the same coefficients to the last bit, tests/signals/test_tsa.py) without its per-call
+    set-up, which cost 0.2 ms of a 1 s record's TSA.
+    """
+    ends = np.stack([x[:4], x[-4:]], axis=1).astype(float) + 0.0
+    solution = np.linalg.lstsq(_FIT_MATRIX, ends, _FIT_RCOND)[0]
+    coefficients = (solution.T / _FIT_SCALE).T
+    return coefficients[:, 0], coefficients[:, 1]
+
+
 @njit(cache=True)
-def _one_pole(x, gain, pole, state):
-    """First-order recursion y[n] = gain x[n] + pole y[n - 1], the state pole y[-1] given: the
-    arithmetic of ``scipy.signal.lfilter([gain], [1, -pole], x, zi=[state])`` (its transposed
-    direct form), compiled, so that the TSA does not import scipy.signal."""
-    out = np.empty_like(x)
-    for n in range(x.size):
-        y = gain * x[n] + state
-        out[n] = y
-        state = pole * y
+def _prefilter(padded, c0):
+    """B-spline coefficients of ``padded`` from the causal start value c0: the causal pass
+    c+[n] = x[n] + z c+[n - 1], the anticausal pass c-[n] = -z c+[n] + z c-[n + 1] from the
+    mirror-boundary end value, times 6 (Unser 1999; z = _POLE), in one array. Each pass is
+    the arithmetic of ``scipy.signal.lfilter([gain], [1, -z], x, zi=[z y[-1]])`` (transposed
+    direct form: y = gain x + state, state = z y), compiled, so that the TSA does not import
+    scipy.signal."""
+    n = padded.size
+    out = np.empty(n)
+    out[0] = c0
+    state = _POLE * c0
+    for k in range(1, n):
+        y = padded[k] + state
+        out[k] = y
+        state = _POLE * y
+    last = (_POLE / (_POLE * _POLE - 1.0)) * (out[n - 1] + _POLE * out[n - 2])
+    state = _POLE * last
+    gain = -_POLE
+    for k in range(n - 2, -1, -1):
+        y = gain * out[k] + state
+        out[k] = 6.0 * y
+        state = _POLE * y
+    out[n - 1] = 6.0 * last
     return out
 
 
@@ -201,35 +239,61 @@ def _spline_coefficients(x: np.ndarray) -> np.ndarray:
     boundary of the prefilter (which would break the slope) costs nothing inside the record.
     """
     k = np.arange(1, _PAD + 1)
-    head = np.polynomial.polynomial.polyfit(np.arange(4.0), x[:4], 3)
-    tail = np.polynomial.polynomial.polyfit(np.arange(4.0), x[-4:], 3)
+    head, tail = _end_cubics(x)
     padded = np.concatenate([
         np.polynomial.polynomial.polyval(-k[::-1], head), x,
         np.polynomial.polynomial.polyval(3.0 + k, tail),
     ])
     n0 = min(padded.size, 40)  # mirror-boundary start value, truncated where 0.27^k < 1e-22
     c0 = np.dot(_POLE ** np.arange(n0), padded[:n0])
-    causal = _one_pole(padded[1:], 1.0, _POLE, _POLE * c0)
-    causal = np.concatenate([[c0], causal])
-    last = (_POLE / (_POLE * _POLE - 1.0)) * (causal[-1] + _POLE * causal[-2])
-    anticausal = _one_pole(np.ascontiguousarray(causal[-2::-1]), -_POLE, _POLE, _POLE * last)
-    return 6.0 * np.concatenate([anticausal[::-1], [last]])
+    return _prefilter(padded, float(c0))
+
+
+@njit(cache=True)
+def _spline_average(coefficients, times, revolutions, n_points, f_shaft, fs, first, top):
+    """Mean over the revolutions of the spline at the times of the angles 2 pi (r + j / N).
+
+    ``times`` [s] holds them revolution-major (R N values); empty for a constant speed, when
+    t = (r + j / N) / f_shaft is formed here. The sample position is t fs - first, clipped to
+    [0, top] (rounding at the span's ends). Revolution r's values are added to the total one
+    revolution after the other, which is divided by R at the end: the arithmetic of
+    ``values.reshape(R, N).mean(axis=0)``, without the R N values in memory.
+    """
+    fraction = np.empty(n_points)
+    for j in range(n_points):
+        fraction[j] = j / n_points
+    total = np.zeros(n_points)
+    index = np.empty(n_points, dtype=np.int64)
+    offset = np.empty(n_points)
+    constant_speed = times.size == 0
+    for r in range(revolutions):
+        # positions first (a loop the compiler vectorises), then the 4-tap sums (gathers)
+        for j in range(n_points):
+            t = (r + fraction[j]) / f_shaft if constant_speed else times[r * n_points + j]
+            u = min(max(t * fs - first, 0.0), top) + _PAD
+            i = int(u)  # floor, since u > 0
+            index[j] = i
+            offset[j] = u - i
+        for j in range(n_points):
+            i = index[j]
+            s = offset[j]
+            q = 1.0 - s
+            s2 = s * s
+            # cubic B-spline weights of c[i-1], c[i], c[i+1], c[i+2]; they sum to 1
+            w0 = q * q * q * (1.0 / 6.0)
+            w1 = (2.0 / 3.0) - s2 * (1.0 - 0.5 * s)
+            w3 = s2 * s * (1.0 / 6.0)
+            w2 = 1.0 - w0 - w1 - w3
+            total[j] += (w0 * coefficients[i - 1] + w1 * coefficients[i]
+                         + w2 * coefficients[i + 1] + w3 * coefficients[i + 2])
+    return total / revolutions
 
 
 def _spline_evaluate(coefficients: np.ndarray, position: np.ndarray) -> np.ndarray:
     """Spline value at fractional sample positions (0 = first sample, in [0, n - 1])."""
-    u = position + _PAD
-    i = u.astype(np.intp)  # floor, since u > 0
-    s = u - i
-    r = 1.0 - s
-    s2 = s * s
-    # cubic B-spline weights of c[i-1], c[i], c[i+1], c[i+2]; they sum to 1
-    w0 = r * r * r * (1.0 / 6.0)
-    w1 = (2.0 / 3.0) - s2 * (1.0 - 0.5 * s)
-    w3 = s2 * s * (1.0 / 6.0)
-    w2 = 1.0 - w0 - w1 - w3
-    c = coefficients
-    return w0 * c[i - 1] + w1 * c[i] + w2 * c[i + 1] + w3 * c[i + 2]
+    position = np.ascontiguousarray(position, dtype=float)
+    top = coefficients.size - 2 * _PAD - 1.0
+    return _spline_average(coefficients, position, 1, position.size, 1.0, 1.0, 0, top)
 
 
 def _default_points(samples_per_rev: float, teeth: int) -> int:
@@ -366,7 +430,8 @@ def tsa(signal: ArrayLike, fs: float, shaft_frequency_hz: float | None = None,
     if points_per_rev is None:
         points_per_rev = _default_points(samples_per_rev, teeth)
     n_points = require_int("points_per_rev", points_per_rev, low=2 * teeth + 2)
-    # angles, times, spline positions and weights: about a dozen float64 per resampled point
+    # the bound of the vectorised resampling (a dozen float64 per resampled point), kept for
+    # both paths although only the tacho path now holds its times (R N float64)
     require_memory("tsa", 96.0 * revolutions * n_points,
                    {"points_per_rev": n_points, "revolutions": revolutions},
                    f"{revolutions * n_points:.3g} resampled points = revolutions x points_per_rev")
@@ -378,20 +443,23 @@ def tsa(signal: ArrayLike, fs: float, shaft_frequency_hz: float | None = None,
             GearDesignWarning, stacklevel=2,
         )
 
-    turns = (np.arange(revolutions)[:, None] + np.arange(n_points)[None, :] / n_points).ravel()
-    if pulses is None:
-        times = turns / f_shaft
-        f_mean = f_shaft
-    else:
-        times = PchipInterpolator(np.arange(pulses.size), pulses)(turns)
-        f_mean = revolutions / (pulses[revolutions] - pulses[0])
     # Only the span that is used gets a spline (a 1 s record but 3 revolutions asked for),
     # with 16 real samples of margin where there are: the edge transient is then 0.27^16.
-    first = max(0, int(np.floor(times[0] * fs)) - 16)
-    last = min(x.size, int(np.ceil(times[-1] * fs)) + 17)
-    position = np.clip(times * fs - first, 0.0, last - first - 1.0)  # rounding at the ends
-    values = _spline_evaluate(_spline_coefficients(x[first:last]), position)
-    average = values.reshape(revolutions, n_points).mean(axis=0)
+    if pulses is None:
+        times = np.empty(0)  # t = (r + j / N) / f_shaft, formed in _spline_average
+        start, end = 0.0, ((revolutions - 1) + (n_points - 1) / n_points) / f_shaft
+        f_mean = f_constant = f_shaft
+    else:
+        turns = (np.arange(revolutions)[:, None]
+                 + np.arange(n_points)[None, :] / n_points).ravel()
+        times = PchipInterpolator(np.arange(pulses.size), pulses)(turns)
+        start, end = times[0], times[-1]
+        f_mean = revolutions / (pulses[revolutions] - pulses[0])
+        f_constant = 1.0  # unused: the times are given
+    first = max(0, int(np.floor(start * fs)) - 16)
+    last = min(x.size, int(np.ceil(end * fs)) + 17)
+    average = _spline_average(_spline_coefficients(x[first:last]), times, revolutions,
+                              n_points, f_constant, fs, first, last - first - 1.0)
     return decompose(average, teeth, revolutions=revolutions, shaft_frequency_hz=f_mean,
                      remove_shaft_orders=remove_shaft_orders, n_mesh_harmonics=n_mesh_harmonics)
 
