@@ -3,9 +3,17 @@ the issue's sweep (``bench_datasets.SWEEP80``: 1 s at 51.2 kHz, float32, pinion 
 20 .. 65 Hz, healthy and a 1 mm crack), against the implementation before issue 15's speed-up
 (commit c44c231), kept below as the baseline and run in the same process.
 
-Prints, per sample and overall: the time of each (best of repeats), their ratio, whether the
-two TSA averages are bit-identical, and the largest relative difference of each indicator
-between the two over the samples.
+Prints:
+
+1. per sample, the time of each (best of repeats) and their ratio, with the heap in two states
+   that glibc's malloc takes depending on what the process did before (set here with
+   ``mallopt``): *fresh*, its default thresholds, where every block of 128 kB or more is a new
+   mapping, paid in page faults at first touch (the old code made some twenty such blocks
+   per call, R N = 49 000 points of float64); *warm*, blocks reused from the heap;
+2. whether the two TSAs are bit-identical, and the largest relative difference of each
+   indicator between the two over the samples;
+3. the time per task of ``datasets.simulate_task`` (simulation, noise, indicators: the
+   dataset's own loop, the heap as it comes) with the old and the new ``indicators``.
 
     python benchmarks/bench_indicators.py [--samples 8]
 """
@@ -13,6 +21,7 @@ between the two over the samples.
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 import timeit
 import warnings
@@ -23,7 +32,6 @@ from numba import njit
 
 from geardyn import signals
 from geardyn._validate import require_int, require_positive
-from geardyn.signals import indicators as ind_module_functions  # noqa: F401 (the public API)
 from geardyn.signals._checks import as_signal, freeze, require_fs, require_positive_ints
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -119,9 +127,9 @@ def old_tsa(signal, fs, f_shaft, teeth):
 
 def old_indicators(signal, fs, f_shaft, teeth, ser_harmonics=(1, 2, 3), ser_orders=6):
     """``signals.indicators`` at c44c231: one public function per indicator, each from scratch."""
-    from geardyn.signals import indicators as mod  # the module (its functions are unchanged)
-
-    m = sys.modules[mod.__module__]
+    # the module (geardyn.signals.indicators is also the name of the function); the
+    # per-indicator functions it calls are those of c44c231 (only their shared cores moved)
+    m = importlib.import_module("geardyn.signals.indicators")
     result = old_tsa(signal, fs, f_shaft, teeth)
     harmonics = require_positive_ints("ser_harmonics", ser_harmonics)
     x, d = result.average, result.difference
@@ -161,36 +169,104 @@ def best_ms(fn, number=20, repeat=5):
     return 1e3 * min(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
+def heap(state: str) -> bool:
+    """Set glibc's malloc thresholds: "fresh" (its defaults, 128 kB, fixed) or "warm" (large
+    blocks kept in the heap); False where there is no glibc."""
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL("libc.so.6").mallopt
+    except (OSError, AttributeError):
+        return False
+    trim, mmap = (-1, -3)  # M_TRIM_THRESHOLD, M_MMAP_THRESHOLD
+    size = 128 * 1024 if state == "fresh" else 256 * 1024 * 1024
+    return bool(mallopt(mmap, size) and mallopt(trim, size))
+
+
+def per_task_ms(count: int, repeat: int = 3) -> tuple[float, float]:
+    """Mean over ``count`` SWEEP80 tasks of the best time of ``simulate_task``, with the old
+    and the new ``indicators`` (``simulate_task`` imports it from geardyn.signals per call)."""
+    from bench_datasets import SWEEP80
+
+    import geardyn.signals
+    from geardyn import datasets
+
+    spec = datasets.parse_spec(SWEEP80)
+    tasks = datasets.plan_sweep(spec).tasks
+    picks = np.linspace(0, len(tasks) - 1, count).round().astype(int)
+    new = geardyn.signals.indicators
+
+    def old(signal, fs, shaft_frequency_hz, *, teeth):
+        return old_indicators(signal, fs, shaft_frequency_hz, teeth)[1]
+
+    times = {"old": [], "new": []}
+    for k in picks:
+        best = {"old": np.inf, "new": np.inf}
+        for _ in range(repeat):
+            for name, function in (("old", old), ("new", new)):
+                geardyn.signals.indicators = function
+                try:
+                    start = timeit.default_timer()
+                    datasets.simulate_task(spec, tasks[int(k)])
+                    best[name] = min(best[name], timeit.default_timer() - start)
+                finally:
+                    geardyn.signals.indicators = new
+        for name in times:
+            times[name].append(1e3 * best[name])
+    return float(np.mean(times["old"])), float(np.mean(times["new"]))
+
+
+def timings(x, f_shaft, teeth) -> tuple[float, float]:
+    """Best time [ms] of the old and of the new indicators of one record."""
+    t_old = best_ms(lambda: old_indicators(x, FS, f_shaft, teeth))
+    t_new = best_ms(lambda: signals.indicators(x, FS, f_shaft, teeth=teeth))
+    return t_old, t_new
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--samples", type=int, default=8)
     args = parser.parse_args(argv)
     warnings.simplefilter("ignore")
     samples = sweep_samples(args.samples)
+    tasks = min(len(samples), 8)
+    t_old, t_new = per_task_ms(tasks)  # first: the heap as the process left it
     worst: dict[str, float] = {}
-    t_old_all, t_new_all = [], []
-    print(f"{'sample':28s} {'old ms':>8s} {'new ms':>8s} {'ratio':>6s}  TSA average")
-    for label, x, f_shaft, teeth in samples:
-        signals.indicators(x, FS, f_shaft, teeth=teeth)  # compiled kernels loaded
+    identical = 0
+    for _, x, f_shaft, teeth in samples:
         old_parts, old = old_indicators(x, FS, f_shaft, teeth)
         new_parts = signals.tsa(x, FS, f_shaft, teeth=teeth)
-        new = signals.indicators(x, FS, f_shaft, teeth=teeth)
-        same = all(np.array_equal(getattr(old_parts, k), getattr(new_parts, k))
-                   for k in ("average", "regular", "residual", "difference"))
+        new = signals.indicators(x, FS, f_shaft, teeth=teeth).as_dict()
+        identical += all(np.array_equal(getattr(old_parts, k), getattr(new_parts, k))
+                         for k in ("average", "regular", "residual", "difference"))
         for name, want in old.as_dict().items():
-            got = new.as_dict()[name]
-            worst[name] = max(worst.get(name, 0.0), abs(got - want) / abs(want))
-        t_old = best_ms(lambda: old_indicators(x, FS, f_shaft, teeth))
-        t_new = best_ms(lambda: signals.indicators(x, FS, f_shaft, teeth=teeth))
-        t_old_all.append(t_old)
-        t_new_all.append(t_new)
-        print(f"{label:28s} {t_old:8.2f} {t_new:8.2f} {t_old / t_new:6.2f}  "
-              f"{'bit-identical' if same else 'DIFFERS'}")
-    t_old, t_new = np.mean(t_old_all), np.mean(t_new_all)
-    print(f"{'mean over samples':28s} {t_old:8.2f} {t_new:8.2f} {t_old / t_new:6.2f}")
-    print("largest relative difference new vs old, per indicator:")
+            worst[name] = max(worst.get(name, 0.0), abs(new[name] - want) / abs(want))
+    states = ("fresh", "warm") if heap("fresh") else ("as it comes",)
+    print("indicators(float32 record, fs, f_shaft, teeth=23) [ms], best of 5 x 20 calls")
+    print(f"{'sample':28s}" + "".join(f"{'old ' + s:>14s}{'new':>7s}{'ratio':>7s}"
+                                      for s in states))
+    means: dict[str, list] = {s: [] for s in states}
+    for label, x, f_shaft, teeth in samples:
+        row = f"{label:28s}"
+        for state in states:
+            heap(state)
+            old_ms, new_ms = timings(x, f_shaft, teeth)
+            means[state].append((old_ms, new_ms))
+            row += f"{old_ms:14.2f}{new_ms:7.2f}{old_ms / new_ms:7.2f}"
+        print(row)
+    row = f"{'mean':28s}"
+    for state in states:
+        old_ms, new_ms = np.mean(means[state], axis=0)
+        row += f"{old_ms:14.2f}{new_ms:7.2f}{old_ms / new_ms:7.2f}"
+    print(row)
+    heap("fresh")  # glibc's defaults again
+    print(f"TSA (average, regular, residual, difference) bit-identical in {identical} of "
+          f"{len(samples)} samples; largest relative difference new vs old, per indicator:")
     for name, value in worst.items():
-        print(f"  {name:14s} {value:.2e}")
+        print(f"  {name:14s} {value:.1e}")
+    print(f"datasets.simulate_task per task [ms], mean over {tasks} tasks (heap as it came): "
+          f"old indicators {t_old:.1f}, new {t_new:.1f} (saved {t_old - t_new:.1f} ms, "
+          f"ratio {t_old / t_new:.2f})")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ from pathlib import Path
 
 # every module with numba kernels (tests/test_kernel_cache.py checks that none is missing)
 KERNEL_SOURCES = ("dynamics/_kernels.py", "dynamics/_integrate.py", "dynamics/_filters.py",
-                  "dynamics/steady_state.py", "signals/tsa.py")
+                  "dynamics/steady_state.py", "signals/indicators.py", "signals/tsa.py")
 STAMP = "kernel-sources.sha256"  # in the package's own __pycache__
 
 

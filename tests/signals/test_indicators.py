@@ -157,3 +157,91 @@ def test_bad_input_raises_clear_errors():
         na4(np.sin(THETA), [1.0, -1.0])
     with pytest.raises(GearDesignError, match=r"average must contain the mesh frequency"):
         fm0(np.sin(3 * THETA), TEETH)
+
+
+def _literature(x, d, r, y, teeth, harmonics=(1, 2, 3), orders=6):
+    """The indicators written out from their definitions (Lebold et al. 2000; user guide),
+    with numpy's sums and powers: the reference of the shared computation."""
+    n = x.size
+
+    def moment(v, p):
+        c = v - v.mean()
+        return n ** (p / 2 - 1) * np.sum(c**p) / np.sum(c**2) ** (p / 2)
+
+    amplitude = 2 * np.abs(np.fft.fft(x))[: n // 2 + 1] / n
+    amplitude[[0, -1]] /= 2  # orders 0 and N/2 (N even) have no mirror image
+    mesh = teeth * np.arange(1, (n // 2) // teeth + 1)
+    ser = [sum(amplitude[h * teeth - s] + amplitude[h * teeth + s] for s in range(1, orders + 1))
+           / amplitude[h * teeth] for h in harmonics]
+    values = {"rms": np.sqrt(np.mean(x**2)), "peak": np.max(np.abs(x)),
+              "kurtosis": moment(x, 4), "fm0": (x.max() - x.min()) / amplitude[mesh].sum(),
+              "fm4": moment(d, 4), "na4": moment(r, 4), "m6a": moment(d, 6),
+              "m8a": moment(d, 8), "energy_ratio": np.sqrt(np.mean(d**2) / np.mean(y**2))}
+    values["crest_factor"] = values["peak"] / values["rms"]
+    values.update({f"ser_h{h}": v for h, v in zip(harmonics, ser, strict=True)})
+    return values
+
+
+@pytest.mark.parametrize("case", ["noise", "impulses", "float32 healthy"])
+def test_shared_computation_equals_the_definitions(case):
+    # indicators() computes each moment in one pass and reads FM0 and SER on the spectrum the
+    # TSA already has: equal to the definitions to rounding (sums in another order, x^p by
+    # products; measured <= 1.2e-14 relative, M8A, N = 1840). The float32 healthy case is what
+    # a noise-free dataset sample holds: d and r are the float32 rounding (~1e-8 of x).
+    rng = np.random.default_rng(21)
+    x = (np.cos(TEETH * THETA) + 0.3 * np.cos(2 * TEETH * THETA + 0.4)
+         + 0.1 * np.cos(3 * TEETH * THETA + 1.0))
+    if case == "noise":
+        x = x + 0.2 * rng.standard_normal(N)
+    elif case == "impulses":
+        x = x + 0.1 * np.cos(THETA) * np.cos(TEETH * THETA) + np.where(
+            np.arange(N) % 613 == 5, 2.0, 0.0)
+    else:
+        x = x.astype(np.float32).astype(float)
+    parts = decompose(x, TEETH)
+    got = indicators(parts).as_dict()
+    want = _literature(parts.average, parts.difference, parts.residual, parts.regular, TEETH)
+    assert got.keys() == want.keys()
+    for name, value in want.items():
+        # SER: sidebands over the carrier, whose DFT rounding is ~1e-16 of the carrier (the
+        # whole SER of the noise-free cases)
+        floor = 1e-14 if name.startswith("ser") else 0.0
+        assert got[name] == pytest.approx(value, rel=1e-13, abs=floor), name
+
+
+def test_shared_computation_keeps_na4_over_a_run_and_other_ser_harmonics():
+    rng = np.random.default_rng(22)
+    x = np.cos(TEETH * THETA) + 0.05 * np.cos(22 * THETA) + 0.1 * rng.standard_normal(N)
+    parts = decompose(x, TEETH)
+    m2 = np.var(parts.residual)
+    got = indicators(parts, run_variances=[0.5 * m2, m2], ser_harmonics=[2, 5], ser_orders=4)
+    want = _literature(parts.average, parts.difference, parts.residual, parts.regular, TEETH,
+                       harmonics=(2, 5), orders=4)
+    # NA4 over the run (Zakrajsek et al. 1993): m4 / mean(variances)^2 = kurtosis / 0.75^2
+    assert got.na4 == pytest.approx(want["na4"] / 0.75**2, rel=1e-13)
+    assert got.ser == pytest.approx((want["ser_h2"], want["ser_h5"]), rel=1e-13)
+
+
+def test_tsa_built_by_hand_gets_the_checks_and_its_own_spectrum():
+    # A TSA made directly (not by tsa/decompose) is checked as before: the shared computation
+    # hands over to the one-by-one functions, which name the bad signal; a replaced average
+    # gets its own spectrum, not the one cached for the TSA it was made from.
+    from dataclasses import replace
+
+    parts = decompose(np.cos(TEETH * THETA) + 0.1 * np.sin(3 * THETA), TEETH)
+    with pytest.raises(GearDesignError, match=r"difference must vary: its variance is 0"):
+        indicators(replace(parts, difference=np.zeros(N)))
+    residual = parts.residual.copy()
+    residual[7] = np.nan
+    with pytest.raises(GearDesignError, match=r"residual must be finite everywhere; got nan "
+                                              r"at index 7"):
+        indicators(replace(parts, residual=residual))
+    with pytest.raises(GearDesignError, match=r"regular must not be zero"):
+        indicators(replace(parts, regular=np.zeros(N)))
+    as_lists = replace(parts, **{k: list(getattr(parts, k)) for k in
+                                 ("average", "regular", "residual", "difference")})
+    assert indicators(as_lists).as_dict() == pytest.approx(indicators(parts).as_dict(),
+                                                           rel=1e-13)
+    doubled = replace(parts, average=2.0 * parts.average)
+    assert indicators(doubled).fm0 == pytest.approx(indicators(parts).fm0, rel=1e-13)
+    assert doubled.order_amplitudes()[TEETH] == pytest.approx(2.0, rel=1e-12)

@@ -222,7 +222,9 @@ def test_prefilter_is_two_lfilter_passes():
     last = _POLE / (_POLE**2 - 1.0) * (causal[-1] + _POLE * causal[-2])
     anticausal, _ = lfilter([-_POLE], [1.0, -_POLE], causal[-2::-1], zi=[_POLE * last])
     want = 6.0 * np.r_[anticausal[::-1], last]
-    assert np.max(np.abs(_prefilter(x, c0) - want)) <= 1e-15 * np.max(np.abs(want))
+    got = x.copy()
+    _prefilter(got, c0)  # in place
+    assert np.max(np.abs(got - want)) <= 1e-15 * np.max(np.abs(want))
 
 
 def test_spline_interpolates_its_samples():

@@ -15,12 +15,20 @@ from geardyn._errors import GearDesignError
 from geardyn._validate import require_finite_array, require_int, require_positive
 
 
-def as_signal(name: str, value: object, *, min_length: int = 2) -> np.ndarray:
-    """Return ``value`` as a finite 1-D float array of at least ``min_length`` samples."""
+def as_signal(name: str, value: object, *, min_length: int = 2,
+              keep_float32: bool = False) -> np.ndarray:
+    """Return ``value`` as a finite 1-D float array of at least ``min_length`` samples.
+
+    float64, or a float32 array as it is with ``keep_float32`` (for a caller that converts
+    as it reads, instead of a float64 copy of the whole record).
+    """
     if isinstance(value, np.ndarray) and np.iscomplexobj(value):
         raise GearDesignError(f"{name} must be real-valued; got a complex array")
     try:
-        array = np.asarray(value, dtype=float)
+        if keep_float32 and isinstance(value, np.ndarray) and value.dtype == np.float32:
+            array = value
+        else:
+            array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         array = require_finite_array(name, value)  # raises with the helper's message
     if array.ndim != 1:

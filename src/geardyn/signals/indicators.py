@@ -17,12 +17,13 @@ from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike
 
 from geardyn._errors import GearDesignError
 from geardyn._validate import require_int
 from geardyn.signals._checks import as_signal, require_positive_ints
-from geardyn.signals.tsa import TSA, _order_amplitudes, tsa
+from geardyn.signals.tsa import TSA, _amplitudes, _order_amplitudes, tsa
 
 __all__ = [
     "Indicators",
@@ -197,7 +198,12 @@ def fm0(average: ArrayLike, teeth: int, n_mesh_harmonics: int | None = None) -> 
     """
     x = as_signal("average", average, min_length=4)
     teeth = require_int("teeth", teeth, low=1)
-    amplitude = _order_amplitudes(x)
+    return _fm0(x, _order_amplitudes(x), teeth, n_mesh_harmonics)
+
+
+def _fm0(x: np.ndarray, amplitude: np.ndarray, teeth: int,
+         n_mesh_harmonics: int | None) -> float:
+    """FM0 of the average x from its order amplitudes (:func:`fm0`)."""
     top = (amplitude.size - 1) // teeth
     if top < 1:
         raise GearDesignError(
@@ -285,14 +291,18 @@ def na4(residual: ArrayLike, run_variances: Iterable[float] | None = None) -> fl
     kurt = normalized_moment(r, 4, "residual")
     if run_variances is None:
         return kurt
+    centred = r - r.mean()
+    return _na4_over_run(kurt, float(np.mean(centred * centred)), run_variances)
+
+
+def _na4_over_run(kurt: float, m2: float, run_variances: Iterable[float]) -> float:
+    """NA4 from the residual's kurtosis and variance m2, and the run's variances (:func:`na4`)."""
     variances = as_signal("run_variances", np.asarray(list(run_variances), dtype=float),
                           min_length=1)
     if np.any(variances <= 0):
         raise GearDesignError(
             f"run_variances must all be > 0; got min {float(variances.min())!r}"
         )
-    centred = r - r.mean()
-    m2 = np.mean(centred * centred)
     return float(kurt * (m2 / variances.mean()) ** 2)
 
 
@@ -424,7 +434,13 @@ def tsa_sideband_energy_ratio(average: ArrayLike, teeth: int, harmonics: Iterabl
     teeth = require_int("teeth", teeth, low=1)
     harmonics = require_positive_ints("harmonics", harmonics)
     orders = require_int("orders", orders, low=1)
-    amplitude = _order_amplitudes(x)
+    return _ser(_order_amplitudes(x), teeth, harmonics, orders)
+
+
+def _ser(amplitude: np.ndarray, teeth: int, harmonics: tuple[int, ...],
+         orders: int) -> np.ndarray:
+    """SER of each mesh harmonic from the TSA's order amplitudes
+    (:func:`tsa_sideband_energy_ratio`)."""
     top = amplitude.size - 1
     if harmonics[-1] * teeth + orders > top:
         raise GearDesignError(
@@ -595,6 +611,16 @@ def indicators(signal_or_tsa: ArrayLike | TSA, fs: float | None = None,
         result = tsa(signal_or_tsa, fs, shaft_frequency_hz, tacho, revolutions, points_per_rev,
                      teeth=teeth)
     harmonics = require_positive_ints("ser_harmonics", ser_harmonics)
+    orders = require_int("ser_orders", ser_orders, low=1)
+    shared = _indicators_shared(result, harmonics, orders, run_variances)
+    if shared is not None:
+        return shared
+    return _indicators_one_by_one(result, harmonics, orders, run_variances)
+
+
+def _indicators_one_by_one(result: TSA, harmonics: tuple[int, ...], orders: int,
+                           run_variances: Iterable[float] | None) -> Indicators:
+    """Each indicator by its own public function: the definition, checks and messages."""
     x, d = result.average, result.difference
     return Indicators(
         rms=rms(x),
@@ -607,8 +633,75 @@ def indicators(signal_or_tsa: ArrayLike | TSA, fs: float | None = None,
         m6a=m6a(d),
         m8a=m8a(d),
         energy_ratio=energy_ratio(d, result.regular),
-        ser=tuple(float(v) for v in tsa_sideband_energy_ratio(
-            x, result.teeth, harmonics, require_int("ser_orders", ser_orders, low=1))),
+        ser=tuple(float(v) for v in tsa_sideband_energy_ratio(x, result.teeth, harmonics,
+                                                                orders)),
         ser_harmonics=harmonics,
     )
 
+
+@njit(cache=True)
+def _central_power_sums(x, mean):
+    """Sums of (x - mean)^p for p = 2, 4, 6, 8 and the largest |x|, in one pass over x."""
+    s2 = s4 = s6 = s8 = 0.0
+    biggest = 0.0
+    for value in x:
+        c = value - mean
+        c2 = c * c
+        c4 = c2 * c2
+        s2 += c2
+        s4 += c4
+        s6 += c4 * c2
+        s8 += c4 * c4
+        biggest = max(biggest, abs(value))
+    return s2, s4, s6, s8, biggest
+
+
+def _indicators_shared(result: TSA, harmonics: tuple[int, ...], orders: int,
+                       run_variances: Iterable[float] | None) -> Indicators | None:
+    """The indicators from quantities computed once and shared between them: one pass per
+    signal for its central moments (the powers by products, not ``x**p``), one spectrum of
+    the TSA (the one :func:`geardyn.signals.decompose` computed) for FM0 and SER, RMS once.
+
+    Equal to :func:`_indicators_one_by_one` to rounding: the moments' sums run in another
+    order and x^p is formed by products (relative differences <= 1.2e-14, M8A, measured in
+    tests/signals/test_indicators.py); RMS, peak, crest factor, FM0, energy ratio and SER
+    are the same arithmetic. None where a check on x, d, r or y would fail (not a finite 1-D
+    float64 array, constant, RMS 0): the one-by-one path then raises its error. FM0, NA4
+    and SER raise their own errors, as there.
+    """
+    x, d, r, y = result.average, result.difference, result.residual, result.regular
+    n = len(x)
+    if not all(isinstance(v, np.ndarray) and v.dtype == np.float64 and v.ndim == 1
+               and v.size == n for v in (x, d, r, y)) or n < 4:
+        return None
+    tiny = np.finfo(float).eps
+    moments = {}
+    for name, v in (("x", x), ("d", d), ("r", r)):
+        s2, s4, s6, s8, biggest = _central_power_sums(v, v.mean())
+        m2 = s2 / n
+        if not (np.isfinite([s2, s4, s6, s8]).all() and m2 > (tiny * biggest) ** 2):
+            return None  # not finite, or constant: normalized_moment says which
+        moments[name] = (m2, s4 / n / m2**2.0, s6 / n / m2**3.0, s8 / n / m2**4.0)
+    rms_x = float(np.sqrt(np.mean(x * x)))
+    rms_d = float(np.sqrt(np.mean(d * d)))
+    rms_y = float(np.sqrt(np.mean(y * y)))
+    if rms_x == 0.0 or rms_y == 0.0 or not np.isfinite(rms_y):
+        return None
+    peak = float(np.max(np.abs(x)))
+    amplitude = _amplitudes(result._spectrum, n)
+    fm0_value = _fm0(x, amplitude, result.teeth, len(result.mesh_orders))
+    kurt_r, m2_r = float(moments["r"][1]), float(moments["r"][0])
+    return Indicators(
+        rms=rms_x,
+        peak=peak,
+        crest_factor=peak / rms_x,
+        kurtosis=float(moments["x"][1]),
+        fm0=fm0_value,
+        fm4=float(moments["d"][1]),
+        na4=kurt_r if run_variances is None else _na4_over_run(kurt_r, m2_r, run_variances),
+        m6a=float(moments["d"][2]),
+        m8a=float(moments["d"][3]),
+        energy_ratio=rms_d / rms_y,
+        ser=tuple(float(v) for v in _ser(amplitude, result.teeth, harmonics, orders)),
+        ser_harmonics=harmonics,
+    )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -88,7 +89,16 @@ class TSA:
         ndarray, shape (N // 2 + 1,)
             A_k for k = 0 .. N/2.
         """
-        return _order_amplitudes(self.average)
+        return _amplitudes(self._spectrum, len(self.average))
+
+    @cached_property
+    def _spectrum(self) -> np.ndarray:
+        """The average's DFT ``rfft(average)`` (read-only), computed once: the order
+        amplitudes, FM0 and the sideband energy ratios all read it (:func:`decompose` stores
+        the one it computed)."""
+        spectrum = np.fft.rfft(self.average)
+        freeze(spectrum)
+        return spectrum
 
     def order_spectrum(self) -> Spectrum:
         """The average's order spectrum as a :class:`Spectrum` (``.order`` = 0, 1, 2, ...).
@@ -122,9 +132,14 @@ class TSA:
 
 
 def _order_amplitudes(x: np.ndarray) -> np.ndarray:
-    amplitude = np.abs(np.fft.rfft(x)) * (2.0 / x.size)
+    return _amplitudes(np.fft.rfft(x), x.size)
+
+
+def _amplitudes(spectrum: np.ndarray, n: int) -> np.ndarray:
+    """Peak amplitudes from the rfft of n real samples: 2 |X_k| / n, |X_k| / n at 0 and n/2."""
+    amplitude = np.abs(spectrum) * (2.0 / n)
     amplitude[0] *= 0.5
-    if x.size % 2 == 0:
+    if n % 2 == 0:
         amplitude[-1] *= 0.5
     return amplitude
 
@@ -207,46 +222,46 @@ def _end_cubics(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 @njit(cache=True)
 def _prefilter(padded, c0):
-    """B-spline coefficients of ``padded`` from the causal start value c0: the causal pass
-    c+[n] = x[n] + z c+[n - 1], the anticausal pass c-[n] = -z c+[n] + z c-[n + 1] from the
-    mirror-boundary end value, times 6 (Unser 1999; z = _POLE), in one array. Each pass is
-    the arithmetic of ``scipy.signal.lfilter([gain], [1, -z], x, zi=[z y[-1]])`` (transposed
-    direct form: y = gain x + state, state = z y), compiled, so that the TSA does not import
-    scipy.signal."""
+    """Turn ``padded`` into its B-spline coefficients, in place, from the causal start value
+    c0: the causal pass c+[n] = x[n] + z c+[n - 1], the anticausal pass
+    c-[n] = -z c+[n] + z c-[n + 1] from the mirror-boundary end value, times 6 (Unser 1999;
+    z = _POLE). Each pass is the arithmetic of ``scipy.signal.lfilter([gain], [1, -z], x,
+    zi=[z y[-1]])`` (transposed direct form: y = gain x + state, state = z y), compiled, so
+    that the TSA does not import scipy.signal."""
     n = padded.size
-    out = np.empty(n)
-    out[0] = c0
+    padded[0] = c0
     state = _POLE * c0
     for k in range(1, n):
         y = padded[k] + state
-        out[k] = y
+        padded[k] = y
         state = _POLE * y
-    last = (_POLE / (_POLE * _POLE - 1.0)) * (out[n - 1] + _POLE * out[n - 2])
+    last = (_POLE / (_POLE * _POLE - 1.0)) * (padded[n - 1] + _POLE * padded[n - 2])
     state = _POLE * last
     gain = -_POLE
     for k in range(n - 2, -1, -1):
-        y = gain * out[k] + state
-        out[k] = 6.0 * y
+        y = gain * padded[k] + state
+        padded[k] = 6.0 * y
         state = _POLE * y
-    out[n - 1] = 6.0 * last
-    return out
+    padded[n - 1] = 6.0 * last
 
 
 def _spline_coefficients(x: np.ndarray) -> np.ndarray:
-    """B-spline coefficients of x padded with _PAD samples of cubic extrapolation each side.
+    """B-spline coefficients of x (float64 or float32) padded with _PAD samples of cubic
+    extrapolation each side, in one float64 array.
 
     The cubic through the 4 end samples continues the signal smoothly, so that the mirror
     boundary of the prefilter (which would break the slope) costs nothing inside the record.
     """
     k = np.arange(1, _PAD + 1)
     head, tail = _end_cubics(x)
-    padded = np.concatenate([
-        np.polynomial.polynomial.polyval(-k[::-1], head), x,
-        np.polynomial.polynomial.polyval(3.0 + k, tail),
-    ])
-    n0 = min(padded.size, 40)  # mirror-boundary start value, truncated where 0.27^k < 1e-22
-    c0 = np.dot(_POLE ** np.arange(n0), padded[:n0])
-    return _prefilter(padded, float(c0))
+    coefficients = np.empty(x.size + 2 * _PAD)
+    coefficients[:_PAD] = np.polynomial.polynomial.polyval(-k[::-1], head)
+    coefficients[_PAD:-_PAD] = x
+    coefficients[-_PAD:] = np.polynomial.polynomial.polyval(3.0 + k, tail)
+    n0 = min(coefficients.size, 40)  # mirror-boundary start value: 0.27^k < 1e-22 beyond
+    c0 = np.dot(_POLE ** np.arange(n0), coefficients[:n0])
+    _prefilter(coefficients, float(c0))
+    return coefficients
 
 
 @njit(cache=True)
@@ -383,7 +398,7 @@ def tsa(signal: ArrayLike, fs: float, shaft_frequency_hz: float | None = None,
     >>> bool(abs(np.std(average.residual) * np.sqrt(average.revolutions) - 1.0) < 0.15)
     True
     """
-    x = as_signal("signal", signal)
+    x = as_signal("signal", signal, keep_float32=True)  # converted as the spline reads it
     fs = require_fs(fs)
     teeth = require_int("teeth", teeth, low=1)
     remove_shaft_orders = require_int("remove_shaft_orders", remove_shaft_orders, low=0)
@@ -529,8 +544,10 @@ def decompose(average: ArrayLike, teeth: int, *, revolutions: int = 1,
     difference = np.fft.irfft(np.where(removed, 0.0, spectrum), n)
     angle = 2.0 * np.pi * np.arange(n) / n
     x = x.copy()
-    freeze(angle, x, regular, residual, difference)
-    return TSA(angle, x, regular, residual, difference, teeth, n,
-               require_int("revolutions", revolutions, low=1),
-               require_positive("shaft_frequency_hz", shaft_frequency_hz),
-               tuple(int(m) for m in mesh), remove_shaft_orders)
+    freeze(angle, x, regular, residual, difference, spectrum)
+    parts = TSA(angle, x, regular, residual, difference, teeth, n,
+                require_int("revolutions", revolutions, low=1),
+                require_positive("shaft_frequency_hz", shaft_frequency_hz),
+                tuple(int(m) for m in mesh), remove_shaft_orders)
+    vars(parts)["_spectrum"] = spectrum  # the cached property's value: rfft(x), as it would be
+    return parts
