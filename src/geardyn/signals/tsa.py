@@ -210,14 +210,15 @@ _FIT_MATRIX, _FIT_SCALE, _FIT_RCOND = _cubic_fit_matrix()
 def _end_cubics(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Power-series coefficients of the cubics through x[:4] and x[-4:] (at 0, 1, 2, 3).
 
-    polyfit's own arithmetic (one lstsq on the same scaled matrix, both ends as two columns:
-    the same coefficients to the last bit, tests/signals/test_tsa.py) without its per-call
-    set-up, which cost 0.2 ms of a 1 s record's TSA.
+    polyfit's own arithmetic (the same lstsq call on the same scaled matrix: the same
+    coefficients to the last bit, tests/signals/test_tsa.py) without its per-call set-up,
+    which cost 0.2 ms of a 1 s record's TSA.
     """
-    ends = np.stack([x[:4], x[-4:]], axis=1).astype(float) + 0.0
-    solution = np.linalg.lstsq(_FIT_MATRIX, ends, _FIT_RCOND)[0]
-    coefficients = (solution.T / _FIT_SCALE).T
-    return coefficients[:, 0], coefficients[:, 1]
+    def fit(y: np.ndarray) -> np.ndarray:
+        solution = np.linalg.lstsq(_FIT_MATRIX, y.astype(float) + 0.0, _FIT_RCOND)[0]
+        return solution / _FIT_SCALE
+
+    return fit(x[:4]), fit(x[-4:])
 
 
 @njit(cache=True)
