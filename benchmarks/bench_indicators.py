@@ -5,11 +5,13 @@ the issue's sweep (``bench_datasets.SWEEP80``: 1 s at 51.2 kHz, float32, pinion 
 
 Prints:
 
-1. per sample, the time of each (best of repeats) and their ratio, with the heap in two states
-   that glibc's malloc takes depending on what the process did before (set here with
-   ``mallopt``): *fresh*, its default thresholds, where every block of 128 kB or more is a new
-   mapping, paid in page faults at first touch (the old code made some twenty such blocks
-   per call, R N = 49 000 points of float64); *warm*, blocks reused from the heap;
+1. per sample, the time of each (best of repeats) and their ratio, in a child process that
+   only loads the records, with glibc's malloc in two states set by ``mallopt``: *fresh*,
+   its default thresholds fixed, where every block of 128 kB or more that the heap has no
+   free room for is a new mapping, paid in page faults at first touch (the old code made
+   some twenty such blocks per call, R N = 49 000 points of float64); *warm*, large blocks
+   kept in the heap and reused. A process's heap is somewhere between, depending on what it
+   did before (after a simulation's large arrays are freed, nearer warm);
 2. whether the two TSAs are bit-identical, and the largest relative difference of each
    indicator between the two over the samples;
 3. the time per task of ``datasets.simulate_task`` (simulation, noise, indicators: the
@@ -223,14 +225,38 @@ def timings(x, f_shaft, teeth) -> tuple[float, float]:
     return t_old, t_new
 
 
+def child(path: str, state: str) -> None:
+    """Time the records saved at ``path`` with the heap in ``state``; print one JSON line."""
+    import json
+
+    heap(state)
+    warnings.simplefilter("ignore")
+    with np.load(path) as saved:
+        records = [(saved[f"x{k}"], float(saved["f_shaft"][k]))
+                   for k in range(saved["f_shaft"].size)]
+    rows = []
+    for x, f_shaft in records:
+        signals.indicators(x, FS, f_shaft, teeth=23)  # the compiled kernels loaded
+        rows.append(timings(x, f_shaft, 23))
+    print(json.dumps(rows))
+
+
 def main(argv=None) -> None:
+    import json
+    import subprocess
+    import tempfile
+
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--samples", type=int, default=8)
+    parser.add_argument("--child", nargs=2, metavar=("RECORDS", "HEAP"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.child:
+        child(*args.child)
+        return
     warnings.simplefilter("ignore")
     samples = sweep_samples(args.samples)
     tasks = min(len(samples), 8)
-    t_old, t_new = per_task_ms(tasks)  # first: the heap as the process left it
+    t_old, t_new = per_task_ms(tasks)
     worst: dict[str, float] = {}
     identical = 0
     for _, x, f_shaft, teeth in samples:
@@ -241,25 +267,28 @@ def main(argv=None) -> None:
                          for k in ("average", "regular", "residual", "difference"))
         for name, want in old.as_dict().items():
             worst[name] = max(worst.get(name, 0.0), abs(new[name] - want) / abs(want))
-    states = ("fresh", "warm") if heap("fresh") else ("as it comes",)
+    states = ("fresh", "warm") if heap("warm") else ("as it comes",)
+    columns = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = str(Path(tmp) / "records.npz")
+        np.savez(path, f_shaft=np.array([s[2] for s in samples]),
+                 **{f"x{k}": s[1] for k, s in enumerate(samples)})
+        for state in states:
+            out = subprocess.run([sys.executable, __file__, "--child", path, state],
+                                 capture_output=True, text=True, check=True).stdout
+            columns[state] = json.loads(out.strip().splitlines()[-1])
     print("indicators(float32 record, fs, f_shaft, teeth=23) [ms], best of 5 x 20 calls")
     print(f"{'sample':28s}" + "".join(f"{'old ' + s:>14s}{'new':>7s}{'ratio':>7s}"
                                       for s in states))
-    means: dict[str, list] = {s: [] for s in states}
-    for label, x, f_shaft, teeth in samples:
-        row = f"{label:28s}"
-        for state in states:
-            heap(state)
-            old_ms, new_ms = timings(x, f_shaft, teeth)
-            means[state].append((old_ms, new_ms))
-            row += f"{old_ms:14.2f}{new_ms:7.2f}{old_ms / new_ms:7.2f}"
-        print(row)
+    for k, (label, *_) in enumerate(samples):
+        print(f"{label:28s}" + "".join(f"{columns[s][k][0]:14.2f}{columns[s][k][1]:7.2f}"
+                                       f"{columns[s][k][0] / columns[s][k][1]:7.2f}"
+                                       for s in states))
     row = f"{'mean':28s}"
     for state in states:
-        old_ms, new_ms = np.mean(means[state], axis=0)
+        old_ms, new_ms = np.mean(columns[state], axis=0)
         row += f"{old_ms:14.2f}{new_ms:7.2f}{old_ms / new_ms:7.2f}"
     print(row)
-    heap("fresh")  # glibc's defaults again
     print(f"TSA (average, regular, residual, difference) bit-identical in {identical} of "
           f"{len(samples)} samples; largest relative difference new vs old, per indicator:")
     for name, value in worst.items():
