@@ -8,7 +8,6 @@ stays fast and a stage is loaded only when it is used.
 from __future__ import annotations
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from geardyn._kernel_cache import refresh as _refresh_kernel_cache
@@ -16,10 +15,20 @@ from geardyn._kernel_cache import refresh as _refresh_kernel_cache
 # before any kernel is compiled or loaded: drop numba's cache if a kernel source changed
 _refresh_kernel_cache(Path(__file__).resolve().parent)
 
-try:
-    __version__ = version("geardyn")
-except PackageNotFoundError:  # running from a source tree that was not installed
-    __version__ = "0+unknown"
+
+def _version() -> str:
+    """The installed version; read on first use of ``__version__`` (importlib.metadata is
+    about 50 ms of the start of the command line, before a dataset's fork server starts)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("geardyn")
+    except PackageNotFoundError:  # running from a source tree that was not installed
+        return "0+unknown"
+
+
+__version__: str  # set by __getattr__ on first use
+
 
 # public name -> module that defines it; names in _MODULES are the modules themselves
 _MODULES = {"iso6336", "signals", "datasets", "plots", "measurement"}
@@ -72,6 +81,9 @@ __all__ = ["__version__", *_EXPORTS]
 
 
 def __getattr__(name: str):
+    if name == "__version__":
+        globals()[name] = _version()
+        return globals()[name]
     try:
         module_name = _EXPORTS[name]
     except KeyError:

@@ -1,21 +1,24 @@
 """The start method of the dataset worker pool, importable before the physics is.
 
-``geardyn dataset`` calls :func:`pool_context` with ``start=True`` before it imports
-``geardyn.datasets`` (numba, scipy and the models: about a second of one core): the fork server
-then imports the same modules on the other core at the same time, instead of after the parent
-has finished planning. This module imports nothing of geardyn for that reason.
+The ``geardyn`` script calls :func:`pool_context` with ``start=True`` first thing for a
+``geardyn dataset`` run that will use a pool (:func:`cli_wants_pool`), before it imports typer,
+the commands and ``geardyn.datasets`` (numba, scipy and the models: about a second of one
+core): the fork server then imports the physics on the other core at the same time, instead of
+after the parent has finished planning. This module imports nothing of geardyn for that reason.
 """
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import multiprocessing
 import sys
 
-__all__ = ["WORKER_MODULES", "pool_context"]
+__all__ = ["WORKER_MODULES", "cli_wants_pool", "collector_paused", "pool_context", "wants_pool"]
 
-#: What the fork server imports before it forks a worker: the task functions and, with
-#: ``_preload``, the compiled kernels loaded once (every worker forks with them in memory).
-WORKER_MODULES = ("geardyn.datasets", "geardyn.datasets._preload")
+#: What the fork server imports before it forks a worker: ``_preload`` imports the task
+#: functions and loads the compiled kernels once (every worker forks with them in memory).
+WORKER_MODULES = ("geardyn.datasets._preload",)
 
 
 def pool_context(start: bool = False):
@@ -65,3 +68,96 @@ def _start_fork_server() -> None:
         forkserver.ensure_running()
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def wants_pool(workers: int | None, scheduler: str | None, dask: str | None) -> bool:
+    """Whether ``geardyn dataset`` with these options runs on a local worker pool (not on Dask,
+    not in its own process), so that its fork server is worth starting early."""
+    import os
+
+    return scheduler is None and dask is None and (workers or os.cpu_count() or 1) > 1
+
+
+#: ``geardyn dataset`` options that take a value (``--opt VALUE`` or ``--opt=VALUE``).
+_DATASET_VALUES = {"--out": "out", "-o": "out", "--workers": "workers", "-j": "workers",
+                   "--scheduler": "scheduler", "--dask": "dask"}
+
+
+def cli_wants_pool(args: list[str]) -> bool:
+    """Whether the command line ``args`` (without the program name) is a ``geardyn dataset``
+    run that :func:`wants_pool`: read without typer, which is not imported yet.
+
+    Only what decides is read (the command, ``--workers``, ``--scheduler``, ``--dask``,
+    ``--help``); anything else is left to the command, which starts the server anyway (an
+    unneeded server, for a command line it then refuses, exits once its imports are done).
+
+    Parameters
+    ----------
+    args : list of str
+        ``sys.argv[1:]``.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> from geardyn._workers import cli_wants_pool
+    >>> import os
+    >>> cli_wants_pool(["dataset", "sweep.toml", "-o", "out.zarr"]) == ((os.cpu_count() or 1) > 1)
+    True
+    >>> cli_wants_pool(["dataset", "sweep.toml", "-o", "out.zarr", "-j", "1"])
+    False
+    >>> cli_wants_pool(["--quiet", "simulate", "run.toml"])
+    False
+    """
+    rest = list(args)
+    while rest and rest[0] in ("--quiet", "-q"):
+        rest.pop(0)
+    if not rest or rest[0] != "dataset":
+        return False
+    options: dict[str, str | None] = {"workers": None, "scheduler": None, "dask": None}
+    words = iter(rest[1:])
+    for word in words:
+        if word == "--":
+            break
+        if word == "--help":
+            return False
+        name, eq, value = word.partition("=")
+        if name in _DATASET_VALUES:
+            options[_DATASET_VALUES[name]] = value if eq else next(words, "")
+        elif word.startswith("-j") and len(word) > 2:  # -j2
+            options["workers"] = word[2:]
+    try:
+        workers = None if options["workers"] is None else int(options["workers"])
+    except ValueError:
+        return False  # refused by the command
+    return wants_pool(workers, options["scheduler"], options["dask"])
+
+
+@contextlib.contextmanager
+def collector_paused():
+    """The cyclic garbage collector off for a burst of imports, then what they loaded frozen.
+
+    Importing numba, scipy and the models allocates hundreds of thousands of long-lived
+    objects; the collections that triggers, each a walk of everything loaded so far, are about
+    a tenth of the import time. Frozen (``gc.freeze``), the modules are not walked by later
+    collections either. For a process that keeps what it imports: the command line.
+
+    Examples
+    --------
+    >>> import gc
+    >>> from geardyn._workers import collector_paused
+    >>> with collector_paused():
+    ...     import json
+    >>> gc.isenabled()
+    True
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        if was_enabled:
+            gc.enable()

@@ -42,16 +42,17 @@ def dataset(
 
         geardyn dataset big.toml --out big.zarr --scheduler tcp://scheduler-host:8786
     """
-    import os
+    from geardyn._workers import collector_paused, pool_context, wants_pool
 
-    if scheduler is None and dask is None and (workers or os.cpu_count() or 1) > 1:
+    if wants_pool(workers, scheduler, dask):
         # the worker pool's fork server imports the physics on another core while this
-        # process imports it too (about a second each), instead of after the planning
-        from geardyn._workers import pool_context
-
+        # process imports it too (about a second each), instead of after the planning; the
+        # ``geardyn`` script has started it already (geardyn.cli.main)
         pool_context(start=True)
     from geardyn.cli._paths import output_folder
-    from geardyn.datasets import load_spec, make_dataset
+
+    with collector_paused():
+        from geardyn.datasets import load_spec, make_dataset
 
     if scheduler is not None and dask is not None:
         raise GearDesignError(f"--scheduler and --dask are exclusive; got --scheduler "
