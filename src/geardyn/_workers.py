@@ -136,19 +136,26 @@ def cli_wants_pool(args: list[str]) -> bool:
 
 
 @contextlib.contextmanager
-def collector_paused():
-    """The cyclic garbage collector off for a burst of imports, then what they loaded frozen.
+def collector_paused(freeze: bool = True):
+    """The cyclic garbage collector off for a burst of imports; with ``freeze``, what they
+    loaded is frozen after (``gc.freeze``).
 
     Importing numba, scipy and the models allocates hundreds of thousands of long-lived
     objects; the collections that triggers, each a walk of everything loaded so far, are about
-    a tenth of the import time. Frozen (``gc.freeze``), the modules are not walked by later
-    collections either. For a process that keeps what it imports: the command line.
+    a tenth of the import time. Frozen, the modules are not walked by later collections either:
+    for a process that keeps what it imports (the command line's own process; not a caller
+    that runs commands in a loop, whose garbage of the moment would be kept too).
+
+    Parameters
+    ----------
+    freeze : bool
+        Freeze every object alive at the end (``gc.freeze``).
 
     Examples
     --------
     >>> import gc
     >>> from geardyn._workers import collector_paused
-    >>> with collector_paused():
+    >>> with collector_paused(freeze=False):
     ...     import json
     >>> gc.isenabled()
     True
@@ -158,6 +165,7 @@ def collector_paused():
     try:
         yield
     finally:
-        gc.freeze()
+        if freeze:
+            gc.freeze()
         if was_enabled:
             gc.enable()

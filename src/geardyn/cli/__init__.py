@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
 
     if argv is None and cli_wants_pool(sys.argv[1:]):
         pool_context(start=True)
-    with collector_paused():
+    with collector_paused(freeze=argv is None):  # the script's process ends with the command
         _load_commands()
     from geardyn.cli._app import main as run
 

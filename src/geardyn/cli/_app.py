@@ -45,7 +45,9 @@ app = typer.Typer(
     rich_markup_mode=None,
 )
 
-_STATE = {"quiet": False}
+# quiet: --quiet given; script: the command runs in the ``geardyn`` script's own process, which
+# ends with it (main(None)), not called from Python
+_STATE = {"quiet": False, "script": False}
 
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="No progress bar or tables; errors only.")
 
@@ -110,6 +112,7 @@ def _one_line_warnings():
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI and return the exit code (0 success, 2 bad input, 1 failure, 130 interrupt)."""
+    _STATE["script"] = argv is None
     code = _main(argv)
     if argv is None:  # the process's own command line (the ``geardyn`` script): it ends now
         # Python's last collections at exit walk every object the command loaded (numba,

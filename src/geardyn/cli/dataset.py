@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from geardyn._errors import GearDesignError
-from geardyn.cli._app import QUIET_OPTION, app, make_console
+from geardyn.cli._app import _STATE, QUIET_OPTION, app, make_console
 
 
 def _store_size(path: Path) -> int:
@@ -51,7 +51,7 @@ def dataset(
         pool_context(start=True)
     from geardyn.cli._paths import output_folder
 
-    with collector_paused():
+    with collector_paused(freeze=bool(_STATE["script"])):
         from geardyn.datasets import load_spec, make_dataset
 
     if scheduler is not None and dask is not None:
