@@ -99,7 +99,7 @@ sys.exit(main())
 # starts it after opening the store, as every run did before).
 _SWEEP80_PREVIOUS = """
 import sys, warnings
-import geardyn.cli
+from geardyn.cli import app  # typer and every command, as the CLI imported them then
 from geardyn.datasets import load_spec, make_dataset, plan_sweep
 from geardyn.datasets.store import _write_empty_xarray
 warnings.simplefilter("ignore")
@@ -133,8 +133,10 @@ def _sweep80_split(spec) -> None:
 
     bare = _fresh("pass")
     print(f"  python start-up {bare:.2f} s; + import geardyn.cli "
-          f"{_fresh('import geardyn.cli') - bare:.2f} s; + import geardyn.datasets (numba, "
-          f"scipy, the models) {_fresh('import geardyn.datasets') - bare:.2f} s; + load the "
+          f"{_fresh('import geardyn.cli') - bare:.2f} s (typer and the commands: "
+          f"{_fresh('import geardyn.cli; geardyn.cli.app') - bare:.2f} s); + import "
+          f"geardyn.datasets.run (numba, scipy, the models) "
+          f"{_fresh('import geardyn.datasets.run') - bare:.2f} s; + load the "
           f"compiled kernels too (datasets._preload, what the fork server does) "
           f"{_fresh('import geardyn.datasets._preload') - bare:.2f} s (each a new process)")
     plan = plan_sweep(spec)

@@ -6,9 +6,9 @@
 
 See ``docs/datasets.md`` for the spec format and the store layout.
 
-The names below are imported on first use: a worker's fork server imports
-``geardyn.datasets._preload`` first, which sets the collector aside before the physics is
-imported (``_preload``).
+The names below are imported on first use, so that the workers' fork server, which imports
+``geardyn.datasets._preload``, can turn the garbage collector off before the physics is
+imported (see that module).
 """
 
 from __future__ import annotations
