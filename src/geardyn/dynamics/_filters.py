@@ -110,7 +110,7 @@ def _buffers(n_in, factor):
     return np.empty((factor, (n_in + factor - 1) // factor)), np.empty(BLOCK)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def fir_decimate(x, taps, factor, out):
     """Symmetric (linear-phase) FIR filter and keep every ``factor``-th sample ("valid" part).
 
@@ -126,7 +126,7 @@ def fir_decimate(x, taps, factor, out):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def bearing_force_decimate(q, v, stiffness, damping, projection, taps, factor, out):
     """``fir_decimate`` of projections of ``housing.bearing_force(system, q, v)``, without
     forming the force record.

@@ -117,7 +117,7 @@ def _store(s, x0, x1, x2, x3, x4, x5, w0, w1, w2, w3, w4, w5, a0, a1, a2, a3, a4
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def integrate(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
               out_q, out_v, out_a, out_force, out_loss):
     """Classical RK4 with a fixed step ``dt`` [s], storing every ``n_sub`` steps.
@@ -216,7 +216,7 @@ def _event_grid(params):
     return True, nodes_per_angle, params[P_EXT_H] * nodes_per_angle, params[P_EXT_POINTS], u_pitch
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _integrate_events_generic(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
                      out_q, out_v, out_a, out_force, out_loss):
     """``integrate_events`` on the whole right-hand side per stage (``rk4_step``, ``accel_any``):
@@ -276,7 +276,7 @@ def _integrate_events_generic(q0, v0, t0, dt, n_sub, n_store, params, table, n_t
 
 # Fused multiply-adds only (no reassociation, no finite-math assumptions): ~18 % faster, the
 # error against a step/16 reference unchanged to 12 digits (2.6352e-3, docs/dynamics.md)
-@njit(cache=True, fastmath={"contract"})
+@njit(cache=True, nogil=True, fastmath={"contract"})
 def integrate_events(q0, v0, t0, dt, n_sub, n_store, params, table, n_table, speed,
                      out_q, out_v, out_a, out_force, out_loss):
     """``integrate`` with the friction reversals as step boundaries (same arguments).

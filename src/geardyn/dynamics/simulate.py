@@ -656,7 +656,8 @@ def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 
         As in ``simulate``.
     periodic : bool
         As in ``simulate``: the records that reach a periodic steady state are read from it
-        (one after the other: a tenth of the steps), the others integrated in the threads.
+        (a tenth of the steps, in threads: the kernels release the GIL), the others
+        integrated in the threads of one parallel kernel.
 
     Returns
     -------
@@ -703,13 +704,25 @@ def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 
     if workers is not None:  # checked before any run, whichever way the runs go
         most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import
         require_in_range("workers", workers, 1, most)
-    steady = [_steady_state(kernel, p) if periodic else None for p in plans]
+    steady = _steady_states(kernel, plans, workers) if periodic else [None] * n
     integrated = [i for i, response in enumerate(steady) if response is None]
     if integrated:
         for i, response in zip(integrated, _integrate_batch([plans[i] for i in integrated],
                                                             workers, kernel), strict=True):
             steady[i] = response
     return steady  # type: ignore[return-value]  # every None was replaced
+
+
+def _steady_states(kernel, plans: list, workers: int | None) -> list[Response | None]:
+    """``_steady_state`` of every plan, in threads: its kernels release the GIL (nogil), so
+    the integration of the periods, the check and the read-out run on all cores."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    threads = min(len(plans), workers or numba.config.NUMBA_NUM_THREADS)  # type: ignore[attr-defined]
+    if threads <= 1:
+        return [_steady_state(kernel, p) for p in plans]
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        return list(pool.map(lambda p: _steady_state(kernel, p), plans))
 
 
 def _integrate_batch(plans: list, workers: int | None, kernel) -> list[Response]:

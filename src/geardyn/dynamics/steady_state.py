@@ -51,7 +51,7 @@ FIR_CUT = 0.6  # [fs] harmonics above are dropped: the DAQ FIR is 80 dB down fro
 FINE = 4  # points of the filtered period per step (16 fs): the read-out's grid (module notes)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def periods_agree(q, v, first, steps, tolerance, params):
     """True when the second of two integrated periods repeats the first.
 
@@ -117,7 +117,7 @@ def _interpolate(value, slope, bq, bv, ba, d, k, step):
     return x, w
 
 
-@njit(cache=True, fastmath={"contract"})
+@njit(cache=True, nogil=True, fastmath={"contract"})
 def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time, params,
                    table, n_table):
     """Mesh force [N] and contact-loss flag at the output samples, from the second period.
@@ -172,7 +172,7 @@ def steady_samples(bq, bv, ba, bloss, first, steps, step, n_out, fs, start_time,
     return force_out, loss_out
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _read_periodic(fine, per_sample, out):
     """``out[r, j]``: the 6-point Lagrange interpolant of the periodic row ``fine[r]`` at grid
     position j ``per_sample`` (mod the row's length), nodes i - 2 .. i + 3 around its floor i.
