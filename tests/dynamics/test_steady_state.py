@@ -252,3 +252,22 @@ def test_the_mean_mesh_force_carries_the_torque():
     assert response.steady_state_period is not None
     load = system.pinion_torque / system.pinion_base_radius
     assert abs(np.mean(response.mesh_force) / load - 1.0) < 5e-6
+
+
+def test_zero_phase_response_is_the_fir_cosine_sum():
+    # Clenshaw's recurrence against the definition, sum over every lag k of h_k cos(k theta),
+    # for the DAQ's taps (half-band, 109) and random symmetric taps; and at theta = 0 the DC
+    # gain sum h_k = 1 of the DAQ filter
+    from geardyn.dynamics.steady_state import zero_phase_response
+
+    simulate_module = importlib.import_module("geardyn.dynamics.simulate")
+    rng = np.random.default_rng(3)
+    half = rng.standard_normal(20)
+    for taps in (simulate_module._fir(51200.0, 2), np.concatenate([half[:0:-1], half])):
+        theta = np.linspace(0.0, np.pi, 777)
+        lags = np.arange(taps.size) - taps.size // 2
+        direct = np.cos(np.outer(theta, lags)) @ taps
+        got = zero_phase_response(taps, theta)
+        assert np.max(np.abs(got - direct)) <= 1e-14 * np.abs(taps).sum()
+    assert zero_phase_response(simulate_module._fir(51200.0, 2), np.zeros(1))[0] == \
+        pytest.approx(1.0, abs=1e-15)
