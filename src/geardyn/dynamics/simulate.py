@@ -704,7 +704,8 @@ def simulate_batch(systems: Any, duration: float, faults: Any = (), fs: float = 
     if workers is not None:  # checked before any run, whichever way the runs go
         most = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]  # set at import
         require_in_range("workers", workers, 1, most)
-    steady = _steady_states(kernel, plans, workers) if periodic else [None] * n
+    steady: list[Response | None] = (_steady_states(kernel, plans, workers) if periodic
+                                     else [None] * n)
     integrated = [i for i, response in enumerate(steady) if response is None]
     if integrated:
         for i, response in zip(integrated, _integrate_batch([plans[i] for i in integrated],
