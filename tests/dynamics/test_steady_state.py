@@ -271,3 +271,24 @@ def test_zero_phase_response_is_the_fir_cosine_sum():
         assert np.max(np.abs(got - direct)) <= 1e-14 * np.abs(taps).sum()
     assert zero_phase_response(simulate_module._fir(51200.0, 2), np.zeros(1))[0] == \
         pytest.approx(1.0, abs=1e-15)
+
+
+@pytest.mark.filterwarnings("ignore::geardyn.GearDesignWarning")
+def test_point_samples_repeat_over_a_whole_number_of_periods_and_samples():
+    # 1800 rpm at 51.2 kHz: 3 revolutions = 5120 samples exactly (1200 rpm: 1 = 2560; 1342.1
+    # rpm: none within the record), so the mesh force and contact flags of samples n and
+    # n + 5120 are one evaluation; against every sample evaluated (steady_samples over the
+    # whole record), with contact loss (a missing tooth at 2 N m): the flags identical, the
+    # force to the phase's round-off (measured 8.8e-12 of the peak)
+    steady = importlib.import_module("geardyn.dynamics.steady_state")
+    assert steady._samples_per_repeat(1 / 30, 51200.0, 51200) == 5120
+    assert steady._samples_per_repeat(1 / 20, 51200.0, 51200) == 2560
+    assert steady._samples_per_repeat(60 / 1342.1, 51200.0, 51200) is None
+    assert steady._samples_per_repeat(1 / 30, 51200.0, 10000) is None  # not twice in the record
+    system = geardyn.reference_system(pinion_torque=2.0, backlash=1e-4)
+    response = simulate(system, 0.5, faults=(geardyn.MissingTooth(gear="pinion", tooth=0),))
+    channels = response._channels
+    force, loss = channels.point_samples()
+    every_force, every_loss = steady.steady_samples(*channels._samples_args)
+    assert loss.sum() > 100 and np.array_equal(loss, every_loss)
+    assert np.max(np.abs(force - every_force)) < 1e-10 * np.max(np.abs(every_force))

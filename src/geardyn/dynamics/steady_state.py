@@ -226,6 +226,17 @@ def zero_phase_response(taps: np.ndarray, theta: np.ndarray) -> np.ndarray:
     return x * b1 - b2 + c[0]
 
 
+def _samples_per_repeat(period: float, fs: float, n_out: int) -> int | None:
+    """The fewest samples N < n_out / 2 that span a whole number of periods (to 1e-9 of a
+    sample), or None."""
+    per_period = period * fs
+    for periods in range(1, int(n_out / 2 / per_period) + 1):
+        samples = per_period * periods
+        if abs(samples - round(samples)) < 1e-9 * max(1.0, samples):
+            return round(samples)
+    return None
+
+
 class SteadyChannels:
     """The state rows of a periodic steady state at the output samples, filtered on demand.
 
@@ -264,8 +275,21 @@ class SteadyChannels:
         self._rows: dict = {}
 
     def point_samples(self) -> tuple[np.ndarray, np.ndarray]:
-        """The mesh force and the contact flag at the output samples (``steady_samples``)."""
-        return steady_samples(*self._samples_args)
+        """The mesh force and the contact flag at the output samples (``steady_samples``).
+
+        When a whole number of periods spans a whole number N < n_out of samples (1800 rpm at
+        51.2 kHz: 3 revolutions, 5120 samples), sample n + N meets the orbit at sample n's
+        phase and the table at its angle plus whole periods: the first N are evaluated and
+        repeated.
+        """
+        args = self._samples_args
+        n_out, fs, period = args[7], args[8], self._steps * self._step
+        repeat = _samples_per_repeat(period, fs, n_out)
+        if repeat is None:
+            return steady_samples(*args)
+        force, loss = steady_samples(*args[:7], repeat, *args[8:])
+        count = -(-n_out // repeat)
+        return np.tile(force, count)[:n_out], np.tile(loss, count)[:n_out]
 
     def row(self, quantity: str, dof: int) -> np.ndarray:
         """One DOF's filtered record (n_out,)."""
