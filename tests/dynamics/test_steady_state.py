@@ -292,3 +292,24 @@ def test_point_samples_repeat_over_a_whole_number_of_periods_and_samples():
     every_force, every_loss = steady.steady_samples(*channels._samples_args)
     assert loss.sum() > 100 and np.array_equal(loss, every_loss)
     assert np.max(np.abs(force - every_force)) < 1e-10 * np.max(np.abs(every_force))
+
+
+def test_steps_per_mesh_period_have_small_prime_factors_only():
+    # simulate._smooth: the least integer >= n whose prime factors are <= 11 (pocketfft's fast
+    # passes), checked against trial division over a range; the gaps stay small (at most 6.2 %
+    # above 100, at 113 -> 120; the reference rig's 1200-3900 rpm take 0-2.9 % more steps)
+    smooth = importlib.import_module("geardyn.dynamics.simulate")._smooth
+
+    def largest_factor(m):
+        p, last = 2, 1
+        while m > 1:
+            while m % p == 0:
+                m, last = m // p, p
+            p += 1
+        return last
+
+    assert smooth(446) == 448 and smooth(297) == 297 and smooth(13) == 14 and smooth(1) == 1
+    for n in range(100, 3000):
+        m = smooth(n)
+        assert largest_factor(m) <= 11 and m >= n and m <= 1.062 * n
+        assert all(largest_factor(k) > 11 for k in range(n, m))

@@ -469,7 +469,10 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
     # the mesh (as a healthy pair's motion does) instead of once per revolution, where it
     # would pose as shaft-order sidebands
     meshes = round(plan.params[K.P_PERIOD] / (2.0 * math.pi) * plan.system.pair.pinion.teeth)
-    steps = meshes * math.ceil(period / meshes / plan.step_bound * (1.0 - 1e-12))
+    # steps per mesh period: the fewest within the step bound whose prime factors are at most
+    # 11, which the read-out's FFTs over the period take in their fast passes (1200 rpm: 446 =
+    # 2 x 223 became 448, +0.4 % steps; a 2-row FFT of the fine period 3.06 -> 1.44 ms)
+    steps = meshes * _smooth(math.ceil(period / meshes / plan.step_bound * (1.0 - 1e-12)))
     step = period / steps
     lead = math.ceil(plan.start_time / step * (1.0 - 1e-12))
     n_stored = lead + 2 * steps + 1
@@ -511,6 +514,18 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
                     faults=plan.faults, start_time=plan.start_time, time_step=step,
                     pinion_angle=plan.pinion_angle,
                     _channels=channels, steady_state_period=period)
+
+
+def _smooth(n: int) -> int:
+    """The least integer >= n with no prime factor above 11."""
+    while True:
+        m = n
+        for p in (2, 3, 5, 7, 11):
+            while m % p == 0:
+                m //= p
+        if m == 1:
+            return n
+        n += 1
 
 
 def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
