@@ -287,7 +287,9 @@ class SteadyChannels:
         repeat = _samples_per_repeat(period, fs, n_out)
         if repeat is None:
             return steady_samples(*args)
-        force, loss = steady_samples(*args[:7], repeat, *args[8:])
+        shortened = list(args)
+        shortened[7] = repeat  # n_out
+        force, loss = steady_samples(*shortened)
         count = -(-n_out // repeat)
         return np.tile(force, count)[:n_out], np.tile(loss, count)[:n_out]
 
