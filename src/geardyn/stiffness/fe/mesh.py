@@ -170,7 +170,7 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
     -------
     GearMesh
     """
-    import gmsh
+    from geardyn.stiffness.fe._gmsh import gmsh_session
 
     m, z = gear.module, gear.teeth
     window = sorted(set(int(t) for t in window))
@@ -181,9 +181,7 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         offset_of[g] = t - z if t > z // 2 else t
     r_f, theta_f = gear.root_radius, gear.root_half_angle
 
-    gmsh.initialize(interruptible=False)
-    try:
-        gmsh.option.setNumber("General.Terminal", 0)
+    with gmsh_session() as gmsh:
         gmsh.option.setNumber("General.NumThreads", 1)
         gmsh.model.add("gear")
         b = _Builder(gmsh)
@@ -274,8 +272,6 @@ def build_mesh(gear, *, window, options, driving=True, missing=(), crack=None,
         gmsh.model.mesh.generate(2)
         gmsh.model.mesh.setOrder(2)
         return _extract(gmsh, bore, flank_curves, window, crack_curve, tip_point)
-    finally:
-        gmsh.finalize()
 
 
 def _size_fields(gmsh, options, m, near, far, crack_curve, tip_point, bore_radius, rim_outer,

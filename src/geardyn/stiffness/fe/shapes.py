@@ -15,11 +15,9 @@ __all__ = ["annulus_mesh", "rectangle_mesh"]
 
 
 def _mesh(build, size):
-    import gmsh
+    from geardyn.stiffness.fe._gmsh import gmsh_session
 
-    gmsh.initialize(interruptible=False)
-    try:
-        gmsh.option.setNumber("General.Terminal", 0)
+    with gmsh_session() as gmsh:
         gmsh.model.add("shape")
         groups = build(gmsh.model.geo)
         gmsh.model.geo.synchronize()
@@ -42,8 +40,6 @@ def _mesh(build, size):
                 parts.append(np.concatenate([x for t, x in zip(ty, cc, strict=True) if t == 8]))
             lines[name] = index[np.concatenate(parts).astype(np.int64)].reshape(-1, 3)
         return nodes, triangles, lines
-    finally:
-        gmsh.finalize()
 
 
 def annulus_mesh(inner: float, outer: float, size: float):
