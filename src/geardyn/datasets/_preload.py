@@ -16,11 +16,11 @@ and a collection does not touch (copy) the pages a worker shares with the server
 collector is then on again, for the workers' own objects.
 """
 
-import gc
 import warnings
 
-gc.disable()
-try:
+from geardyn._workers import collector_paused
+
+with collector_paused():  # off for the imports and the kernels, then gc.freeze()
     # what a worker unpickles and runs: its set-up, the task functions and their modules
     import concurrent.futures.process  # noqa: F401 - the executor's worker loop
 
@@ -38,6 +38,3 @@ try:
         _steady = simulate(reference_system(), 0.12, fs=51200.0)
         _steady.signal(), _steady.mesh_force  # noqa: B018
     del _response, _steady
-finally:
-    gc.freeze()
-    gc.enable()

@@ -517,15 +517,11 @@ def _steady_state(kernel, plan: _Plan) -> Response | None:
 
 
 def _smooth(n: int) -> int:
-    """The least integer >= n with no prime factor above 11."""
-    while True:
-        m = n
-        for p in (2, 3, 5, 7, 11):
-            while m % p == 0:
-                m //= p
-        if m == 1:
-            return n
-        n += 1
+    """The least integer >= n with no prime factor above 11: ``scipy.fft.next_fast_len`` for
+    complex transforms, the radices pocketfft (numpy's FFT too) has fast passes for."""
+    from scipy.fft import next_fast_len
+
+    return int(next_fast_len(n, real=False))
 
 
 def _finish(plan: _Plan, q, v, a, force, loss) -> Response:
