@@ -446,11 +446,18 @@ def tsa(signal: ArrayLike, fs: float, shaft_frequency_hz: float | None = None,
     if points_per_rev is None:
         points_per_rev = _default_points(samples_per_rev, teeth)
     n_points = require_int("points_per_rev", points_per_rev, low=2 * teeth + 2)
-    # the bound of the vectorised resampling (a dozen float64 per resampled point), kept for
-    # both paths although only the tacho path now holds its times (R N float64)
-    require_memory("tsa", 96.0 * revolutions * n_points,
-                   {"points_per_rev": n_points, "revolutions": revolutions},
-                   f"{revolutions * n_points:.3g} resampled points = revolutions x points_per_rev")
+    if pulses is not None:  # the tacho path holds the R N turns and times and PCHIP's
+        # temporaries (the bound of the vectorised resampling it replaced, a dozen float64 per
+        # point)
+        require_memory("tsa", 96.0 * revolutions * n_points,
+                       {"points_per_rev": n_points, "revolutions": revolutions},
+                       f"{revolutions * n_points:.3g} resampled points = revolutions x "
+                       f"points_per_rev")
+    else:  # at a constant speed _spline_average forms each time in its loop: what stays is
+        # one revolution's dozen float64 per point (the loop's arrays, decompose's signals
+        # and spectra)
+        require_memory("tsa", 96.0 * n_points, {"points_per_rev": n_points},
+                       f"{n_points:.3g} points of the average revolution")
     if n_points < samples_per_rev - 1e-6:
         warnings.warn(
             f"points_per_rev={n_points} is below the {samples_per_rev:.1f} samples per "
